@@ -1,0 +1,12 @@
+# Every third-party dependency is found here, once, so each module's CMakeLists only names targets.
+find_package(PkgConfig REQUIRED)
+find_package(Threads REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs freetype)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+# mujoco's config needs Qhull's (libqhull-dev) to be installed.
+find_package(mujoco 2.2 REQUIRED CONFIG)
+find_package(OpenGL REQUIRED COMPONENTS EGL OpenGL)
+find_package(glm REQUIRED)

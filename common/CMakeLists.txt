@@ -1,0 +1,2 @@
+# Vocabulary shared by every module: the two error channels, atomic file output.
+wayfinder_module(NAME common)

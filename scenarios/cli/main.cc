@@ -1,0 +1,97 @@
+// `wayfinder`: one executable, git-style subcommands. See command.h for how they are declared.
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <map>
+#include <sstream>
+
+#include "common/error.h"
+#include "scenarios/cli/command.h"
+
+namespace wfcli {
+namespace {
+
+std::vector<CommandSpec>& Registry() {
+  static std::vector<CommandSpec> specs;
+  return specs;
+}
+
+std::vector<std::string> SplitPath(const std::string& path) {
+  std::vector<std::string> parts;
+  std::istringstream in(path);
+  for (std::string part; in >> part;) parts.push_back(part);
+  return parts;
+}
+
+}  // namespace
+
+bool RegisterCommand(CommandSpec spec) {
+  Registry().push_back(std::move(spec));
+  return true;
+}
+
+const std::vector<CommandSpec>& RegisteredCommands() { return Registry(); }
+
+}  // namespace wfcli
+
+int main(int argc, char** argv) {
+  using namespace wfcli;
+  CLI::App app{"Wayfinder: indoor navigation aid for blind and visually impaired walkers, and the "
+               "simulator that tests it."};
+  app.set_version_flag("--version", std::string("wayfinder ") + WAYFINDER_VERSION);
+  app.require_subcommand(1);
+  app.failure_message(CLI::FailureMessage::help);
+
+  // Groups first (sorted by path, so "world" precedes "world generate"), then leaf commands.
+  std::vector<const CommandSpec*> specs;
+  for (const CommandSpec& s : RegisteredCommands()) specs.push_back(&s);
+  std::stable_sort(specs.begin(), specs.end(),
+                   [](const CommandSpec* a, const CommandSpec* b) { return a->path < b->path; });
+  std::map<std::string, CLI::App*> apps;
+  std::vector<std::pair<CLI::App*, std::unique_ptr<Command>>> commands;
+  for (const CommandSpec* spec : specs) {
+    const std::vector<std::string> parts = SplitPath(spec->path);
+    CLI::App* parent = &app;
+    std::string prefix;
+    for (size_t i = 0; i < parts.size(); ++i) {
+      prefix += (i ? " " : "") + parts[i];
+      auto it = apps.find(prefix);
+      if (it == apps.end()) {
+        CLI::App* sub = parent->add_subcommand(parts[i], i + 1 == parts.size() ? spec->summary : "");
+        it = apps.emplace(prefix, sub).first;
+      } else if (i + 1 == parts.size() && !spec->summary.empty()) {
+        it->second->description(spec->summary);
+      }
+      parent = it->second;
+    }
+    if (spec->make) {
+      std::unique_ptr<Command> command = spec->make();
+      command->Configure(*parent);
+      commands.emplace_back(parent, std::move(command));
+    } else {
+      parent->require_subcommand(1);
+    }
+  }
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int status = app.exit(e);
+    return status == 0 ? 0 : 2;
+  }
+  try {
+    for (auto& [sub, command] : commands) {
+      if (sub->parsed()) return command->Run();
+    }
+  } catch (const wf::InputError& e) {
+    std::fprintf(stderr, "wayfinder: %s\n", e.what());
+    return 2;
+  } catch (const wf::EnvironmentError& e) {
+    std::fprintf(stderr, "wayfinder: %s\n", e.what());
+    return 3;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "wayfinder: unexpected error: %s\n", e.what());
+    return 3;
+  }
+  return 2;
+}
