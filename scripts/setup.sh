@@ -24,6 +24,8 @@ packages=(
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
+  # the belt protocol fuzz target (libFuzzer)
+  clang libclang-rt-14-dev
 )
 
 missing=()
