@@ -40,3 +40,7 @@ endif()
 if(WAYFINDER_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+# Fuzz targets (libFuzzer, built with clang) and their bounded CI runs.
+if(WAYFINDER_BUILD_TESTS AND EXISTS "${PROJECT_SOURCE_DIR}/fuzz/CMakeLists.txt")
+  add_subdirectory(fuzz)
+endif()

@@ -1,5 +1,9 @@
-# Benchmarks (Google Benchmark): figures for closing notes, never pass/fail tests.
+# Benchmarks (Google Benchmark): figures for closing notes, never pass/fail tests. One folder per topic;
+# every folder here with a CMakeLists.txt is added. Binaries land in build/bench/.
 find_package(benchmark REQUIRED)
-add_executable(render_bench render_bench.cc)
-target_link_libraries(render_bench PRIVATE wayfinder::sim benchmark::benchmark)
-target_compile_definitions(render_bench PRIVATE WAYFINDER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+file(GLOB bench_dirs LIST_DIRECTORIES true CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*")
+foreach(dir ${bench_dirs})
+  if(IS_DIRECTORY "${dir}" AND EXISTS "${dir}/CMakeLists.txt")
+    add_subdirectory("${dir}")
+  endif()
+endforeach()
