@@ -24,7 +24,7 @@ std::string BoxesWorld(int count) {
     <asset><texture name="t" type="2d" builtin="checker" width="256" height="256" rgb1=".6 .6 .6"
       rgb2=".4 .4 .4"/><material name="m" texture="t" texrepeat="8 8"/></asset><worldbody>
     <light pos="0 0 4" dir="0 0 -1" castshadow="true"/><light pos="5 5 4" dir="0 0 -1"/>
-    <geom type="plane" size="10 10 0.1" material="m"/>)";
+    <geom type="plane" size="10 10 1" material="m"/>)";
   for (int i = 0; i < count; ++i) {
     const double s = size(rng);
     xml << "<geom type=\"box\" size=\"" << s << " " << s << " " << s << "\" pos=\"" << xy(rng) << " "

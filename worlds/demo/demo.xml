@@ -24,7 +24,8 @@
   <worldbody>
     <light name="lamp_a" pos="3 0 2.6" dir="0 0 -1" diffuse="0.5 0.5 0.5" castshadow="true"/>
     <light name="lamp_b" pos="9 0 2.6" dir="0 0 -1" diffuse="0.5 0.5 0.5" castshadow="false"/>
-    <geom name="floor" type="plane" size="8 6 0.1" pos="6 1.5 0" material="floor"/>
+    <!-- the third plane size is the rendering grid spacing: 1 m keeps the vertex count low -->
+    <geom name="floor" type="plane" size="8 6 1" pos="6 1.5 0" material="floor"/>
     <geom name="ceiling" type="box" size="6.2 2.6 0.05" pos="6 1.5 2.75" material="ceiling"/>
     <!-- corridor walls (0.1 m thick, 2.7 m high); the left wall has a 1 m door gap at x = 5..6 -->
     <geom name="wall_right" type="box" size="6.1 0.05 1.35" pos="6 -1.05 1.35" material="wall"/>
