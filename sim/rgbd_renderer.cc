@@ -1,5 +1,6 @@
 #include "sim/rgbd_renderer.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <numbers>
@@ -22,6 +23,11 @@ void RenderOptions::Validate() const {
   check("width", width, 1, 4096);
   check("height", height, 1, 4096);
   check("shadow_map_size", shadow_map_size, 256, 8192);
+  check("box_quads", box_quads, 1, 16);
+  check("curve_slices", curve_slices, 4, 64);
+  if (!(plane_grid_m >= 0.0) || !std::isfinite(plane_grid_m)) {
+    throw wf::InputError("render.plane_grid_m = " + std::to_string(plane_grid_m) + ": must be >= 0");
+  }
 }
 
 double LinearDepthFromBuffer(double buffer_value, double znear_m, double zfar_m) {
@@ -62,6 +68,9 @@ std::unique_ptr<RgbdRenderer> RgbdRenderer::Create(const mjModel& model,
   settings.vis.global.offheight = options.height;
   settings.vis.quality.offsamples = 0;
   settings.vis.quality.shadowsize = options.shadow_map_size;
+  settings.vis.quality.numquads = options.box_quads;
+  settings.vis.quality.numslices = options.curve_slices;
+  settings.vis.quality.numstacks = std::max(4, options.curve_slices / 2);
 
   mjv_defaultScene(&r->scene_);
   mjv_defaultOption(&r->vis_options_);
@@ -119,6 +128,14 @@ sensors::RgbdFrame RgbdRenderer::RenderPose(mjData& data, const Eigen::Isometry3
   egl_->MakeCurrent();
   mjv_updateScene(model_, &data, &vis_options_, nullptr, &free_camera_,
                   mjCAT_STATIC | mjCAT_DYNAMIC, &scene_);
+  if (options_.plane_grid_m > 0.0) {
+    for (int i = 0; i < scene_.ngeom; ++i) {
+      mjvGeom& g = scene_.geoms[i];
+      if (g.type == mjGEOM_PLANE && g.size[2] < options_.plane_grid_m) {
+        g.size[2] = static_cast<float>(options_.plane_grid_m);
+      }
+    }
+  }
   const Eigen::Vector3d pos = T_world_camera.translation();
   const Eigen::Vector3d forward = T_world_camera.linear().col(2);
   const Eigen::Vector3d up = -T_world_camera.linear().col(1);

@@ -7,7 +7,8 @@
 // pixels, centred principal point).
 //
 // What is drawn: geoms of groups 0-2 (groups 3-5 are invisible to cameras: the avatar's own body lives
-// there), no sites, no decorations. Settings favour throughput: no multisampling, 1024^2 shadow map.
+// there), no sites, no decorations. Settings favour throughput: no multisampling, 1024^2 shadow map,
+// coarse tessellation (see RenderOptions).
 //
 // One renderer owns one EGL context and must be used from the thread that created it.
 #pragma once
@@ -29,6 +30,13 @@ struct RenderOptions {
   bool reflections = false;
   bool skybox = false;
   int shadow_map_size = 1024;  // pixels, [256, 8192]
+  // MuJoCo tessellates each box face into box_quads^2 quads (its default is 4) and planes into a grid
+  // of the plane's third size. llvmpipe's vertex stage is single-threaded, so tessellation dominates
+  // frame time on CPU: 1 quad per face and a grid of at least plane_grid_m metres are 2-4x faster at
+  // the cost of coarser per-vertex spot-light falloff.
+  int box_quads = 1;           // [1, 16]
+  double plane_grid_m = 1.0;   // >= 0; 0 keeps each plane's own grid
+  int curve_slices = 16;       // slices/stacks of spheres, cylinders, capsules: [4, 64] (MuJoCo: 28)
   // Throws wf::InputError naming the field, e.g. `render.width = 0: must be in [1, 4096]`.
   void Validate() const;
 };
