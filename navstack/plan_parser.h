@@ -1,0 +1,90 @@
+// Floor-plan image -> semantic schema (the paper's "visual semantic parameterization").
+//
+// Stages (timed separately): preprocess (grey, deskew by the dominant wall direction, adaptive ink
+// threshold), edges (Canny, connected edge pixels, a box per component), grouping (character-size
+// boxes chained into runs of >= 3 in a row or a column: the paper's triplet rule extended), OCR
+// (tesseract on each candidate region only), doors (the D-shape: the door's swept sector is hallway
+// space reaching into the room's rectangle; gap, hinge, anchor), graph (hallway free space thinned to
+// a skeleton, simplified to junctions, corners, anchors and landmarks, with lengths).
+//
+// Output pixels are those of the input image (deskewing is undone). Perspective is not corrected.
+#pragma once
+
+#include <chrono>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "navstack/ocr.h"
+#include "navstack/schema.h"
+
+namespace navstack {
+
+struct PlanParseOptions {
+  double scale_m_per_px = 0.0;   // 0 = unknown; > 0 gives metres in routes
+  int min_char_px = 8;           // printed character height range, pixels
+  int max_char_px = 120;
+  double max_deskew_deg = 8.0;   // rotations beyond this are left alone
+  float min_ocr_confidence = 40.0f;
+  OcrOptions ocr;
+  void Validate() const;  // throws wf::InputError naming the field, e.g. plan.min_char_px
+};
+
+struct PlanParseTimings {
+  using Ms = std::chrono::duration<double, std::milli>;
+  Ms preprocess{0}, edges{0}, grouping{0}, ocr{0}, doors{0}, graph{0}, total{0};
+};
+
+// One text region the parser read (for overlays and evaluation).
+struct TextRead {
+  enum class Kind { kRoom, kLandmark, kOther };
+  Kind kind = Kind::kOther;
+  std::string text;       // normalised: the room label or the landmark's printed word
+  std::string landmark;   // canonical landmark kind when kind == kLandmark
+  float confidence = 0.0f;
+  bool vertical = false;
+  std::vector<cv::Point2d> box_px;  // 4 corners in input pixels
+  Eigen::Vector2d centre_px{0, 0};
+};
+
+struct DoorRead {
+  std::string room;
+  Eigen::Vector2d door_px{0, 0}, hinge_px{0, 0}, latch_px{0, 0}, entry_px{0, 0};
+};
+
+struct PlanParse {
+  Schema schema;
+  std::vector<TextRead> texts;
+  std::vector<DoorRead> doors;
+  double deskew_deg = 0.0;  // rotation that was undone
+  int candidate_regions = 0;
+  PlanParseTimings timings;
+};
+
+// Holds the OCR engine, so that many plans can be parsed with one initialisation. Not thread-safe.
+class PlanParser {
+ public:
+  // Throws wf::InputError for bad options, wf::EnvironmentError when tesseract cannot start.
+  explicit PlanParser(const PlanParseOptions& options = {});
+  ~PlanParser();
+  // `image`: CV_8UC1, CV_8UC3 (BGR) or CV_8UC4 (BGRA, composited on white). Throws wf::InputError
+  // when it is empty or of another type. A plan without readable text gives a schema without rooms.
+  PlanParse Parse(const cv::Mat& image);
+
+ private:
+  PlanParseOptions options_;
+  std::unique_ptr<TextReader> reader_;
+};
+
+// Detections drawn on the image (rooms green, landmarks blue, doors red with hinge, entries orange,
+// hallway graph cyan), like the paper's Fig. 2. Returns a BGR image.
+cv::Mat DrawPlanOverlay(const cv::Mat& image, const PlanParse& parse);
+
+// Canonical landmark kind for a read word ("Hallway" -> "HALLWAY", "EXlT" -> "EXIT"), or empty.
+std::string LandmarkKind(const std::string& word);
+// A room label from read text ("1013", "1O13" -> "1013", "B120"), or empty when it is not one.
+std::string RoomLabel(const std::string& text);
+
+}  // namespace navstack

@@ -1,0 +1,168 @@
+#include "navstack/route.h"
+
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <limits>
+#include <numbers>
+#include <queue>
+#include <set>
+
+#include "common/error.h"
+
+namespace navstack {
+namespace {
+
+std::string Suggest(const Schema& s, const std::string& label) {
+  std::string out;
+  for (const std::string& c : s.ClosestLabels(label, 3)) out += (out.empty() ? "" : ", ") + c;
+  return out.empty() ? "the schema has no labels" : "closest known: " + out;
+}
+
+std::string Distance(const Route& r, double px) {
+  char buf[64];
+  if (auto m = r.Metres(px)) std::snprintf(buf, sizeof buf, "%.1f m", *m);
+  else std::snprintf(buf, sizeof buf, "%.0f px", px);
+  return buf;
+}
+
+}  // namespace
+
+void RouteOptions::Validate() const {
+  if (!(turn_threshold_deg > 0.0 && turn_threshold_deg < 180.0)) {
+    throw wf::InputError("route.turn_threshold_deg = " + std::to_string(turn_threshold_deg) +
+                         ": must be in (0, 180)");
+  }
+}
+
+/* Dijkstra from the start node; the path is then walked once to pick the instant goals (doors, turns
+ * of more than the threshold, the destination) and the landmarks whose nodes hang off the path. */
+Route PlanRoute(const Schema& s, const std::string& from, const std::string& to,
+                const RouteOptions& options) {
+  options.Validate();
+  Route r;
+  r.scale_m_per_px = s.scale_m_per_px();
+  const int a = s.FindNode(from), b = s.FindNode(to);
+  if (a < 0) {
+    r.status = RouteStatus::kUnknownFrom;
+    r.message = "unknown label \"" + from + "\" (" + Suggest(s, from) + ")";
+    return r;
+  }
+  if (b < 0) {
+    r.status = RouteStatus::kUnknownTo;
+    r.message = "unknown label \"" + to + "\" (" + Suggest(s, to) + ")";
+    return r;
+  }
+  const int n = static_cast<int>(s.nodes().size());
+  std::vector<double> dist(n, std::numeric_limits<double>::infinity());
+  std::vector<int> prev(n, -1);
+  using Item = std::pair<double, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
+  dist[a] = 0.0;
+  open.push({0.0, a});
+  while (!open.empty()) {
+    auto [d, u] = open.top();
+    open.pop();
+    if (d > dist[u]) continue;
+    if (u == b) break;
+    // Landmark and room nodes are ends, not through-ways (a route does not cut through a room).
+    if (u != a && (s.nodes()[u].kind == NodeKind::kRoom || s.nodes()[u].kind == NodeKind::kLandmark)) {
+      continue;
+    }
+    for (auto [v, w] : s.Neighbours(u)) {
+      if (d + w < dist[v]) {
+        dist[v] = d + w;
+        prev[v] = u;
+        open.push({dist[v], v});
+      }
+    }
+  }
+  if (!std::isfinite(dist[b])) {
+    r.status = RouteStatus::kNoRoute;
+    r.message = "no route from \"" + from + "\" to \"" + to + "\": they are not connected in the plan";
+    return r;
+  }
+  for (int v = b; v >= 0; v = prev[v]) r.node_path.insert(r.node_path.begin(), v);
+  r.status = RouteStatus::kOk;
+  r.length_px = dist[b];
+
+  const auto& nodes = s.nodes();
+  const std::set<int> on_path(r.node_path.begin(), r.node_path.end());
+  std::set<int> reported;
+  double last_goal_along = 0.0;
+  auto add_goal = [&](int id, const std::string& what) {
+    InstantGoal g;
+    g.node_id = id;
+    g.kind = nodes[id].kind;
+    g.label = nodes[id].label;
+    g.what = what;
+    g.px = nodes[id].px;
+    g.along_px = dist[id];
+    g.leg_px = dist[id] - last_goal_along;
+    last_goal_along = dist[id];
+    r.goals.push_back(g);
+  };
+  const std::string& from_label = nodes[a].label;
+  const std::string& to_label = nodes[b].label;
+  for (size_t i = 0; i < r.node_path.size(); ++i) {
+    const int id = r.node_path[i];
+    const SchemaNode& node = nodes[id];
+    if (i == 0) continue;
+    if (i + 1 == r.node_path.size()) {
+      add_goal(id, "arrive at " + to_label);
+      break;
+    }
+    if (node.kind == NodeKind::kDoor) {
+      if (node.label == from_label) add_goal(id, "leave " + from_label + " through its door");
+      else if (node.label == to_label) add_goal(id, "door of " + to_label);
+      else r.landmarks.push_back({"door", node.label, dist[id]});
+    } else if (node.kind == NodeKind::kHallway) {
+      const Eigen::Vector2d d0 = node.px - nodes[r.node_path[i - 1]].px;
+      const Eigen::Vector2d d1 = nodes[r.node_path[i + 1]].px - node.px;
+      if (d0.norm() > 1e-9 && d1.norm() > 1e-9) {
+        // Image v points down, so a positive cross product (u right, v down) is a right turn.
+        const double cross = d0.x() * d1.y() - d0.y() * d1.x();
+        const double turn = std::atan2(cross, d0.dot(d1)) * 180.0 / std::numbers::pi;
+        if (std::abs(turn) > options.turn_threshold_deg) {
+          add_goal(id, std::string(turn > 0 ? "turn right" : "turn left"));
+        }
+      }
+      // Landmarks hanging off this way point, and other rooms' doors reached from it.
+      for (auto [v, w] : s.Neighbours(id)) {
+        if (on_path.count(v) || reported.count(v)) continue;
+        if (nodes[v].kind == NodeKind::kLandmark) {
+          reported.insert(v);
+          r.landmarks.push_back({"landmark", nodes[v].label, dist[id]});
+        } else if (nodes[v].kind == NodeKind::kDoor && nodes[v].label != to_label &&
+                   nodes[v].label != from_label) {
+          reported.insert(v);
+          r.landmarks.push_back({"door", nodes[v].label, dist[id]});
+        }
+      }
+    }
+  }
+  return r;
+}
+
+std::string FormatRoute(const Route& r) {
+  if (!r.ok()) return r.message + "\n";
+  std::string out;
+  out += "route: " + Distance(r, r.length_px) + ", " + std::to_string(r.goals.size()) +
+         " instant goals\n";
+  size_t li = 0;
+  for (size_t i = 0; i < r.goals.size(); ++i) {
+    const InstantGoal& g = r.goals[i];
+    while (li < r.landmarks.size() && r.landmarks[li].along_px <= g.along_px) {
+      const PassedLandmark& l = r.landmarks[li++];
+      out += "    pass " + (l.kind == "door" ? "door of " + l.label : l.label) + " at " +
+             Distance(r, l.along_px) + "\n";
+    }
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "  %zu. %s in %s (at %s, pixel %.0f,%.0f)\n", i + 1, g.what.c_str(),
+                  Distance(r, g.leg_px).c_str(), Distance(r, g.along_px).c_str(), g.px.x(), g.px.y());
+    out += buf;
+  }
+  return out;
+}
+
+}  // namespace navstack
