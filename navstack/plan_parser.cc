@@ -7,7 +7,6 @@
 #include <numeric>
 #include <regex>
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "common/error.h"
@@ -329,10 +328,6 @@ PlanParse PlanParser::Parse(const cv::Mat& image) {
       for (const bool thicken : {true, false}) {
         const cv::Mat crop = PrepareCrop(gray, g, code, thicken);
         const OcrResult r = reader_->ReadLine(crop);
-        if (const char* dump = std::getenv("WF_PLAN_DUMP")) {
-          static int n = 0;
-          cv::imwrite(std::string(dump) + "/crop" + std::to_string(n++) + "_" + r.text + ".png", crop);
-        }
         const std::string room = RoomLabel(r.text), lm = room.empty() ? LandmarkKind(r.text) : "";
         const bool valid = (!room.empty() || !lm.empty()) && r.confidence >= options_.min_ocr_confidence;
         const bool right_length = static_cast<int>(r.text.size()) == g.count;

@@ -89,6 +89,7 @@ Route PlanRoute(const Schema& s, const std::string& from, const std::string& to,
   const auto& nodes = s.nodes();
   const std::set<int> on_path(r.node_path.begin(), r.node_path.end());
   std::set<int> reported;
+  std::set<std::string> reported_rooms;
   double last_goal_along = 0.0;
   auto add_goal = [&](int id, const std::string& what) {
     InstantGoal g;
@@ -127,15 +128,26 @@ Route PlanRoute(const Schema& s, const std::string& from, const std::string& to,
           add_goal(id, std::string(turn > 0 ? "turn right" : "turn left"));
         }
       }
-      // Landmarks hanging off this way point, and other rooms' doors reached from it.
+      // Landmarks hanging off this way point (directly, or through one side way point such as a
+      // skeleton spur into a door's swing), and other rooms' doors or entries reached from it.
+      std::vector<int> near;
       for (auto [v, w] : s.Neighbours(id)) {
+        near.push_back(v);
+        if (nodes[v].kind == NodeKind::kHallway && nodes[v].label.empty() && !on_path.count(v)) {
+          for (auto [v2, w2] : s.Neighbours(v)) near.push_back(v2);
+        }
+      }
+      for (int v : near) {
         if (on_path.count(v) || reported.count(v)) continue;
+        const bool entry = nodes[v].kind == NodeKind::kDoor ||
+                           (nodes[v].kind == NodeKind::kHallway && !nodes[v].label.empty());
         if (nodes[v].kind == NodeKind::kLandmark) {
           reported.insert(v);
           r.landmarks.push_back({"landmark", nodes[v].label, dist[id]});
-        } else if (nodes[v].kind == NodeKind::kDoor && nodes[v].label != to_label &&
-                   nodes[v].label != from_label) {
+        } else if (entry && nodes[v].label != to_label && nodes[v].label != from_label &&
+                   !reported_rooms.count(nodes[v].label)) {
           reported.insert(v);
+          reported_rooms.insert(nodes[v].label);
           r.landmarks.push_back({"door", nodes[v].label, dist[id]});
         }
       }

@@ -1,0 +1,8 @@
+wayfinder_test(NAME plan_test
+  SOURCES plan_test.cc
+  LIBS wayfinder::navstack opencv_imgproc opencv_imgcodecs opencv_freetype
+  LABELS data)
+wayfinder_test(NAME plan_cli_test
+  SOURCES plan_cli_test.cc
+  LIBS opencv_imgcodecs opencv_core)
+add_dependencies(plan_cli_test wayfinder)

@@ -1,0 +1,54 @@
+// `wayfinder plan parse|route|eval` on bad input: one-line errors, non-zero exit, no crash.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "tests/support/test_support.h"
+
+namespace {
+
+using wftest::RunWayfinder;
+
+void ExpectError(const wftest::CommandResult& r, int code, const std::string& needle) {
+  EXPECT_EQ(r.exit_code, code) << r.err;
+  EXPECT_EQ(r.err.rfind("wayfinder: ", 0), 0u) << r.err;
+  EXPECT_NE(r.err.find(needle), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+}
+
+TEST(PlanCli, BadInputGivesOneLineErrors) {
+  const auto dir = wftest::FreshTempDir("plan_bad");
+  const std::string out = (dir / "schema.json").string();
+  ExpectError(RunWayfinder({"plan", "parse", (dir / "none.png").string(), "--out", out}), 2, "no such image");
+  std::ofstream((dir / "empty.png").string()).close();
+  ExpectError(RunWayfinder({"plan", "parse", (dir / "empty.png").string(), "--out", out}), 2, "not a readable image");
+  cv::imwrite((dir / "blank.png").string(), cv::Mat(200, 300, CV_8UC1, cv::Scalar(255)));
+  ExpectError(RunWayfinder({"plan", "parse", (dir / "blank.png").string(), "--out", out}), 2, "no room numbers found");
+  EXPECT_FALSE(std::filesystem::exists(out));
+  std::ofstream(out) << "{\"image\": {\"width\": 10, \"height\": 10}, \"scale_m_per_px\": null, \"rooms\": [],"
+                        " \"landmarks\": [], \"graph\": {\"nodes\": [], \"edges\": []}, \"extra\": 1}";
+  ExpectError(RunWayfinder({"plan", "route", out, "--from", "1", "--to", "2"}), 2, "extra: unknown key");
+  std::ofstream(out) << "{\"image\": {\"width\": 10, \"height\": 10}, \"scale_m_per_px\": null, \"rooms\": [],"
+                        " \"landmarks\": [], \"graph\": {\"nodes\": [{\"id\": 0, \"kind\": \"room\", \"label\": \"1013\","
+                        " \"px\": [1, 1]}], \"edges\": []}}";
+  ExpectError(RunWayfinder({"plan", "route", out, "--from", "1031", "--to", "1013"}), 2, "closest known: 1013");
+  ExpectError(RunWayfinder({"plan", "eval", "--cmuq", (dir / "nowhere").string()}), 2, "must be a folder");
+}
+
+TEST(PlanCli, ParsesAndRoutesTheRealPlan) {
+  WF_REQUIRE_SHARED_DATA("floorplans_cmuq");
+  const auto dir = wftest::FreshTempDir("plan_real");
+  const std::string out = (dir / "schema.json").string();
+  const auto p = RunWayfinder({"plan", "parse", (wftest::SharedDataDir() / "floorplans_cmuq/Mini-corridor-labelled.png").string(),
+                               "--scale-m-per-px", "0.02", "--out", out, "--overlay", (dir / "o.png").string()});
+  ASSERT_EQ(p.exit_code, 0) << p.err;
+  EXPECT_TRUE(std::filesystem::exists(dir / "o.png"));
+  const auto r = RunWayfinder({"plan", "route", out, "--from", "1004", "--to", "1006"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("arrive at 1006"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(" m"), std::string::npos) << r.out;
+}
+
+}  // namespace
