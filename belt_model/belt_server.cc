@@ -264,11 +264,11 @@ void BeltServer::Run() {
                                ? n == static_cast<size_t>(motor_count)
                                : n == 0 || n == static_cast<size_t>(motor_count);
       if (!size_ok) {
+        MotorsOff(OffReason::kRejectedFrame);  // before the reply: an Error means motors are off
+        motors_on = false;
         reject(s, ErrorCode::kOutOfRange, m.sequence,
                "command has " + std::to_string(n) + " motors, the belt has " +
                    std::to_string(motor_count));
-        MotorsOff(OffReason::kRejectedFrame);
-        motors_on = false;
         return;
       }
       const std::vector<MotorState> states = protocol::MotorStatesFor(c->command, motor_count);
@@ -284,6 +284,8 @@ void BeltServer::Run() {
     } else if (type == MessageType::kHeartbeat) {
       s.Send(protocol::Ack{m.sequence});
     } else {
+      MotorsOff(OffReason::kRejectedFrame);
+      motors_on = false;
       reject(s, ErrorCode::kUnexpectedMessage, m.sequence,
              "message type " + std::to_string(static_cast<int>(type)) +
                  " is not expected from a client in session");
@@ -315,11 +317,11 @@ void BeltServer::Run() {
         handle_message(s, r.message);
         continue;
       }
-      reject(s, r.error, r.sequence, r.detail);
       if (s.state == Session::State::kReady) {
         MotorsOff(OffReason::kRejectedFrame);
         motors_on = false;
       }
+      reject(s, r.error, r.sequence, r.detail);
       if (!r.in_step || s.state != Session::State::kReady) s.closing = true;
     }
   };
