@@ -4,3 +4,9 @@ wayfinder_test(NAME belt_protocol_test
   SOURCES protocol_test.cc driver_auth_test.cc server_test.cc
   LIBS wayfinder::belt_model Threads::Threads
   LABELS belt)
+
+# The two commands as a user runs them (spawns `wayfinder belt-server --dry-run` on 127.0.0.1:0).
+wayfinder_test(NAME belt_cli_test
+  SOURCES belt_cli_test.cc
+  LABELS belt)
+add_dependencies(belt_cli_test wayfinder)
