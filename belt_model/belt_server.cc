@@ -365,7 +365,7 @@ void BeltServer::Run() {
 
     if (session && (fds[2].revents & (POLLIN | POLLHUP | POLLERR))) {
       read_client(*session);
-      if (session && session->closing) end_session(OffReason::kRejectedFrame, "rejected");
+      if (session && session->closing) end_session(OffReason::kRejectedFrame, "after an error reply or a failed send");
     }
 
     if (fds[1].revents & POLLIN) {
