@@ -347,7 +347,20 @@ void BeltServer::Run() {
     }
     if (stop_.load()) break;
 
-    if (session && deadline && Clock::now() >= *deadline) {
+    if (session && (fds[2].revents & (POLLIN | POLLHUP | POLLERR))) {
+      read_client(*session);
+      if (session && session->closing) end_session(OffReason::kRejectedFrame,
+                                                    "after an error reply or a failed send");
+    }
+
+    // Frames already received count even if this thread was starved past the deadline: read them
+    // first, then judge the deadline they leave.
+    if (session) {
+      deadline = session->state == Session::State::kReady
+                     ? session->last_valid_at + options_.heartbeat_timeout
+                     : session->accepted_at + options_.handshake_timeout;
+    }
+    if (session && Clock::now() >= *deadline) {
       if (session->state == Session::State::kReady) {
         const std::string why = "no frame for " +
                                 std::to_string(options_.heartbeat_timeout.count()) +
@@ -361,11 +374,6 @@ void BeltServer::Run() {
         end_session(OffReason::kDisconnected, "handshake timeout");
       }
       continue;
-    }
-
-    if (session && (fds[2].revents & (POLLIN | POLLHUP | POLLERR))) {
-      read_client(*session);
-      if (session && session->closing) end_session(OffReason::kRejectedFrame, "after an error reply or a failed send");
     }
 
     if (fds[1].revents & POLLIN) {

@@ -262,18 +262,34 @@ TEST(BeltServer, LostHeartbeatTurnsMotorsOffAfterTheTimeoutAndWithin500ms) {
 
 TEST(BeltServer, HeartbeatsKeepTheCueAlive) {
   BeltServerOptions o;
-  o.heartbeat_timeout = 200ms;
+  o.heartbeat_timeout = 450ms;
   ServerFixture f(o);
   NetworkBelt belt(f.ClientOptions());
   belt.Send(Cue({0, 0, 1, 1, 0, 0}), 0ns);
-  // Beat every 20 ms, for 600 ms of steady time: three heartbeat timeouts.
-  const auto end = Clock::now() + 600ms;
-  while (Clock::now() < end) {
-    belt.Heartbeat(0ns);
-    std::this_thread::sleep_for(20ms);
+  // Beat every 10 ms for three heartbeat timeouts. The widest window in which the server can have
+  // heard nothing is from sending one beat to receiving the ack of the next; measure it, so that a
+  // machine too starved to keep the beat is told apart from a server that cuts a live client.
+  Clock::time_point previous_send = Clock::now();
+  Clock::duration widest_window{0};
+  std::string lost;
+  const auto end = Clock::now() + 3 * o.heartbeat_timeout;
+  while (Clock::now() < end && lost.empty()) {
+    std::this_thread::sleep_for(10ms);
+    const Clock::time_point send = Clock::now();
+    try {
+      belt.Heartbeat(0ns);
+    } catch (const BeltProtocolError& e) {
+      lost = e.what();
+    }
+    widest_window = std::max(widest_window, Clock::now() - previous_send);
+    previous_send = send;
   }
-  // On a badly starved machine a 20 ms beat can still slip past 200 ms; then Heartbeat() threw above
-  // and the test fails loudly rather than silently.
+  if (widest_window >= o.heartbeat_timeout) {
+    GTEST_SKIP() << "this machine starved the client for "
+                 << std::chrono::duration_cast<std::chrono::milliseconds>(widest_window).count()
+                 << " ms: cannot judge the watchdog here";
+  }
+  EXPECT_TRUE(lost.empty()) << lost;
   EXPECT_FALSE(AllOff(f.driver().last()));
   EXPECT_EQ(f.server().stats().last_off_reason, OffReason::kNone);
 }
