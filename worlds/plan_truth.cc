@@ -27,6 +27,15 @@ json Polygon(const std::vector<Eigen::Vector2d>& poly) {
 
 const char* SwingName(SwingSide s) { return s == SwingSide::kLeft ? "left" : "right"; }
 
+const char* OpeningName(DoorOpening o) {
+  switch (o) {
+    case DoorOpening::kIntoRoom: return "into_room";
+    case DoorOpening::kIntoCorridor: return "into_corridor";
+    case DoorOpening::kSliding: return "sliding";
+  }
+  return "into_room";
+}
+
 // Strict reader: every object's keys are checked against the allowed set, and each failure names the
 // JSON path ("rooms[3].door_id").
 class Reader {
@@ -132,6 +141,12 @@ void PlanTruth::Validate(const std::string& what) const {
       fail("doors[" + std::to_string(i) + "].room", "\"" + d.room + "\" is not a room label");
     }
   }
+  for (size_t i = 0; i < landmarks.size(); ++i) {
+    if (landmarks[i].door_id >= 0 && !FindDoor(landmarks[i].door_id)) {
+      fail("landmarks[" + std::to_string(i) + "].door_id",
+           std::to_string(landmarks[i].door_id) + " is not a door id");
+    }
+  }
   for (size_t i = 0; i < graph_edges.size(); ++i) {
     const GraphEdge& e = graph_edges[i];
     auto has = [&](int id) {
@@ -173,7 +188,8 @@ std::string PlanTruthToJson(const PlanTruth& t) {
                      {"double_leaf", d.double_leaf},
                      {"room", d.room},
                      {"anchor_px", Point(d.anchor_px)},
-                     {"anchor_m", PointWithMetres(t, d.anchor_px)}});
+                     {"anchor_m", PointWithMetres(t, d.anchor_px)},
+                     {"opening", OpeningName(d.opening)}});
   }
   j["doors"] = doors;
   json rooms = json::array();
@@ -201,7 +217,7 @@ std::string PlanTruthToJson(const PlanTruth& t) {
   json landmarks = json::array();
   for (const Landmark& l : t.landmarks) {
     landmarks.push_back({{"kind", l.kind}, {"label", l.label}, {"px", Point(l.px)},
-                         {"m", PointWithMetres(t, l.px)}});
+                         {"m", PointWithMetres(t, l.px)}, {"door_id", l.door_id}});
   }
   j["landmarks"] = landmarks;
   if (t.H_snapshot_plan) {
@@ -248,7 +264,7 @@ PlanTruth PlanTruthFromJson(const std::string& text, const std::string& source_n
     const std::string at = "doors[" + std::to_string(i) + "]";
     const json& d = doors[i];
     rd.CheckKeys(d, at, {"id", "hinge_px", "latch_px", "width_px", "swing", "double_leaf", "room", "anchor_px"},
-                 {"width_m", "anchor_m"});
+                 {"width_m", "anchor_m", "opening"});
     Door door;
     door.id = rd.Int(d["id"], at + ".id");
     door.hinge_px = rd.Point(d["hinge_px"], at + ".hinge_px");
@@ -261,6 +277,18 @@ PlanTruth PlanTruthFromJson(const std::string& text, const std::string& source_n
     door.double_leaf = d["double_leaf"].get<bool>();
     door.room = rd.String(d["room"], at + ".room");
     door.anchor_px = rd.Point(d["anchor_px"], at + ".anchor_px");
+    if (d.contains("opening")) {
+      const std::string opening = rd.String(d["opening"], at + ".opening");
+      if (opening == "into_room") {
+        door.opening = DoorOpening::kIntoRoom;
+      } else if (opening == "into_corridor") {
+        door.opening = DoorOpening::kIntoCorridor;
+      } else if (opening == "sliding") {
+        door.opening = DoorOpening::kSliding;
+      } else {
+        rd.Fail(at + ".opening", "expected \"into_room\", \"into_corridor\" or \"sliding\"");
+      }
+    }
     t.doors.push_back(door);
   }
   const json& rooms = rd.Array(j, "", "rooms");
@@ -294,10 +322,12 @@ PlanTruth PlanTruthFromJson(const std::string& text, const std::string& source_n
   const json& landmarks = rd.Array(j, "", "landmarks");
   for (size_t i = 0; i < landmarks.size(); ++i) {
     const std::string at = "landmarks[" + std::to_string(i) + "]";
-    rd.CheckKeys(landmarks[i], at, {"kind", "label", "px"}, {"m"});
-    t.landmarks.push_back({rd.String(landmarks[i]["kind"], at + ".kind"),
-                           rd.String(landmarks[i]["label"], at + ".label"),
-                           rd.Point(landmarks[i]["px"], at + ".px")});
+    rd.CheckKeys(landmarks[i], at, {"kind", "label", "px"}, {"m", "door_id"});
+    Landmark landmark{rd.String(landmarks[i]["kind"], at + ".kind"),
+                      rd.String(landmarks[i]["label"], at + ".label"),
+                      rd.Point(landmarks[i]["px"], at + ".px")};
+    if (landmarks[i].contains("door_id")) landmark.door_id = rd.Int(landmarks[i]["door_id"], at + ".door_id");
+    t.landmarks.push_back(landmark);
   }
   if (j.contains("H_snapshot_plan") && !j["H_snapshot_plan"].is_null()) {
     const json& h = j["H_snapshot_plan"];

@@ -18,13 +18,23 @@
 
 namespace worlds {
 
+// A wall is the rectangle of length |p1 - p0| along its centre line and thickness_px across it, without
+// end caps. Generated plans extend segments by half their thickness where they meet other walls, so the
+// union of the rectangles is exactly the drawn wall ink; segments overlap at corners and junctions, and
+// a door gap is the space between the end of one segment and the start of the next.
 struct WallSegment {
   Eigen::Vector2d p0_px;  // centre line end points
   Eigen::Vector2d p1_px;
   double thickness_px = 0.0;
 };
 
-enum class SwingSide { kLeft, kRight };  // seen from the corridor looking into the room
+// Which hand the hinge is on, seen from the corridor looking into the room (for an exit door: looking
+// out of the building). A double door records kLeft and its left hinge as hinge_px.
+enum class SwingSide { kLeft, kRight };
+
+// How the door opens: its leaf swings into the room (the usual case), into the corridor (as in many
+// real plans), or it slides (elevators). JSON "opening": "into_room" | "into_corridor" | "sliding".
+enum class DoorOpening { kIntoRoom, kIntoCorridor, kSliding };
 
 struct Door {
   int id = 0;
@@ -35,6 +45,7 @@ struct Door {
   bool double_leaf = false;
   std::string room;              // label of the room it serves; empty for a corridor/exit door
   Eigen::Vector2d anchor_px;     // way point on the corridor side in front of the door
+  DoorOpening opening = DoorOpening::kIntoRoom;  // optional in JSON (default into_room)
 };
 
 struct Room {
@@ -47,7 +58,8 @@ struct Room {
 struct Landmark {
   std::string kind;   // EXIT, MEN, WOMEN, ELEVATOR, STAIRS
   std::string label;  // the printed text
-  Eigen::Vector2d px;
+  Eigen::Vector2d px; // centre of the printed label's ink
+  int door_id = -1;   // the door into the landmark's space (the exit door for EXIT); optional in JSON
 };
 
 struct GraphNode {

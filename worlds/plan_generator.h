@@ -1,0 +1,44 @@
+// Synthetic floor plans of institutional buildings with exact truth.
+//
+// A plan is a corridor layout (double-loaded, L, T, or a loop around a core) with numbered rooms on its
+// sides and the landmark spaces STAIRS, ELEVATOR, MEN, WOMEN and one or two EXIT doors, drawn the way
+// posted plans are drawn: walls as thick dark lines or as double thin lines with hatching, doors as the
+// D-shape (gap, leaf, quarter arc), room numbers in a TrueType font inside the rooms near their doors.
+// The snapshot mode turns the clean plan into what a phone photo of the posted plan looks like.
+//
+// Deterministic: the same options give byte-identical images and truth (all randomness comes from a
+// std::mt19937 seeded with options.seed). Not thread-safe to share one call's outputs while writing, but
+// separate calls may run concurrently.
+#pragma once
+
+#include <string>
+
+#include <opencv2/core.hpp>
+
+#include "worlds/plan_truth.h"
+
+namespace worlds {
+
+struct PlanGeneratorOptions {
+  unsigned seed = 1;
+  std::string layout = "double";     // double | L | T | loop
+  int rooms = 20;                    // numbered rooms, [10, 60]
+  std::string wall_style = "solid";  // solid (thick dark lines) | double (double thin lines with hatching)
+  bool snapshot = false;             // phone-photo look
+  double scale_m_per_px = 0.05;      // metres per pixel of the clean plan, [0.02, 0.1]
+  int floor = 6;                     // [1, 99]; labels are floor * 100 + 1..99 (601.., or 1201.. for 12)
+  // Throws wf::InputError naming the field, e.g. "plan.rooms = 5: must be in [10, 60]".
+  void Validate() const;
+};
+
+struct GeneratedPlan {
+  cv::Mat clean;    // CV_8UC3 BGR, the plan as drawn
+  cv::Mat image;    // what a camera would see: the clean plan itself, or the snapshot
+  PlanTruth truth;  // in clean-plan pixels; H_snapshot_plan set in snapshot mode
+};
+
+// Throws wf::InputError for invalid options, wf::EnvironmentError when the DejaVu fonts
+// (/usr/share/fonts/truetype/dejavu/, Debian's fonts-dejavu-core) are missing.
+GeneratedPlan GeneratePlan(const PlanGeneratorOptions& options);
+
+}  // namespace worlds
