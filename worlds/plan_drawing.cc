@@ -380,27 +380,31 @@ cv::Mat MakeSnapshot(const cv::Mat& clean, int floor, double scale_m_per_px, std
   cv::Mat photo(photo_size, CV_8UC3, wall);
   cv::warpPerspective(poster, photo, Hp, photo_size, cv::INTER_LINEAR, cv::BORDER_TRANSPARENT);
 
-  // Uneven lighting (a gradient and a vignette) with a colour cast, blur, sensor noise.
-  cv::Mat f;
-  photo.convertTo(f, CV_32FC3, 1.0 / 255.0);
+  // Uneven lighting (a gradient and a vignette) with a colour cast, blur, sensor noise. Kept in 8 bits:
+  // large float images cost more in page faults than in arithmetic.
   const double gx = Uniform(rng, -0.25, 0.25), gy = Uniform(rng, -0.25, 0.25), vig = Uniform(rng, 0.1, 0.35);
   const double base = Uniform(rng, 0.85, 1.0);
-  const cv::Vec3f tint(float(Uniform(rng, 0.88, 1.0)), float(Uniform(rng, 0.95, 1.0)), 1.0f);
-  for (int y = 0; y < f.rows; ++y) {
-    cv::Vec3f* row = f.ptr<cv::Vec3f>(y);
-    const double ny = double(y) / f.rows - 0.5;
-    for (int x = 0; x < f.cols; ++x) {
-      const double nx = double(x) / f.cols - 0.5;
-      const float g = static_cast<float>(base + gx * nx + gy * ny - vig * (nx * nx + ny * ny));
-      for (int k = 0; k < 3; ++k) row[x][k] *= g * tint[k];
+  const double tint[3] = {Uniform(rng, 0.88, 1.0), Uniform(rng, 0.95, 1.0), 1.0};
+  cv::Mat gain_small(std::max(2, photo.rows / 8), std::max(2, photo.cols / 8), CV_8UC3);
+  for (int y = 0; y < gain_small.rows; ++y) {
+    const double ny = (y + 0.5) / gain_small.rows - 0.5;
+    for (int x = 0; x < gain_small.cols; ++x) {
+      const double nx = (x + 0.5) / gain_small.cols - 0.5;
+      const double g = base + gx * nx + gy * ny - vig * (nx * nx + ny * ny);
+      for (int k = 0; k < 3; ++k) gain_small.at<cv::Vec3b>(y, x)[k] = cv::saturate_cast<uchar>(255.0 * g * tint[k]);
     }
   }
-  cv::GaussianBlur(f, f, cv::Size(0, 0), Uniform(rng, 0.6, 1.2));
-  cv::Mat noise(f.size(), CV_32FC3);
+  cv::Mat gain;
+  cv::resize(gain_small, gain, photo.size(), 0, 0, cv::INTER_LINEAR);
+  cv::multiply(photo, gain, photo, 1.0 / 255.0);
+  cv::GaussianBlur(photo, photo, cv::Size(0, 0), Uniform(rng, 0.6, 1.2));
+  // Uniform noise of about the spread of Gaussian sensor noise (cv::RNG's normal fill is far slower).
+  const int spread = UniformInt(rng, 3, 6);
+  cv::Mat noise(photo.size(), CV_8UC3);
   cv::RNG cv_rng(static_cast<uint64_t>(rng()) << 32 | rng());
-  cv_rng.fill(noise, cv::RNG::NORMAL, 0.0, Uniform(rng, 0.008, 0.02));
-  f += noise;
-  f.convertTo(photo, CV_8UC3, 255.0);
+  cv_rng.fill(noise, cv::RNG::UNIFORM, 0, 2 * spread + 1);
+  cv::add(photo, noise, photo);
+  cv::subtract(photo, cv::Scalar::all(spread), photo);
   std::vector<uchar> jpeg;
   cv::imencode(".jpg", photo, jpeg, {cv::IMWRITE_JPEG_QUALITY, UniformInt(rng, 65, 75)});
   cv::Mat out = cv::imdecode(jpeg, cv::IMREAD_COLOR);

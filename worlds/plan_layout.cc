@@ -97,6 +97,11 @@ Builder::Plan Builder::MakePlan(double f) const {
     return static_cast<int>(p.key_nodes.size()) - 1;
   };
   const double hw = 0.5 * w;
+  // Least frontage of strip i: room for the landmark spaces it receives (3 m each at least).
+  auto need = [&](int i) {
+    const int groups = (group_strip_[0] == i) + (group_strip_[1] == i);
+    return Px(std::max(4.0, 6.5 * groups + 0.5));
+  };
   if (o_.layout == "double") {
     const int L = std::max(Px(f), Px(6.0));
     p.legs.push_back({0, 0, L, w});
@@ -107,8 +112,8 @@ Builder::Plan Builder::MakePlan(double f) const {
     p.end_exits.push_back({{0, w / 2}, {-1, 0}, w, 0});
     if (second_exit_) p.end_exits.push_back({{L, w / 2}, {1, 0}, w, 0});
   } else if (o_.layout == "L") {
-    const int Lh = std::max(Px(q_ * f), w + Px(4.0));
-    const int Lv = std::max(Px((1 - q_) * f), w + D(2) + Px(4.0));
+    const int Lh = std::max({Px(q_ * f), w + need(3), need(0)});
+    const int Lv = std::max({Px((1 - q_) * f), w + D(2) + need(2), need(1)});
     const int Dvr = C(0);
     p.legs.push_back({0, 0, Lh, w});
     p.legs.push_back({Lh - w, 0, Lh, Lv});
@@ -122,10 +127,10 @@ Builder::Plan Builder::MakePlan(double f) const {
     if (second_exit_) p.end_exits.push_back({{Lh - w / 2, Lv}, {0, 1}, w, 1});
   } else if (o_.layout == "T") {
     const int Dsl = D(3), Dsr = D(4);
-    const int L = std::max(Px(q_ * f), Dsl + Dsr + w + Px(6.0));
+    const int L = std::max({Px(q_ * f), Dsl + need(4) + Dsr + need(1) + w, need(0)});
     int xm = static_cast<int>(std::lround(xm_frac_ * L - 0.5 * w));
-    xm = std::clamp(xm, Dsl + Px(3.0), L - w - Dsr - Px(3.0));
-    const int Ls = std::max(Px((1 - q_) * f), D(1) + Px(4.0) + w);
+    xm = std::clamp(xm, Dsl + need(4), L - w - Dsr - need(1));
+    const int Ls = std::max(Px((1 - q_) * f), D(1) + std::max(need(2), need(3)) + w);
     p.legs.push_back({0, 0, L, w});
     p.legs.push_back({xm, w, xm + w, w + Ls});
     const int el = node(hw, hw, "hallway"), j = node(xm + hw, hw, "junction"), er = node(L - hw, hw, "hallway"),
@@ -328,6 +333,11 @@ Layout Builder::Build() {
   std::vector<int> counts;
   for (int iter = 0;; ++iter) {
     WF_DEMAND(iter < 400);
+    if (iter % 40 == 39) {
+      // Small floors on a branching layout may not fit deep strips: make them shallower and retry.
+      for (double& d : depth_m_) d = 4.0 + 0.5 * (d - 4.0);
+      for (double& d : corner_depth_m_) d = 4.0 + 0.5 * (d - 4.0);
+    }
     plan = MakePlan(f);
     int lo = 0, hi = 0;
     std::vector<int> kmin, kmax;

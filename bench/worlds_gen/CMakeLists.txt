@@ -1,0 +1,3 @@
+add_executable(plan_generator_bench plan_generator_bench.cc)
+target_link_libraries(plan_generator_bench PRIVATE wayfinder::worlds opencv_imgcodecs benchmark::benchmark)
+set_target_properties(plan_generator_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bench")
