@@ -43,6 +43,10 @@ void UserProfile::Validate() const {
   Require(look_ahead_m > 0 && look_ahead_m <= 20, "look_ahead_m", look_ahead_m, "in (0, 20]");
   Require(walking_speed_mps > 0 && walking_speed_mps <= 3, "walking_speed_mps", walking_speed_mps,
           "in (0, 3]");
+  Require(turn_in_place_deg > 0 && turn_in_place_deg <= 180, "turn_in_place_deg",
+          turn_in_place_deg, "in (0, 180]");
+  Require(turn_done_deg > 0 && turn_done_deg <= turn_in_place_deg, "turn_done_deg", turn_done_deg,
+          "in (0, turn_in_place_deg]");
   Require(cane_length_m > 0 && cane_length_m <= 3, "cane_length_m", cane_length_m, "in (0, 3]");
   Require(cane_half_angle_deg > 0 && cane_half_angle_deg <= 90, "cane_half_angle_deg",
           cane_half_angle_deg, "in (0, 90]");
@@ -102,7 +106,8 @@ PerceivedCue CuePerception::Decode(const BeltCommand& command) {
   return out;
 }
 
-void CuePerception::Feel(const BeltCommand& command, std::chrono::nanoseconds now) {
+void CuePerception::Feel(const BeltCommand& command, std::chrono::nanoseconds now,
+                         std::optional<double> body_heading_rad) {
   WF_DEMAND(pending_.empty() || now >= pending_.back().felt);
   if (!pending_.empty() && Seconds(now - pending_.back().felt) < profile_.short_cue_s &&
       profile_.miss_probability > 0 &&
@@ -118,7 +123,9 @@ void CuePerception::Feel(const BeltCommand& command, std::chrono::nanoseconds no
   const auto act_at = now + std::chrono::duration_cast<std::chrono::nanoseconds>(
                                 std::chrono::duration<double>(latency_s));
   // Cues are acted on in the order felt; a later cue never overtakes an earlier one.
-  pending_.push_back({command, now, std::max(act_at, pending_.empty() ? act_at : pending_.back().act_at)});
+  pending_.push_back({command, now,
+                      std::max(act_at, pending_.empty() ? act_at : pending_.back().act_at),
+                      body_heading_rad});
 }
 
 void CuePerception::Update(std::chrono::nanoseconds now, const Eigen::Vector2d& /*position_m*/,
@@ -132,6 +139,7 @@ void CuePerception::Update(std::chrono::nanoseconds now, const Eigen::Vector2d& 
     pending_.pop_front();
     latencies_s_.push_back(Seconds(p.act_at - p.felt));
     const PerceivedCue cue = Decode(p.command);
+    const double reference_rad = p.heading_rad ? *p.heading_rad : heading_rad;
     switch (cue.kind) {
       case PerceivedCue::Kind::kStop:
         walking_ = false;
@@ -144,21 +152,24 @@ void CuePerception::Update(std::chrono::nanoseconds now, const Eigen::Vector2d& 
         break;
       case PerceivedCue::Kind::kDirection:
         walking_ = true;
-        turning_around_ = false;
-        believed_heading_rad_ = Wrap(heading_rad + cue.angle_rad);
+        turning_around_ = std::abs(cue.angle_rad) > profile_.turn_in_place_deg * kDeg;
+        believed_heading_rad_ = Wrap(reference_rad + cue.angle_rad);
         break;
       case PerceivedCue::Kind::kTurnAround:
         walking_ = true;
         turning_around_ = true;
-        believed_heading_rad_ = Wrap(heading_rad + cue.angle_rad);
+        believed_heading_rad_ = Wrap(reference_rad + cue.angle_rad);
         break;
     }
   }
 }
 
-bool CuePerception::turn_in_place(double heading_rad) const {
-  return turning_around_ &&
-         std::abs(Wrap(believed_heading_rad_ - heading_rad)) > std::numbers::pi / 2;
+bool CuePerception::turn_in_place(double heading_rad) {
+  if (turning_around_ &&
+      std::abs(Wrap(believed_heading_rad_ - heading_rad)) <= profile_.turn_done_deg * kDeg) {
+    turning_around_ = false;
+  }
+  return turning_around_;
 }
 
 Eigen::Vector2d CuePerception::BelievedGoal(const Eigen::Vector2d& position_m) const {

@@ -9,8 +9,9 @@
 //    motors (funnelling) at their intensity-weighted mean angle + N(0, funnelled_sigma);
 //  - kOff ("on course"): keep walking straight ahead;
 //  - kStop: stop until the next kCue or kTurnAround;
-//  - kTurnAround: turn toward the side of the active motors until facing backwards
-//    (`turn_in_place()` tells the locomotion to turn without walking while the goal is behind).
+//  - kTurnAround: turn toward the side of the active motors until facing backwards.
+// For a turn-around and for any cue felt beyond `turn_in_place_deg`, `turn_in_place()` tells the
+// locomotion to turn without walking until the body is within `turn_done_deg` of the new direction.
 // Each cue is acted on after its own reaction latency, N(reaction_latency, latency_jitter) clamped to
 // >= 0.05 s. A cue replaced by another within `short_cue_s` of its onset is missed with probability
 // `miss_probability` (drawn when the replacement arrives, if not yet acted on).
@@ -26,6 +27,7 @@
 #include <chrono>
 #include <cstdint>
 #include <deque>
+#include <optional>
 #include <random>
 #include <span>
 #include <vector>
@@ -47,6 +49,10 @@ struct UserProfile {
   double look_ahead_m = 2.0;             // (0, 20]
   double walking_speed_mps = 1.2;        // (0, 3]
   bool starts_walking = true;            // walks straight ahead before the first cue
+  // A cue felt further off than this makes the person turn on the spot (as people do for sharp
+  // turns) until the body is within `turn_done_deg` of the believed direction.
+  double turn_in_place_deg = 60.0;  // (0, 180]
+  double turn_done_deg = 5.0;       // (0, turn_in_place_deg]
   bool cane = false;
   double cane_length_m = 1.0;       // (0, 3]
   double cane_half_angle_deg = 30;  // (0, 90]
@@ -74,16 +80,20 @@ class CuePerception {
   // One draw of what the person feels for `command` (advances the generator).
   PerceivedCue Decode(const BeltCommand& command);
 
-  // The belt changes to `command` at `now` (times must not go backwards).
-  void Feel(const BeltCommand& command, std::chrono::nanoseconds now);
+  // The belt changes to `command` at `now` (times must not go backwards). With
+  // `body_heading_rad`, the heading when the cue was felt, the person refers the cue to the body as
+  // it was then (keeping track of their own turning while they react); without it, to the body at
+  // reaction time.
+  void Feel(const BeltCommand& command, std::chrono::nanoseconds now,
+            std::optional<double> body_heading_rad = std::nullopt);
   // Acts on every cue whose reaction time has come by `now`, with the body pose at `now`.
   void Update(std::chrono::nanoseconds now, const Eigen::Vector2d& position_m, double heading_rad);
 
   bool walking() const { return walking_; }
   double believed_heading_rad() const { return believed_heading_rad_; }
-  // True while the believed direction is more than 90 degrees from `heading_rad` after a turn-around:
-  // the person turns on the spot instead of walking an arc.
-  bool turn_in_place(double heading_rad) const;
+  // True while the person turns on the spot (after a turn-around or a sharp cue) and `heading_rad`
+  // is still more than turn_done_deg from the believed direction. Latches off once reached.
+  bool turn_in_place(double heading_rad);
   // Where the person steers now: `look_ahead_m` ahead of `position_m` in the believed direction.
   Eigen::Vector2d BelievedGoal(const Eigen::Vector2d& position_m) const;
 
@@ -103,6 +113,7 @@ class CuePerception {
     BeltCommand command;
     std::chrono::nanoseconds felt{0};
     std::chrono::nanoseconds act_at{0};
+    std::optional<double> heading_rad;
   };
   struct Touch {
     Eigen::Vector2d position_m;

@@ -34,6 +34,12 @@ BeltCommand Cue(std::vector<double> intensities) {
   return c;
 }
 
+CueRequest Error(double deg) {
+  CueRequest r;
+  r.heading_error_rad = deg * kDeg;
+  return r;
+}
+
 TEST(CuePerception, SingleMotorIsFeltAtItsAngleWithTheConfiguredError) {
   BeltGeometry g;
   CuePerception person(g, UserProfile{}, 11);
@@ -118,6 +124,7 @@ TEST(CuePerception, StopsOnTheStopPatternAndTurnsAroundOnTheTurnPattern) {
   CuePolicyOptions o;
   UserProfile profile;
   profile.latency_jitter_s = 0;
+  profile.single_motor_sigma_deg = 0;
   CuePerception person(g, profile, 2);
   EXPECT_TRUE(person.walking());
   CueRequest stop;
@@ -132,10 +139,19 @@ TEST(CuePerception, StopsOnTheStopPatternAndTurnsAroundOnTheTurnPattern) {
   EXPECT_TRUE(person.walking());
   EXPECT_NEAR(person.believed_heading_rad(), -(std::numbers::pi - 0.01), 1e-9);
   EXPECT_TRUE(person.turn_in_place(0.0));
-  EXPECT_FALSE(person.turn_in_place(-2.0));  // nearly turned: walk on
+  EXPECT_TRUE(person.turn_in_place(-2.0));
+  EXPECT_FALSE(person.turn_in_place(-3.1));  // within 5 degrees: walk on
+  EXPECT_FALSE(person.turn_in_place(0.0));   // latched off until the next sharp cue
+  // A sharp cue (edge motor, 75 degrees) also makes the person turn on the spot; a 45 degree one not.
+  person.Feel(EncodeCue(g, o, Error(75)), milliseconds(1600));
+  person.Update(milliseconds(2100), {0, 0}, 0.0);
+  EXPECT_TRUE(person.turn_in_place(0.0));
+  person.Feel(EncodeCue(g, o, Error(45)), milliseconds(2200));
+  person.Update(milliseconds(2700), {0, 0}, 0.0);
+  EXPECT_FALSE(person.turn_in_place(0.0));
   // Silence while walking means "on course": straight ahead from where the body faces.
-  person.Feel(EncodeCue(g, o, CueRequest{}), milliseconds(2000));
-  person.Update(milliseconds(2500), {0, 0}, -2.5);
+  person.Feel(EncodeCue(g, o, CueRequest{}), milliseconds(3000));
+  person.Update(milliseconds(3500), {0, 0}, -2.5);
   EXPECT_NEAR(person.believed_heading_rad(), -2.5, 1e-12);
   EXPECT_TRUE(person.walking());
 }
