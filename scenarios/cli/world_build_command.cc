@@ -1,0 +1,89 @@
+// `wayfinder world build`: a floor plan (generated with its truth, or a real image with
+// navigation-graph annotations and a scale) becomes a MuJoCo world folder.
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "common/error.h"
+#include "scenarios/cli/command.h"
+#include "worlds/building.h"
+#include "worlds/mjcf_writer.h"
+#include "worlds/occupancy_grid.h"
+#include "worlds/plan_truth.h"
+
+namespace wfcli {
+namespace {
+
+class WorldBuildCommand : public Command {
+ public:
+  void Configure(CLI::App& app) override {
+    app.add_option("--plan", plan_, "floor-plan image (PNG, JPEG)")->required();
+    auto* truth = app.add_option("--truth", truth_, "plan_truth.json of a generated plan");
+    auto* ann = app.add_option("--annotations", annotations_,
+                               "navigation-graph JSON of a real plan ({nodes:[{id,name,x,y}],edges})");
+    truth->excludes(ann);
+    app.add_option("--scale-m-per-px", scale_, "metres per pixel of a real plan (with --annotations)");
+    app.add_option("--out", out_, "output folder: world.xml and assets, occupancy.{png,json}")->required();
+    app.add_option("--occupancy-resolution-m", grid_.resolution_m, "occupancy grid cell size, metres")
+        ->capture_default_str();
+    app.add_flag("--no-ceiling", no_ceiling_, "leave the ceiling out (for views from above)");
+    app.add_option("--texture-seed", mjcf_.texture_seed, "seed of the wall and floor textures")
+        ->capture_default_str();
+    app.footer(
+        "Example: wayfinder world build --plan ../shared/data/floorplans_cmuq/CS-corridor-labelled.png "
+        "--annotations ../shared/data/floorplans_cmuq/CS-Corridor.json --scale-m-per-px 0.016 --out out/cs");
+  }
+
+  int Run() override {
+    mjcf_.ceiling = !no_ceiling_;
+    mjcf_.Validate();
+    grid_.Validate();
+    if (truth_.empty() && annotations_.empty()) {
+      throw wf::InputError("world build: give --truth plan_truth.json, or --annotations graph.json with "
+                           "--scale-m-per-px");
+    }
+    std::optional<worlds::BuildingModel> building;
+    if (!truth_.empty()) {
+      const worlds::PlanTruth truth = worlds::ReadPlanTruth(truth_);
+      const cv::Mat plan = cv::imread(plan_, cv::IMREAD_UNCHANGED);
+      if (plan.empty()) throw wf::InputError(plan_ + ": not an image OpenCV can read (PNG, JPEG, ...)");
+      if (plan.cols != truth.image_width || plan.rows != truth.image_height) {
+        throw wf::InputError(plan_ + ": image is " + std::to_string(plan.cols) + "x" + std::to_string(plan.rows) +
+                             " but " + truth_ + " describes " + std::to_string(truth.image_width) + "x" +
+                             std::to_string(truth.image_height));
+      }
+      building = worlds::BuildingModel::FromTruth(truth);
+    } else {
+      if (scale_ <= 0.0) {
+        throw wf::InputError("--scale-m-per-px: missing; a real plan needs its scale in metres per pixel "
+                             "(e.g. 0.016 for CS-corridor-labelled.png)");
+      }
+      building = worlds::BuildingModel::FromPlanImage(plan_, annotations_, scale_);
+    }
+    const worlds::MjcfSummary summary = worlds::WriteMjcfWorld(*building, out_, mjcf_);
+    const std::filesystem::path out(out_);
+    worlds::WriteOccupancyGrid(worlds::MakeOccupancyGrid(*building, grid_), out / "occupancy");
+    std::printf("built %s from %s: %d geoms (%d wall boxes), %zu doors, %d signs, footprint %.1f x %.1f m\n",
+                summary.world_xml.c_str(), building->source().c_str(), summary.geoms, summary.wall_boxes,
+                building->doors().size(), summary.signs, building->max_m().x() - building->min_m().x(),
+                building->max_m().y() - building->min_m().y());
+    return 0;
+  }
+
+ private:
+  std::string plan_, truth_, annotations_, out_;
+  double scale_ = 0.0;
+  bool no_ceiling_ = false;
+  worlds::MjcfOptions mjcf_;
+  worlds::OccupancyGridOptions grid_;
+};
+
+}  // namespace
+
+WAYFINDER_COMMAND_GROUP("world", "floor plans and MuJoCo worlds");
+WAYFINDER_COMMAND("world build", "build a MuJoCo world from a floor plan (truth or image + annotations)",
+                  WorldBuildCommand);
+
+}  // namespace wfcli

@@ -1,0 +1,54 @@
+// Writes a BuildingModel as a MuJoCo 2.2.2 world: `world.xml` plus its assets in one folder.
+//
+// What the folder holds: world.xml, wall.png and floor.png (seeded procedural textures with visual
+// detail for visual odometry), sign_plate.obj (a plate whose front face carries the label texture;
+// MuJoCo maps 2D textures onto box faces badly), one sign_<label>.png per label (TrueType text via
+// worlds::RenderSignTexture), and mesh_<i>.obj for mesh obstacles.
+//
+// The world: <compiler angle="radian">, <statistic extent> pinned to 10 (the renderer's near/far
+// planes are 0.01/zfar times the extent: 0.1 m near; far covers the building's diagonal), a
+// headlight plus two directional lights, walls as boxes (group 0), the floor (a plane, or boxes
+// around stairwell openings), the ceiling, stairs, crosswalk stripes (non-colliding), obstacles,
+// and one body "sign_<label>" (or "sign_<label>_<k>" for repeats, "landmark_<text>" for landmarks)
+// per sign. Collision proxies of mesh furniture are in group 3 (not drawn). No cameras.
+//
+// Output is deterministic: the same building and options give byte-identical files.
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+#include <opencv2/core.hpp>
+
+#include "worlds/building.h"
+
+namespace worlds {
+
+struct MjcfOptions {
+  std::string model_name = "wayfinder_world";
+  unsigned texture_seed = 1;  // seeds the wall and floor textures
+  bool ceiling = true;
+  bool shadows = false;       // a shadow-casting light costs render speed
+  int texture_px = 512;       // wall and floor texture size, [64, 2048]
+  // Throws wf::InputError naming the field, e.g. `mjcf.texture_px = 8: must be in [64, 2048]`.
+  void Validate() const;
+};
+
+struct MjcfSummary {
+  std::filesystem::path world_xml;
+  int geoms = 0;       // geoms in world.xml
+  int wall_boxes = 0;
+  int signs = 0;
+};
+
+// Creates `out_dir` if needed; writes the assets first and world.xml last (atomically), so a
+// world.xml present means a complete world. Throws wf::InputError for bad options, an unwritable
+// folder or a mesh obstacle assimp cannot read.
+MjcfSummary WriteMjcfWorld(const BuildingModel& building, const std::filesystem::path& out_dir,
+                           const MjcfOptions& options = {});
+
+// The seeded textures (CV_8UC3), exposed for tests.
+cv::Mat MakeWallTexture(int size_px, unsigned seed);
+cv::Mat MakeFloorTexture(int size_px, unsigned seed);
+
+}  // namespace worlds
