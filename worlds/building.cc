@@ -1,7 +1,6 @@
 #include "worlds/building.h"
 
 #include <algorithm>
-#include <cstdlib>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -225,11 +224,6 @@ std::vector<WallBox> ExtractWalls(const cv::Mat& gray, double scale, const Build
   cv::morphologyEx(mask, vertical, cv::MORPH_OPEN,
                    cv::getStructuringElement(cv::MORPH_RECT, {1, len_px}));
 
-  if (const char* dbg = std::getenv("WF_DEBUG_WALLS")) {
-    cv::imwrite(std::string(dbg) + "_ink.png", ink);
-    cv::imwrite(std::string(dbg) + "_mask.png", mask);
-    cv::imwrite(std::string(dbg) + "_hv.png", horizontal | vertical);
-  }
   const double H = gray.rows;
   const auto world = [&](double u, double v) { return Eigen::Vector2d(u * scale, (H - 1 - v) * scale); };
   std::vector<WallBox> walls;
@@ -518,10 +512,30 @@ BuildingModel BuildingModel::FromPlanImage(const std::filesystem::path& image,
       o.along = (walls[wi].p1_m - walls[wi].p0_m).normalized();
       o.wall_thickness_m = walls[wi].thickness_m;
     }
-    const Eigen::Vector2d nrm = Perp(o.along);
-    Eigen::Vector2d side = -nrm;
-    if (auto it = room_at.find(o.room); it != room_at.end()) side = o.centre_m - it->second;
-    o.to_corridor = side.dot(nrm) >= 0 ? nrm : Eigen::Vector2d(-nrm);
+    // The room lies behind its door: the axis closest to room -> door is the door's normal (plans
+    // handled here are axis-aligned), which is more reliable than the nearest wall at a corner.
+    if (auto it = room_at.find(o.room); it != room_at.end() && (o.centre_m - it->second).norm() > 1e-6) {
+      const Eigen::Vector2d v = o.centre_m - it->second;
+      o.to_corridor = std::abs(v.x()) >= std::abs(v.y()) ? Eigen::Vector2d(v.x() > 0 ? 1 : -1, 0)
+                                                         : Eigen::Vector2d(0, v.y() > 0 ? 1 : -1);
+      o.along = Perp(o.to_corridor);
+    } else {
+      // No room node: the door's normal is the axis with the longer free run on both sides.
+      const auto free_run = [&](const Eigen::Vector2d& dir) {
+        double r = 0.3;  // start outside the jambs' own wall
+        for (; r < 3.0; r += 0.05) {
+          const Eigen::Vector2d p = o.centre_m + dir * r;
+          bool inside = false;
+          for (const WallBox& w : walls) inside |= DistanceToWall(w, p) < w.thickness_m / 2;
+          if (inside) break;
+        }
+        return r;
+      };
+      const double along_x = std::min(free_run({1, 0}), free_run({-1, 0}));
+      const double along_y = std::min(free_run({0, 1}), free_run({0, -1}));
+      o.to_corridor = along_x >= along_y ? Eigen::Vector2d(1, 0) : Eigen::Vector2d(0, 1);
+      o.along = Perp(o.to_corridor);
+    }
     // The annotated door point is only roughly in the drawn gap: clear a door-wide passage through
     // every wall near it (including partition ends that meet the wall there), deep enough for a
     // walker to pass.

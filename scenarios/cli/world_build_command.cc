@@ -2,7 +2,9 @@
 // navigation-graph annotations and a scale) becomes a MuJoCo world folder.
 #include <CLI/CLI.hpp>
 
+#include <cmath>
 #include <cstdio>
+#include <sstream>
 
 #include <opencv2/imgcodecs.hpp>
 
@@ -29,6 +31,8 @@ class WorldBuildCommand : public Command {
     app.add_option("--occupancy-resolution-m", grid_.resolution_m, "occupancy grid cell size, metres")
         ->capture_default_str();
     app.add_flag("--no-ceiling", no_ceiling_, "leave the ceiling out (for views from above)");
+    app.add_option("--mesh", meshes_,
+                   "furniture mesh FILE,x,y[,yaw_deg[,scale]] (OBJ, PLY, glTF, STL; repeatable)");
     app.add_option("--texture-seed", mjcf_.texture_seed, "seed of the wall and floor textures")
         ->capture_default_str();
     app.footer(
@@ -44,6 +48,8 @@ class WorldBuildCommand : public Command {
       throw wf::InputError("world build: give --truth plan_truth.json, or --annotations graph.json with "
                            "--scale-m-per-px");
     }
+    worlds::BuildingOptions options;
+    for (const std::string& spec : meshes_) options.obstacles.push_back(ParseMesh(spec));
     std::optional<worlds::BuildingModel> building;
     if (!truth_.empty()) {
       const worlds::PlanTruth truth = worlds::ReadPlanTruth(truth_);
@@ -54,13 +60,13 @@ class WorldBuildCommand : public Command {
                              " but " + truth_ + " describes " + std::to_string(truth.image_width) + "x" +
                              std::to_string(truth.image_height));
       }
-      building = worlds::BuildingModel::FromTruth(truth);
+      building = worlds::BuildingModel::FromTruth(truth, options);
     } else {
       if (scale_ <= 0.0) {
         throw wf::InputError("--scale-m-per-px: missing; a real plan needs its scale in metres per pixel "
                              "(e.g. 0.016 for CS-corridor-labelled.png)");
       }
-      building = worlds::BuildingModel::FromPlanImage(plan_, annotations_, scale_);
+      building = worlds::BuildingModel::FromPlanImage(plan_, annotations_, scale_, options);
     }
     const worlds::MjcfSummary summary = worlds::WriteMjcfWorld(*building, out_, mjcf_);
     const std::filesystem::path out(out_);
@@ -73,6 +79,25 @@ class WorldBuildCommand : public Command {
   }
 
  private:
+  static worlds::ObstacleSpec ParseMesh(const std::string& spec) {
+    std::vector<std::string> f;
+    std::stringstream in(spec);
+    for (std::string item; std::getline(in, item, ',');) f.push_back(item);
+    worlds::ObstacleSpec o;
+    o.shape = worlds::ObstacleSpec::Shape::kMesh;
+    try {
+      if (f.size() < 3 || f.size() > 5) throw std::invalid_argument(spec);
+      o.mesh_file = f[0];
+      o.xy_m = {std::stod(f[1]), std::stod(f[2])};
+      if (f.size() > 3) o.yaw_rad = std::stod(f[3]) * M_PI / 180.0;
+      if (f.size() > 4) o.mesh_scale = std::stod(f[4]);
+    } catch (const std::exception&) {
+      throw wf::InputError("--mesh = \"" + spec + "\": expected FILE,x,y[,yaw_deg[,scale]] (metres, degrees)");
+    }
+    return o;
+  }
+
+  std::vector<std::string> meshes_;
   std::string plan_, truth_, annotations_, out_;
   double scale_ = 0.0;
   bool no_ceiling_ = false;

@@ -1,0 +1,15 @@
+add_library(wf_corridor_truth STATIC corridor_truth.cc)
+target_link_libraries(wf_corridor_truth PUBLIC wayfinder::worlds)
+
+wayfinder_test(NAME worlds_build_test
+  SOURCES building_test.cc
+  LIBS wf_corridor_truth wayfinder::worlds wayfinder::sim opencv_imgcodecs opencv_imgproc
+       nlohmann_json::nlohmann_json)
+wayfinder_test(NAME worlds_render_test
+  SOURCES world_render_test.cc
+  LIBS wf_corridor_truth wayfinder::worlds wayfinder::sim opencv_imgcodecs opencv_imgproc
+  LABELS egl)
+wayfinder_test(NAME worlds_cli_test
+  SOURCES world_cli_test.cc
+  LIBS wf_corridor_truth wayfinder::worlds opencv_imgcodecs opencv_imgproc nlohmann_json::nlohmann_json)
+add_dependencies(worlds_cli_test wayfinder)
