@@ -22,6 +22,8 @@ packages=(
   libfreenect-dev libfreenect-bin libopenni2-dev libgpiod-dev
   # config and data files
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
+  # belt protocol: CRC-32 and HMAC-SHA256
+  zlib1g-dev nettle-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   # the belt protocol fuzz target (libFuzzer)

@@ -435,7 +435,7 @@ BuildingModel BuildingModel::FromTruth(const PlanTruth& truth, const BuildingOpt
   for (const Door& door : truth.doors) {
     const Eigen::Vector2d h = truth.PixelToWorld(door.hinge_px), l = truth.PixelToWorld(door.latch_px);
     if ((l - h).norm() < 1e-6) continue;
-    DoorOpening o;
+    DoorPassage o;
     o.room = door.room;
     o.centre_m = (h + l) / 2;
     o.along = (l - h).normalized();
@@ -497,7 +497,7 @@ BuildingModel BuildingModel::FromPlanImage(const std::filesystem::path& image,
   }
   for (const GraphNodeIn& n : nodes) {
     if (!IsDoorName(n.name)) continue;
-    DoorOpening o;
+    DoorPassage o;
     o.room = DoorRoom(n.name);
     if (!IsRoomName(o.room)) o.room.clear();  // entrance_door, pantry_door: no number plate
     o.centre_m = world(n.px);
@@ -573,7 +573,7 @@ void BuildingModel::Finish() {
     }
     return false;
   };
-  for (const DoorOpening& d : doors_) {
+  for (const DoorPassage& d : doors_) {
     if (d.room.empty()) continue;
     SignPlate plate;
     plate.text = d.room;

@@ -35,7 +35,7 @@ struct WallBox {
   double Length() const { return (p1_m - p0_m).norm(); }
 };
 
-struct DoorOpening {
+struct DoorPassage {
   std::string room;              // the room it serves; empty for corridor or exit doors
   Eigen::Vector2d centre_m;      // centre of the gap, on the wall's centre line
   Eigen::Vector2d along;         // unit vector along the wall
@@ -119,7 +119,7 @@ class BuildingModel {
                                      double scale_m_per_px, const BuildingOptions& options = {});
 
   const std::vector<WallBox>& walls() const { return walls_; }
-  const std::vector<DoorOpening>& doors() const { return doors_; }
+  const std::vector<DoorPassage>& doors() const { return doors_; }
   const std::vector<RoomInfo>& rooms() const { return rooms_; }
   const std::vector<SignPlate>& signs() const { return signs_; }
   // Free points the plan names (corridor graph nodes, annotated hallway nodes), metres.
@@ -135,7 +135,7 @@ class BuildingModel {
   void Finish();  // computes the footprint and places signs
 
   std::vector<WallBox> walls_;
-  std::vector<DoorOpening> doors_;
+  std::vector<DoorPassage> doors_;
   std::vector<RoomInfo> rooms_;
   std::vector<SignPlate> signs_;
   std::vector<Eigen::Vector2d> corridor_points_m_;

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <cstdlib>
@@ -42,8 +43,9 @@ std::filesystem::path SharedDataDir() {
 std::filesystem::path FreshTempDir(const std::string& name) {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
   std::string test = info ? std::string(info->test_suite_name()) + "." + info->name() : "global";
-  const std::filesystem::path dir =
-      std::filesystem::temp_directory_path() / "wayfinder_tests" / test / name;
+  // The pid keeps concurrent runs of the same test (two checkouts, ctest --repeat) apart.
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "wayfinder_tests" /
+                                    std::to_string(::getpid()) / test / name;
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;

@@ -10,7 +10,7 @@ namespace wftest {
 std::filesystem::path SourceDir();
 // ../shared/data beside the repository, or empty when absent.
 std::filesystem::path SharedDataDir();
-// A fresh, empty folder under the test temp dir, unique per test.
+// A fresh, empty folder under the temp dir, unique per process, test and name.
 std::filesystem::path FreshTempDir(const std::string& name);
 
 struct CommandResult {
