@@ -10,6 +10,7 @@
 
 #include "common/error.h"
 #include "scenarios/cli/command.h"
+#include "scenarios/world_output.h"
 #include "worlds/building.h"
 #include "worlds/mjcf_writer.h"
 #include "worlds/occupancy_grid.h"
@@ -68,13 +69,10 @@ class WorldBuildCommand : public Command {
       }
       building = worlds::BuildingModel::FromPlanImage(plan_, annotations_, scale_, options);
     }
-    const worlds::MjcfSummary summary = worlds::WriteMjcfWorld(*building, out_, mjcf_);
-    const std::filesystem::path out(out_);
-    worlds::WriteOccupancyGrid(worlds::MakeOccupancyGrid(*building, grid_), out / "occupancy");
-    std::printf("built %s from %s: %d geoms (%d wall boxes), %zu doors, %d signs, footprint %.1f x %.1f m\n",
-                summary.world_xml.c_str(), building->source().c_str(), summary.geoms, summary.wall_boxes,
-                building->doors().size(), summary.signs, building->max_m().x() - building->min_m().x(),
-                building->max_m().y() - building->min_m().y());
+    scenarios::WorldOutputOptions output;
+    output.mjcf = mjcf_;
+    output.occupancy = grid_;
+    std::printf("%s\n", scenarios::WriteWorldFolder(*building, out_, output).summary.c_str());
     return 0;
   }
 
