@@ -19,8 +19,10 @@ std::string ErrnoText() { return std::strerror(errno); }
 
 void WriteFileAtomically(const std::filesystem::path& path, std::span<const unsigned char> bytes) {
   // The temporary name carries the pid so that parallel runs writing beside each other never collide.
-  const std::filesystem::path tmp =
-      path.parent_path() / ("." + path.filename().string() + ".tmp" + std::to_string(::getpid()));
+  // (Built with append rather than operator+ on a temporary: GCC 12 warns falsely on the latter.)
+  std::string tmp_name = ".";
+  tmp_name.append(path.filename().string()).append(".tmp").append(std::to_string(::getpid()));
+  const std::filesystem::path tmp = path.parent_path() / tmp_name;
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) {
     throw InputError(path.string() + ": cannot write: " + ErrnoText());
