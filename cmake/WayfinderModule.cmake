@@ -18,3 +18,14 @@ function(wayfinder_module)
   endif()
   add_library(wayfinder::${ARG_NAME} ALIAS wf_${ARG_NAME})
 endfunction()
+
+# wayfinder_add_topic_folders(): add every sub-folder of the current folder that has a CMakeLists.txt.
+# tests/, bench/ and fuzz/ keep one folder per topic, so parallel work never edits a shared list.
+function(wayfinder_add_topic_folders)
+  file(GLOB dirs LIST_DIRECTORIES true CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*")
+  foreach(dir ${dirs})
+    if(IS_DIRECTORY "${dir}" AND EXISTS "${dir}/CMakeLists.txt")
+      add_subdirectory("${dir}")
+    endif()
+  endforeach()
+endfunction()

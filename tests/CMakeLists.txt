@@ -23,9 +23,4 @@ target_compile_definitions(wf_test_support PUBLIC
   WAYFINDER_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   WAYFINDER_BINARY="$<TARGET_FILE:wayfinder>")
 
-file(GLOB test_dirs LIST_DIRECTORIES true CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*")
-foreach(dir ${test_dirs})
-  if(IS_DIRECTORY "${dir}" AND EXISTS "${dir}/CMakeLists.txt")
-    add_subdirectory("${dir}")
-  endif()
-endforeach()
+wayfinder_add_topic_folders()
