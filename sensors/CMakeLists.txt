@@ -1,4 +1,5 @@
-# Plain sensor types, the RgbdSource interface, depth file formats.
+# Plain sensor types, the RgbdSource interface, depth file formats, the Kinect v1 model, recorded logs
+# (TUM, fakenect) and the live Kinect backend. libfreenect is used only by freenect_source.cc.
 wayfinder_module(NAME sensors
   PUBLIC_DEPS wayfinder::common Eigen3::Eigen opencv_core
-  PRIVATE_DEPS opencv_imgproc opencv_imgcodecs)
+  PRIVATE_DEPS opencv_imgproc opencv_imgcodecs PkgConfig::FREENECT)

@@ -1,0 +1,69 @@
+// `wayfinder sensors record`: copy any RGB-D source into a TUM log or a fakenect dump.
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <random>
+
+#include "common/error.h"
+#include "scenarios/cli/command.h"
+#include "scenarios/sensor_sources.h"
+#include "sensors/fakenect.h"
+#include "sensors/kinect_model.h"
+#include "sensors/tum_log.h"
+
+namespace wfcli {
+namespace {
+
+class SensorsRecordCommand : public Command {
+ public:
+  void Configure(CLI::App& app) override {
+    app.add_option("--source", source_,
+                   "sim:WORLD.xml:CAMERA | tum:DIR | fakenect:DIR | kinect[:N]")
+        ->required();
+    app.add_option("--out", out_, "output folder")->required();
+    app.add_option("--format", format_, "tum or fakenect")
+        ->check(CLI::IsMember({"tum", "fakenect"}))
+        ->capture_default_str();
+    app.add_option("--frames", frames_, "number of frames (0 = until the source ends)")
+        ->capture_default_str();
+    app.add_flag("--kinect-model", kinect_model_, "pass frames through the Kinect v1 model");
+    app.add_option("--seed", seed_, "seed of the Kinect model")->capture_default_str();
+    app.footer(
+        "Example: wayfinder sensors record --source sim:worlds/demo/demo.xml:corridor "
+        "--kinect-model --frames 30 --out out/sim_tum");
+  }
+
+  int Run() override {
+    if (frames_ < 0) throw wf::InputError("--frames = " + std::to_string(frames_) + ": must be >= 0");
+    const bool endless = source_.rfind("sim:", 0) == 0 || source_.rfind("kinect", 0) == 0;
+    if (endless && frames_ == 0) {
+      throw wf::InputError("--frames: required for the endless source " + source_);
+    }
+    scenarios::SourceSpecOptions so;
+    so.max_frames = frames_;
+    std::unique_ptr<sensors::RgbdSource> source = scenarios::OpenSource(source_, so);
+    if (kinect_model_) {
+      source = std::make_unique<sensors::KinectModelSource>(
+          std::move(source), sensors::KinectModelOptions{}, std::mt19937(seed_));
+    }
+    const long n = format_ == "tum" ? sensors::RecordTum(*source, out_, frames_)
+                                    : sensors::RecordFakenect(*source, out_, frames_);
+    std::printf("recorded %ld frames of %s as %s into %s\n", n, source->name().c_str(),
+                format_.c_str(), out_.c_str());
+    return 0;
+  }
+
+ private:
+  std::string source_, out_, format_ = "tum";
+  long frames_ = 0;
+  bool kinect_model_ = false;
+  unsigned seed_ = 1;
+};
+
+}  // namespace
+
+WAYFINDER_COMMAND_GROUP("sensors", "RGB-D sources: record, inspect, compare with real Kinect data");
+WAYFINDER_COMMAND("sensors record", "copy an RGB-D source into a TUM log or a fakenect dump",
+                  SensorsRecordCommand);
+
+}  // namespace wfcli

@@ -1,0 +1,25 @@
+// Opening any RgbdSource from a command-line spec (the composition root knows every backend):
+//   sim:WORLD.xml:CAMERA   the MuJoCo world rendered from an MJCF camera (EGL)
+//   tum:DIR                a TUM RGB-D log
+//   fakenect:DIR           a fakenect dump read directly (no libfreenect)
+//   kinect[:N]             the live Kinect v1 through libfreenect (or fakenect via LD_LIBRARY_PATH)
+// A bare DIR is taken as tum: when it holds rgb.txt and as fakenect: when it holds INDEX.txt.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "sensors/rgbd_source.h"
+
+namespace scenarios {
+
+struct SourceSpecOptions {
+  long max_frames = 0;   // 0 = the source's own end (sim and kinect: endless)
+  double rate_hz = 30.0; // sim only
+};
+
+// Throws wf::InputError for an unknown or malformed spec (listing the forms above).
+std::unique_ptr<sensors::RgbdSource> OpenSource(const std::string& spec,
+                                                const SourceSpecOptions& options = {});
+
+}  // namespace scenarios
