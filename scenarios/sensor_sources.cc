@@ -56,6 +56,9 @@ std::unique_ptr<sensors::RgbdSource> OpenSource(const std::string& spec,
   if (kind == "fakenect") {
     sensors::FakenectDumpOptions o;
     o.max_frames = options.max_frames;
+    if (options.fakenect_native_depth && !sensors::ReadFakenectCameraFile(rest)) {
+      o.intrinsics = sensors::KinectDepthIntrinsics();
+    }
     return std::make_unique<sensors::FakenectDumpSource>(rest, o);
   }
   if (kind == "kinect") {

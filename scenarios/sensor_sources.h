@@ -16,6 +16,9 @@ namespace scenarios {
 struct SourceSpecOptions {
   long max_frames = 0;   // 0 = the source's own end (sim and kinect: endless)
   double rate_hz = 30.0; // sim only
+  // fakenect: dumps of a device give the IR camera's own depth (not registered to RGB; frames then
+  // carry the Kinect depth intrinsics): what a statistics tool should look at.
+  bool fakenect_native_depth = false;
 };
 
 // Throws wf::InputError for an unknown or malformed spec (listing the forms above).

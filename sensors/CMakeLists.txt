@@ -3,3 +3,5 @@
 wayfinder_module(NAME sensors
   PUBLIC_DEPS wayfinder::common Eigen3::Eigen opencv_core
   PRIVATE_DEPS opencv_imgproc opencv_imgcodecs PkgConfig::FREENECT)
+# The model's per-pixel loops: let sqrt inline (no errno) so one frame stays within ~3 ms on one core.
+set_source_files_properties(kinect_model.cc PROPERTIES COMPILE_OPTIONS "-fno-math-errno")

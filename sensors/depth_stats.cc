@@ -24,7 +24,8 @@ double Median(std::vector<double> v) {
 }  // namespace
 
 void DepthStats::Add(const cv::Mat& depth_m) {
-  constexpr int kSearch = 32, kPatch = 16;
+  constexpr int kSearch = 32, kPatch = 16, kMaxBandPx = 60;
+  constexpr double kMaxPlaneResidual = 0.03;  // 3x the model's sigma at 4 m, relative
   const int rows = depth_m.rows, cols = depth_m.cols;
   std::vector<float> row_values;
   for (int v = 0; v < rows; ++v) {
@@ -71,6 +72,7 @@ void DepthStats::Add(const cv::Mat& depth_m) {
       if (start == 0 || u == cols) continue;
       const float zl = z[start - 1], zr = z[u];
       const int width = u - start;
+      if (width > kMaxBandPx) continue;
       if (zl > 1.1f * zr) band_left_of_foreground_px.push_back(width);  // near surface on the right
       if (zr > 1.1f * zl) band_right_of_foreground_px.push_back(width);
     }
@@ -103,16 +105,21 @@ void DepthStats::Add(const cv::Mat& depth_m) {
       }
       if (!complete) continue;
       const Eigen::Vector3d p = A.ldlt().solve(b);
+      // Residuals in inverse depth, scaled to metres by z^2 (d(1/z) = -dz / z^2): stable where a
+      // patch straddles an edge and the fitted inverse depth nears 0.
       double sum2 = 0;
       for (int v = v0; v < v0 + kPatch; ++v) {
         const float* z = depth_m.ptr<float>(v);
         for (int u = u0; u < u0 + kPatch; ++u) {
-          const double fit = 1.0 / (p[0] * (u - u0) + p[1] * (v - v0) + p[2]);
-          sum2 += (z[u] - fit) * (z[u] - fit);
+          const double r = 1.0 / z[u] - (p[0] * (u - u0) + p[1] * (v - v0) + p[2]);
+          sum2 += r * r;
         }
       }
-      patch_noise.emplace_back(static_cast<float>(sum_z / (kPatch * kPatch)),
-                               static_cast<float>(std::sqrt(sum2 / (kPatch * kPatch))));
+      const double z_mean = sum_z / (kPatch * kPatch);
+      const double rms_m = z_mean * z_mean * std::sqrt(sum2 / (kPatch * kPatch));
+      if (rms_m > kMaxPlaneResidual * z_mean) continue;  // not a plane (an edge, a corner)
+      patch_noise.emplace_back(static_cast<float>(z_mean),
+                               static_cast<float>(z_mean * z_mean * std::sqrt(sum2 / (kPatch * kPatch))));
     }
   }
 }

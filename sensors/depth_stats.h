@@ -19,11 +19,12 @@ struct DepthStats {
   long missing_unknown = 0, total_pixels = 0, total_missing = 0;
   // Distinct depth values seen (for quantisation steps).
   std::vector<float> values;
-  // Per 16x16 patch without missing pixels: mean depth and RMS residual (m) about a plane fitted as
-  // 1/z = a u + b v + c (exact for a plane seen by a pinhole camera).
+  // Per 16x16 patch without missing pixels: mean depth and RMS residual about a plane fitted as
+  // 1/z = a u + b v + c (exact for a plane seen by a pinhole camera), in metres (z^2 * residual);
+  // patches with an RMS above 3 % of their depth are not planes and are left out.
   std::vector<std::pair<float, float>> patch_noise;
-  // Missing runs on a row between a near and a far valid pixel (far > 1.1 near): widths in pixels,
-  // split by the side of the near (foreground) surface they lie on.
+  // Missing runs (at most 60 px: a Kinect shadow is narrower) on a row between a near and a far valid
+  // pixel (far > 1.1 near): widths in pixels, split by the side of the near (foreground) surface.
   std::vector<int> band_left_of_foreground_px, band_right_of_foreground_px;
 
   void Add(const cv::Mat& depth_m);

@@ -68,6 +68,9 @@ double InverseNormalCdf(double p) {
 }
 
 constexpr int kAngleTableSize = 1024;
+// 4096 quantiles of N(0, 1) (16 KB, stays in L1): tails cut at 3.5 sigma, standard deviation 0.998.
+constexpr int kNormalTableSize = 4096;
+constexpr uint64_t kNormalMask = kNormalTableSize - 1;
 
 void Check(bool ok, const std::string& field, double value, const std::string& expected) {
   if (!ok) {
@@ -128,18 +131,18 @@ double KinectModelOptions::QuantisationStep(double z_m) const {
 
 KinectModel::KinectModel(const KinectModelOptions& options) : options_(options) {
   options_.Validate();
-  normal_table_.resize(65536);
-  rgb_noise_.resize(65536);
-  for (int i = 0; i < 65536; ++i) {
-    const double n = InverseNormalCdf((i + 0.5) / 65536.0);
+  normal_table_.resize(kNormalTableSize);
+  rgb_noise_.resize(kNormalTableSize);
+  for (int i = 0; i < kNormalTableSize; ++i) {
+    const double n = InverseNormalCdf((i + 0.5) / kNormalTableSize);
     normal_table_[i] = static_cast<float>(n);
     rgb_noise_[i] = static_cast<int16_t>(std::lround(n * options_.rgb_noise_sigma));
   }
-  // Angle term over cos(theta) in [0, 1]; index = cos * (size - 1).
+  // Angle term over cos^2(theta) in [0, 1]; index = cos^2 * (size - 1).
   angle_term_.resize(kAngleTableSize);
   const double half_pi = std::numbers::pi / 2;
   for (int i = 0; i < kAngleTableSize; ++i) {
-    const double theta = std::acos(static_cast<double>(i) / (kAngleTableSize - 1));
+    const double theta = std::acos(std::sqrt(static_cast<double>(i) / (kAngleTableSize - 1)));
     angle_term_[i] = static_cast<float>(
         std::min(1e6, theta * theta / std::max(1e-12, (half_pi - theta) * (half_pi - theta))));
   }
@@ -175,6 +178,7 @@ void KinectModel::ApplyDepth(cv::Mat& depth_m, const CameraIntrinsics& k, uint64
   const int rows = depth_m.rows, cols = depth_m.cols;
   depth_out_.create(rows, cols, CV_32FC1);
   shadow_row_.resize(cols);
+  inv_z_row_.resize(cols);
   speck_seeds_.clear();
   FastRng rng(seed);
 
@@ -184,9 +188,16 @@ void KinectModel::ApplyDepth(cv::Mat& depth_m, const CameraIntrinsics& k, uint64
   const float tol = static_cast<float>(o.shadow_tolerance_px);
   const float fb_device = static_cast<float>(o.focal_px * o.projector_baseline_m);
   const float step = static_cast<float>(o.disparity_step_px);
-  const float inv_step = step > 0 ? 1.0f / step : 0.0f;
+  const float fb_over_step = step > 0 ? fb_device / step : 0.0f;
+  // Codes up to the one for 5 cm; code 0 (infinite depth) and beyond read 0.
+  const int max_code = step > 0 ? static_cast<int>(fb_over_step / 0.05f) + 1 : 0;
+  if (static_cast<int>(depth_of_code_.size()) != max_code + 1) {
+    depth_of_code_.assign(max_code + 1, 0.0f);
+    for (int c = 1; c < max_code; ++c) depth_of_code_[c] = fb_over_step / static_cast<float>(c);
+  }
+  const float* depth_of_code = depth_of_code_.data();
   const float zmin = static_cast<float>(o.min_range_m), zmax = static_cast<float>(o.max_range_m);
-  const float cos_max = static_cast<float>(std::cos(o.max_incidence_rad));
+  const float cos2_max = static_cast<float>(std::cos(o.max_incidence_rad) * std::cos(o.max_incidence_rad));
   const float edge_ratio = static_cast<float>(o.edge_jump_ratio);
   const float sa = static_cast<float>(o.sigma_a_m), sb = static_cast<float>(o.sigma_b_per_m);
   const float z0 = static_cast<float>(o.sigma_z0_m), sc = static_cast<float>(o.sigma_angle_m);
@@ -205,6 +216,7 @@ void KinectModel::ApplyDepth(cv::Mat& depth_m, const CameraIntrinsics& k, uint64
     const float* z_dn = depth_m.ptr<float>(std::min(v + 1, rows - 1));
     float* out = depth_out_.ptr<float>(v);
     uint8_t* shadow = shadow_row_.data();
+    float* inv_z_row = inv_z_row_.data();
 
     if (plus_x) {
       float min_up = std::numeric_limits<float>::infinity();
@@ -212,7 +224,9 @@ void KinectModel::ApplyDepth(cv::Mat& depth_m, const CameraIntrinsics& k, uint64
         const float z = z_row[u];
         shadow[u] = 0;
         if (z <= 0) continue;
-        const float up = static_cast<float>(u) - shift_fb / z;
+        const float inv_z = 1.0f / z;
+        inv_z_row[u] = inv_z;
+        const float up = static_cast<float>(u) - shift_fb * inv_z;
         shadow[u] = up > min_up + tol;
         min_up = std::min(min_up, up);
       }
@@ -222,7 +236,9 @@ void KinectModel::ApplyDepth(cv::Mat& depth_m, const CameraIntrinsics& k, uint64
         const float z = z_row[u];
         shadow[u] = 0;
         if (z <= 0) continue;
-        const float up = static_cast<float>(u) + shift_fb / z;
+        const float inv_z = 1.0f / z;
+        inv_z_row[u] = inv_z;
+        const float up = static_cast<float>(u) + shift_fb * inv_z;
         shadow[u] = up < max_up - tol;
         max_up = std::max(max_up, up);
       }
@@ -232,6 +248,7 @@ void KinectModel::ApplyDepth(cv::Mat& depth_m, const CameraIntrinsics& k, uint64
     for (int u = 0; u < cols; ++u) {
       const uint64_t bits = rng();
       float z = z_row[u];
+      float inv_z = inv_z_row[u];
       if (!(z >= zmin && z <= zmax) || shadow[u]) {
         out[u] = 0.0f;
         continue;
@@ -252,6 +269,7 @@ void KinectModel::ApplyDepth(cv::Mat& depth_m, const CameraIntrinsics& k, uint64
             continue;
           }
           z = zn;
+          inv_z = 1.0f / zn;
         }
       } else {
         // Normal from central differences of the back-projected neighbours.
@@ -265,12 +283,12 @@ void KinectModel::ApplyDepth(cv::Mat& depth_m, const CameraIntrinsics& k, uint64
         const float nz = tu_x * tv_y - tu_y * tv_x;
         const float dot = std::abs(nx * px + ny * py + nz);
         const float n2 = (nx * nx + ny * ny + nz * nz) * (px * px + py * py + 1.0f);
-        const float cos_theta = n2 > 0 ? dot / std::sqrt(n2) : 1.0f;
-        if (cos_theta < cos_max) {
+        const float cos2 = n2 > 0 ? dot * dot / n2 : 1.0f;
+        if (cos2 < cos2_max) {
           out[u] = 0.0f;
           continue;
         }
-        angle_term = angle[static_cast<int>(cos_theta * (kAngleTableSize - 1) + 0.5f)];
+        angle_term = angle[static_cast<int>(std::min(cos2, 1.0f) * (kAngleTableSize - 1) + 0.5f)];
       }
       if ((bits >> 32) < drop_threshold) {
         out[u] = 0.0f;
@@ -280,13 +298,19 @@ void KinectModel::ApplyDepth(cv::Mat& depth_m, const CameraIntrinsics& k, uint64
       const uint64_t r32 = bits >> 32;
       if (r32 - drop_threshold < speck_threshold) speck_seeds_.push_back(v * cols + u);
       const float dz = z - z0;
-      const float sigma = sa + sb * dz * dz + sc / std::sqrt(z) * angle_term;
-      float zn = z + sigma * normal[(bits >> 16) & 0xffff];
-      if (step > 0 && zn > 0) {
-        const float d = std::nearbyint(fb_device / zn * inv_step) * step;
-        zn = d > 0 ? fb_device / d : 0.0f;
+      const float sigma = sa + sb * dz * dz + sc * std::sqrt(inv_z) * angle_term;
+      const float e = sigma * normal[(bits >> 16) & kNormalMask];
+      float zn = z + e;
+      if (step > 0) {
+        // Disparity code k = round(f b / (z step)); the depth of each code is tabulated. 1 / (z + e)
+        // to second order in e / z (< 2 % at 4 m: the error is below 1e-5 of a code).
+        const float r = e * inv_z;
+        const float inv_zn = inv_z * (1.0f - r + r * r);
+        const float code = zn > 0 ? fb_over_step * inv_zn + 0.5f : 0.0f;
+        const int kq = code < static_cast<float>(max_code) ? static_cast<int>(code) : max_code;
+        zn = depth_of_code[kq];
       }
-      out[u] = zn > 0 && std::isfinite(zn) ? zn : 0.0f;
+      out[u] = zn > 0 && zn < 1e4f ? zn : 0.0f;
     }
   }
   const int r = o.speck_radius_px;
@@ -311,26 +335,24 @@ void KinectModel::ApplyRgb(cv::Mat& rgb, uint64_t seed) {
   FastRng rng(seed);
   const int16_t* noise = rgb_noise_.data();
   const bool noisy = o.rgb_noise_sigma > 0;
+  const int sx = o.rgb_shift_x_px;
   for (int v = 0; v < rows; ++v) {
     const int sv = std::clamp(v - o.rgb_shift_y_px, 0, rows - 1);
     const uint8_t* in = src.ptr<uint8_t>(sv);
     uint8_t* out = rgb_out_.ptr<uint8_t>(v);
-    uint64_t bits = 0;
-    int left = 0;
     for (int u = 0; u < cols; ++u) {
-      const int su = std::clamp(u - o.rgb_shift_x_px, 0, cols - 1);
-      for (int ch = 0; ch < 3; ++ch) {
-        int value = in[3 * su + ch];
-        if (noisy) {
-          if (left == 0) {
-            bits = rng();
-            left = 4;
-          }
-          value += noise[bits & 0xffff];
-          bits >>= 16;
-          --left;
+      const int su = u - sx;
+      const uint8_t* p = in + 3 * (su < 0 ? 0 : (su >= cols ? cols - 1 : su));
+      if (noisy) {
+        const uint64_t bits = rng();  // three 16-bit fields, one per channel
+        for (int ch = 0; ch < 3; ++ch) {
+          const int value = p[ch] + noise[(bits >> (16 * ch)) & kNormalMask];
+          out[3 * u + ch] = static_cast<uint8_t>(value < 0 ? 0 : (value > 255 ? 255 : value));
         }
-        out[3 * u + ch] = static_cast<uint8_t>(std::clamp(value, 0, 255));
+      } else {
+        out[3 * u] = p[0];
+        out[3 * u + 1] = p[1];
+        out[3 * u + 2] = p[2];
       }
     }
   }

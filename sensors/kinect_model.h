@@ -91,10 +91,12 @@ class KinectModel {
   void ApplyRgb(cv::Mat& rgb, uint64_t seed);
 
   KinectModelOptions options_;
-  std::vector<float> normal_table_;   // 65536 quantiles of N(0, 1)
-  std::vector<int16_t> rgb_noise_;    // 65536 quantiles of N(0, rgb_noise_sigma), grey levels
-  std::vector<float> angle_term_;     // theta^2 / (pi/2 - theta)^2 tabulated over cos(theta)
+  std::vector<float> normal_table_;   // 4096 quantiles of N(0, 1)
+  std::vector<int16_t> rgb_noise_;    // the same quantiles times rgb_noise_sigma, grey levels
+  std::vector<float> angle_term_;     // theta^2 / (pi/2 - theta)^2 tabulated over cos^2(theta)
+  std::vector<float> depth_of_code_;  // quantised depth of each disparity code
   std::vector<uint8_t> shadow_row_;
+  std::vector<float> inv_z_row_;
   std::vector<int> speck_seeds_;
   cv::Mat depth_out_;
   cv::Mat rgb_out_;

@@ -20,6 +20,7 @@ namespace {
 sensors::DepthStats Collect(const std::string& spec, long frames, std::string* name) {
   scenarios::SourceSpecOptions so;
   so.max_frames = frames;
+  so.fakenect_native_depth = true;  // quantisation levels survive only in the IR camera's own depth
   auto source = scenarios::OpenSource(spec, so);
   *name = source->name();
   sensors::DepthStats s;
