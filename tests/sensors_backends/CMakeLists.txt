@@ -1,5 +1,6 @@
 wayfinder_test(NAME sensors_backends_test
   SOURCES kinect_model_test.cc tum_log_test.cc fakenect_test.cc trajectory_eval_test.cc
+          sensors_cli_test.cc
   LIBS wayfinder::sensors wayfinder::scenarios opencv_imgcodecs
   LABELS data)
 add_dependencies(sensors_backends_test wayfinder)
@@ -17,8 +18,16 @@ if(EXISTS "${fakenect_dir}/libfreenect.so.0.5")
   set_tests_properties(freenect_replay_shared_dump PROPERTIES
     ENVIRONMENT "LD_LIBRARY_PATH=${fakenect_dir};FAKENECT_PATH=${shared_dump}"
     LABELS "data;fakenect" SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
+  # The command line's `--source kinect` on the same dump: the stream ends where fakenect's index does.
+  add_test(NAME sensors_record_kinect_via_fakenect
+    COMMAND wayfinder sensors record --source kinect --frames 50 --out
+            "${CMAKE_CURRENT_BINARY_DIR}/kinect_as_tum")
+  set_tests_properties(sensors_record_kinect_via_fakenect PROPERTIES
+    ENVIRONMENT "LD_LIBRARY_PATH=${fakenect_dir};FAKENECT_PATH=${shared_dump}"
+    PASS_REGULAR_EXPRESSION "recorded 20 frames of kinect:0" LABELS "data;fakenect")
   if(NOT EXISTS "${shared_dump}/INDEX.txt")
-    set_tests_properties(freenect_replay_shared_dump PROPERTIES DISABLED TRUE)
+    set_tests_properties(freenect_replay_shared_dump sensors_record_kinect_via_fakenect
+      PROPERTIES DISABLED TRUE)
   endif()
   # A dump written by FakenectWriter (a fixture), replayed through the same path.
   set(synthetic_dump "${CMAKE_CURRENT_BINARY_DIR}/synthetic_dump")
