@@ -11,6 +11,9 @@ set(fakenect_dir /usr/lib/x86_64-linux-gnu/fakenect)
 add_executable(freenect_replay_test freenect_replay_test.cc)
 target_link_libraries(freenect_replay_test PRIVATE wayfinder::sensors GTest::gtest GTest::gtest_main)
 target_compile_options(freenect_replay_test PRIVATE -Wall -Wextra)
+add_test(NAME freenect_absent_device
+  COMMAND freenect_replay_test --gtest_filter=FreenectLive.AbsentDeviceIsAClearEnvironmentError)
+set_tests_properties(freenect_absent_device PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
 if(EXISTS "${fakenect_dir}/libfreenect.so.0.5")
   set(shared_dump "${PROJECT_SOURCE_DIR}/../shared/data/kinect1_fakenect/session")
   add_test(NAME freenect_replay_shared_dump

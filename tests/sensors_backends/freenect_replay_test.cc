@@ -10,6 +10,7 @@
 #include <dlfcn.h>
 #include <link.h>
 
+#include "common/error.h"
 #include "sensors/fakenect.h"
 
 namespace sensors {
@@ -114,6 +115,23 @@ TEST(FreenectReplay, StopMidStreamEndsCleanly) {
   kinect.Stop();
   EXPECT_FALSE(kinect.Next());
   kinect.Stop();  // idempotent
+}
+
+}  // namespace
+}  // namespace sensors
+
+namespace sensors {
+namespace {
+
+// Run without fakenect (ctest freenect_absent_device): the real libfreenect, no Kinect on CI.
+TEST(FreenectLive, AbsentDeviceIsAClearEnvironmentError) {
+  if (std::getenv("FAKENECT_PATH")) GTEST_SKIP() << "running under fakenect";
+  try {
+    FreenectSource kinect;
+    GTEST_SKIP() << "a Kinect is plugged in: nothing to check";
+  } catch (const wf::EnvironmentError& e) {
+    EXPECT_NE(std::string(e.what()).find("no Kinect v1 found"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
