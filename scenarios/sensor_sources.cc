@@ -5,6 +5,7 @@
 #include "common/error.h"
 #include "sensors/fakenect.h"
 #include "sensors/freenect_source.h"
+#include "sensors/openni2_source.h"
 #include "sensors/tum_log.h"
 #include "sim/mujoco_model.h"
 #include "sim/rendered_rgbd_source.h"
@@ -28,7 +29,8 @@ class OwningSimSource : public sensors::RgbdSource {
 };
 
 constexpr const char* kForms =
-    "expected sim:WORLD.xml:CAMERA, tum:DIR, fakenect:DIR, kinect[:N] or a log folder";
+    "expected sim:WORLD.xml:CAMERA, tum:DIR, fakenect:DIR, kinect[:N], openni2[:URI|FILE.oni] or a log "
+    "folder";
 
 }  // namespace
 
@@ -77,6 +79,12 @@ std::unique_ptr<sensors::RgbdSource> OpenSource(const std::string& spec,
       o.event_error_ends_stream = true;
     }
     return std::make_unique<sensors::FreenectSource>(o);
+  }
+  if (kind == "openni2") {  // untested backend: see openni2_source.h
+    sensors::OpenNi2SourceOptions o;
+    o.uri = rest;
+    o.max_frames = options.max_frames;
+    return std::make_unique<sensors::OpenNi2Source>(o);
   }
   if (colon == std::string::npos && std::filesystem::is_directory(spec)) {
     if (std::filesystem::exists(std::filesystem::path(spec) / "rgb.txt")) {

@@ -3,6 +3,7 @@
 //   tum:DIR                a TUM RGB-D log
 //   fakenect:DIR           a fakenect dump read directly (no libfreenect)
 //   kinect[:N]             the live Kinect v1 through libfreenect (or fakenect via LD_LIBRARY_PATH)
+//   openni2[:URI|FILE.oni] OpenNI2 device or recording (untested backend)
 // A bare DIR is taken as tum: when it holds rgb.txt and as fakenect: when it holds INDEX.txt.
 #pragma once
 
