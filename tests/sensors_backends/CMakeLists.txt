@@ -1,6 +1,6 @@
 wayfinder_test(NAME sensors_backends_test
   SOURCES kinect_model_test.cc tum_log_test.cc fakenect_test.cc trajectory_eval_test.cc
-          sensors_cli_test.cc
+          sensors_cli_test.cc openni2_test.cc
   LIBS wayfinder::sensors wayfinder::scenarios opencv_imgcodecs
   LABELS data)
 add_dependencies(sensors_backends_test wayfinder)
