@@ -45,8 +45,10 @@ void BM_KinectModel(benchmark::State& state) {
   const sensors::RgbdFrame clean = Scene();
   sensors::RgbdFrame f = clean;
   for (auto _ : state) {
-    f.depth_m = clean.depth_m;  // shares pixels: the model never writes its input
-    f.rgb = clean.rgb;
+    // A fresh clean frame in buffers the frame owns, as a source hands them out (the copy, ~0.1 ms, is
+    // counted); the model then swaps buffers instead of allocating.
+    clean.depth_m.copyTo(f.depth_m);
+    clean.rgb.copyTo(f.rgb);
     model.Apply(f, rng);
     benchmark::DoNotOptimize(f.depth_m.data);
   }
