@@ -45,11 +45,15 @@ TEST_P(RgbdSourceConformance, FramesMatchTheContract) {
       EXPECT_GT(valid[valid.size() / 2], 0.1f);
       EXPECT_LT(valid[valid.size() / 2], 20.0f);
     }
-    if (last) EXPECT_GE(f->timestamp, *last);
+    if (last) {
+      EXPECT_GE(f->timestamp, *last);
+    }
     last = f->timestamp;
   }
   EXPECT_GT(frames, 0);
-  if (GetParam().expected_frames >= 0) EXPECT_EQ(frames, GetParam().expected_frames);
+  if (GetParam().expected_frames >= 0) {
+    EXPECT_EQ(frames, GetParam().expected_frames);
+  }
   EXPECT_GT(valid_total, 0) << "no depth reading in any frame";
   // End of stream is sticky and quiet.
   EXPECT_FALSE(source->Next());
