@@ -47,6 +47,10 @@ void UserProfile::Validate() const {
           turn_in_place_deg, "in (0, 180]");
   Require(turn_done_deg > 0 && turn_done_deg <= turn_in_place_deg, "turn_done_deg", turn_done_deg,
           "in (0, turn_in_place_deg]");
+  Require(standing_turn_deg >= turn_done_deg && standing_turn_deg <= 180, "standing_turn_deg",
+          standing_turn_deg, "in [turn_done_deg, 180]");
+  Require(caution_speed_factor > 0 && caution_speed_factor <= 1, "caution_speed_factor",
+          caution_speed_factor, "in (0, 1]");
   Require(cane_length_m > 0 && cane_length_m <= 3, "cane_length_m", cane_length_m, "in (0, 3]");
   Require(cane_half_angle_deg > 0 && cane_half_angle_deg <= 90, "cane_half_angle_deg",
           cane_half_angle_deg, "in (0, 90]");
@@ -82,12 +86,14 @@ PerceivedCue CuePerception::Decode(const BeltCommand& command) {
   // Active motors: their count and intensity-weighted angle.
   double weight = 0.0, weighted_angle = 0.0;
   int active = 0, last = 0;
+  bool caution = false;
   const int n = std::min<int>(geometry_.motor_count(), static_cast<int>(command.motors.size()));
   for (int i = 0; i < n; ++i) {
     const double v = command.motors[i].intensity;
     if (v <= 0) continue;
     ++active;
     last = i;
+    caution = caution || command.motors[i].pulse == profile_.caution_pulse;
     weight += v;
     weighted_angle += v * geometry_.motor_angle_rad(i);
   }
@@ -102,6 +108,7 @@ PerceivedCue CuePerception::Decode(const BeltCommand& command) {
       (active == 1 ? profile_.single_motor_sigma_deg : profile_.funnelled_sigma_deg) * kDeg;
   const double noise = sigma > 0 ? std::normal_distribution<double>(0.0, sigma)(rng_) : 0.0;
   out.kind = PerceivedCue::Kind::kDirection;
+  out.caution = caution;
   out.angle_rad = Wrap((active == 1 ? geometry_.motor_angle_rad(last) : centre) + noise);
   return out;
 }
@@ -144,6 +151,7 @@ void CuePerception::Update(std::chrono::nanoseconds now, const Eigen::Vector2d& 
       case PerceivedCue::Kind::kStop:
         walking_ = false;
         turning_around_ = false;
+        cautious_ = false;
         break;
       case PerceivedCue::Kind::kSilent:
         // "On course": keep going the way the body faces (a stopped person stays stopped).
@@ -151,12 +159,19 @@ void CuePerception::Update(std::chrono::nanoseconds now, const Eigen::Vector2d& 
         turning_around_ = false;
         break;
       case PerceivedCue::Kind::kDirection:
+      {
+        // Turning on the spot counts as standing.
+        const bool standing = !walking_ || turning_around_;
+        const double turn_deg = standing ? profile_.standing_turn_deg : profile_.turn_in_place_deg;
         walking_ = true;
-        turning_around_ = std::abs(cue.angle_rad) > profile_.turn_in_place_deg * kDeg;
+        cautious_ = cue.caution;
+        turning_around_ = std::abs(cue.angle_rad) > turn_deg * kDeg;
         believed_heading_rad_ = Wrap(reference_rad + cue.angle_rad);
         break;
+      }
       case PerceivedCue::Kind::kTurnAround:
         walking_ = true;
+        cautious_ = false;
         turning_around_ = true;
         believed_heading_rad_ = Wrap(reference_rad + cue.angle_rad);
         break;

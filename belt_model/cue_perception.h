@@ -10,8 +10,9 @@
 //  - kOff ("on course"): keep walking straight ahead;
 //  - kStop: stop until the next kCue or kTurnAround;
 //  - kTurnAround: turn toward the side of the active motors until facing backwards.
-// For a turn-around and for any cue felt beyond `turn_in_place_deg`, `turn_in_place()` tells the
-// locomotion to turn without walking until the body is within `turn_done_deg` of the new direction.
+// For a turn-around, for any cue felt beyond `turn_in_place_deg`, and for a cue beyond
+// `standing_turn_deg` felt while standing, `turn_in_place()` tells the locomotion to turn without
+// walking until the body is within `turn_done_deg` of the new direction.
 // Each cue is acted on after its own reaction latency, N(reaction_latency, latency_jitter) clamped to
 // >= 0.05 s. A cue replaced by another within `short_cue_s` of its onset is missed with probability
 // `miss_probability` (drawn when the replacement arrives, if not yet acted on).
@@ -53,6 +54,14 @@ struct UserProfile {
   // turns) until the body is within `turn_done_deg` of the believed direction.
   double turn_in_place_deg = 60.0;  // (0, 180]
   double turn_done_deg = 5.0;       // (0, turn_in_place_deg]
+  // A person standing still (before the first cue, after a stop) turns on the spot toward any cue
+  // felt further off than this before stepping off, instead of walking off on a curve.
+  double standing_turn_deg = 20.0;  // [turn_done_deg, 180]
+  // A direction cue that pulses `caution_pulse` (the policy's caution cue, cue_policy.h) makes the
+  // person walk at caution_speed_factor x their speed until a direction cue with another pulse, a
+  // stop or a turn-around; "on course" (kOff) keeps the pace. 1 = the person ignores caution.
+  Pulse caution_pulse = Pulse::kSlow;
+  double caution_speed_factor = 0.5;  // (0, 1]
   bool cane = false;
   double cane_length_m = 1.0;       // (0, 3]
   double cane_half_angle_deg = 30;  // (0, 90]
@@ -70,6 +79,7 @@ struct PerceivedCue {
   enum class Kind { kSilent, kDirection, kStop, kTurnAround };
   Kind kind = Kind::kSilent;
   double angle_rad = 0.0;  // body frame; for kTurnAround +-(pi - 0.01) on the felt side
+  bool caution = false;    // kDirection whose active motors pulse the profile's caution_pulse
 };
 
 class CuePerception {
@@ -90,6 +100,9 @@ class CuePerception {
   void Update(std::chrono::nanoseconds now, const Eigen::Vector2d& position_m, double heading_rad);
 
   bool walking() const { return walking_; }
+  // Fraction of the walking speed the person walks at now: caution_speed_factor after a caution
+  // cue, else 1.
+  double speed_scale() const { return cautious_ ? profile_.caution_speed_factor : 1.0; }
   double believed_heading_rad() const { return believed_heading_rad_; }
   // True while the person turns on the spot (after a turn-around or a sharp cue) and `heading_rad`
   // is still more than turn_done_deg from the believed direction. Latches off once reached.
@@ -128,6 +141,7 @@ class CuePerception {
   bool walking_;
   bool initialised_ = false;
   bool turning_around_ = false;
+  bool cautious_ = false;
   double believed_heading_rad_ = 0.0;
   std::vector<double> latencies_s_;
   long missed_ = 0;

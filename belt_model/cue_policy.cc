@@ -63,7 +63,7 @@ BeltCommand Encode(const BeltGeometry& g, const CuePolicyOptions& o, const CueRe
     }
     return c;
   }
-  BeltCommand c = AllMotors(n, Kind::kCue, 0.0, o.cue_pulse);
+  BeltCommand c = AllMotors(n, Kind::kCue, 0.0, r.caution ? o.caution_pulse : o.cue_pulse);
   const double v = CueIntensity(o, abs_err, r.confidence);
   if (o.encoding == CueEncoding::kNearestMotor) {
     int m = g.NearestMotor(err);

@@ -25,6 +25,8 @@ struct CueRequest {
   double heading_error_rad = 0.0;  // desired heading minus body heading, wrapped to (-pi, pi]
   double confidence = 1.0;         // [0, 1]: how sure the stack is of the direction
   bool stop = false;               // the walker must stop (goal reached, danger ahead)
+  bool caution = false;            // slow down (a door or obstacle close ahead): cues pulse
+                                   // with caution_pulse instead of cue_pulse
 };
 
 struct CuePolicyOptions {
@@ -39,6 +41,7 @@ struct CuePolicyOptions {
   double turn_around_deg = 110.0;     // (deadband_deg, 180]: |error| beyond is kTurnAround
   double pattern_intensity = 1.0;     // (0, 1]: intensity of the stop and turn-around patterns
   Pulse cue_pulse = Pulse::kSteady;
+  Pulse caution_pulse = Pulse::kSlow;  // pulse of cues under CueRequest::caution
   // Anti-buzz.
   double min_on_time_s = 0.3;   // [0, 10]: a command is held at least this long (a stop overrides)
   double update_rate_hz = 5.0;  // (0, 1000]: at most this many changes per second
@@ -56,7 +59,8 @@ struct CuePolicyOptions {
 //  - confidence below min_confidence, or |error| <= deadband -> kOff (all motors 0);
 //  - |error| >= turn_around -> kTurnAround: the motors on the target's side (left for exactly
 //    behind) at pattern_intensity, Pulse::kFast, the others 0;
-//  - otherwise kCue by the encoding, every motor listed (0 for inactive ones).
+//  - otherwise kCue by the encoding, every motor listed (0 for inactive ones), pulsing cue_pulse
+//    (caution_pulse when the request asks for caution).
 // Throws wf::InputError for invalid options or a confidence outside [0, 1].
 BeltCommand EncodeCue(const BeltGeometry& geometry, const CuePolicyOptions& options,
                       const CueRequest& request);

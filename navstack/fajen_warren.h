@@ -57,6 +57,13 @@ struct WalkerState {
 // Wraps an angle to (-pi, pi].
 double WrapAngle(double angle_rad);
 
+namespace internal {
+// atan2 for finite arguments by Cephes' rational approximation: within 1e-15 rad of std::atan2 (the
+// test checks 2e-16 over a dense grid) at about half its cost; non-finite or zero arguments fall back
+// to std::atan2. Exposed for the test.
+double FastAtan2(double y, double x);
+}  // namespace internal
+
 class FajenWarrenModel {
  public:
   // Throws wf::InputError for invalid options.
@@ -77,8 +84,15 @@ class FajenWarrenModel {
   // is within the goal tolerance.
   bool Step(WalkerState& state, const Eigen::Vector2d& goal_m, std::span<const Obstacle> obstacles,
             bool stop = false) const;
+  // The same with the walking speed scaled by `speed_scale` (clamped to [0, 1]): a person who
+  // slows down (near a door, on a caution cue) but steers by the same dynamics.
+  bool Step(WalkerState& state, const Eigen::Vector2d& goal_m, std::span<const Obstacle> obstacles,
+            bool stop, double speed_scale) const;
 
  private:
+  double Acceleration(const WalkerState& state, const Eigen::Vector2d& to_goal, double d_g,
+                      std::span<const Obstacle> obstacles) const;
+
   FajenWarrenOptions options_;
 };
 

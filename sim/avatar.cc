@@ -215,7 +215,7 @@ void Avatar::Step() {
     }
   }
   const bool stop = !perception_.walking() || perception_.turn_in_place(state_.heading_rad);
-  locomotion_.Step(state_, perception_.BelievedGoal(p), obstacles, stop);
+  locomotion_.Step(state_, perception_.BelievedGoal(p), obstacles, stop, perception_.speed_scale());
 
   const Eigen::Vector2d v = (state_.position_m - p) / dt;
   data_.qvel[dof_x_] = v.x();

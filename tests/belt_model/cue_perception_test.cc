@@ -146,14 +146,45 @@ TEST(CuePerception, StopsOnTheStopPatternAndTurnsAroundOnTheTurnPattern) {
   person.Feel(EncodeCue(g, o, Error(75)), milliseconds(1600));
   person.Update(milliseconds(2100), {0, 0}, 0.0);
   EXPECT_TRUE(person.turn_in_place(0.0));
+  EXPECT_FALSE(person.turn_in_place(75 * kDeg));  // turned: walking again
   person.Feel(EncodeCue(g, o, Error(45)), milliseconds(2200));
-  person.Update(milliseconds(2700), {0, 0}, 0.0);
-  EXPECT_FALSE(person.turn_in_place(0.0));
+  person.Update(milliseconds(2700), {0, 0}, 75 * kDeg);
+  EXPECT_FALSE(person.turn_in_place(75 * kDeg));
   // Silence while walking means "on course": straight ahead from where the body faces.
   person.Feel(EncodeCue(g, o, CueRequest{}), milliseconds(3000));
   person.Update(milliseconds(3500), {0, 0}, -2.5);
   EXPECT_NEAR(person.believed_heading_rad(), -2.5, 1e-12);
   EXPECT_TRUE(person.walking());
+}
+
+TEST(CuePerception, AStandingPersonTurnsOnTheSpotBeforeSteppingOff) {
+  BeltGeometry g;
+  CuePolicyOptions o;
+  UserProfile profile;
+  profile.latency_jitter_s = 0;
+  profile.single_motor_sigma_deg = 0;
+  profile.starts_walking = false;
+  CuePerception person(g, profile, 2);
+  // 45 degrees while standing (> standing_turn_deg = 20): turn first, then walk.
+  person.Feel(EncodeCue(g, o, Error(45)), milliseconds(0));
+  person.Update(milliseconds(500), {0, 0}, 0.0);
+  EXPECT_TRUE(person.walking());
+  EXPECT_TRUE(person.turn_in_place(0.0));
+  EXPECT_FALSE(person.turn_in_place(44 * kDeg));
+  // The same cue while walking: walk on while turning.
+  person.Feel(EncodeCue(g, o, Error(45)), milliseconds(1000));
+  person.Update(milliseconds(1500), {0, 0}, 45 * kDeg);
+  EXPECT_FALSE(person.turn_in_place(45 * kDeg));
+  // 15 degrees after a stop: within standing_turn_deg, so the person steps off on a curve.
+  CueRequest stop;
+  stop.stop = true;
+  person.Feel(EncodeCue(g, o, stop), milliseconds(2000));
+  person.Update(milliseconds(2500), {0, 0}, 0.0);
+  person.Feel(EncodeCue(g, o, Error(15)), milliseconds(3000));
+  person.Update(milliseconds(3500), {0, 0}, 0.0);
+  EXPECT_FALSE(person.turn_in_place(0.0));
+  profile.standing_turn_deg = 1.0;
+  EXPECT_THROW(CuePerception(g, profile, 1), wf::InputError);
 }
 
 TEST(CuePerception, SameSeedSameDecisions) {
@@ -205,6 +236,51 @@ TEST(CuePerception, CaneRemembersWhatItTouchedForAWhile) {
   CuePerception no_cane(g, profile, 1);
   no_cane.CaneTouches(hits, milliseconds(0));
   EXPECT_TRUE(no_cane.RememberedObstacles(milliseconds(0)).empty());
+}
+
+}  // namespace
+}  // namespace belt_model
+
+namespace belt_model {
+namespace {
+
+TEST(CuePerception, CautionCueSlowsThePersonUntilAnOrdinaryCueOrAStop) {
+  BeltGeometry geometry;
+  UserProfile profile;
+  profile.latency_jitter_s = 0;
+  profile.miss_probability = 0;
+  CuePerception person(geometry, profile, 3);
+  CuePolicyOptions options;
+  CueRequest request = Error(40);
+  request.caution = true;
+  const BeltCommand caution = EncodeCue(geometry, options, request);
+  ASSERT_EQ(caution.kind, BeltCommand::Kind::kCue);
+  EXPECT_EQ(caution.motors[4].pulse, Pulse::kSlow);
+  EXPECT_EQ(person.speed_scale(), 1.0);
+  person.Feel(caution, milliseconds(0));
+  person.Update(milliseconds(500), {0, 0}, 0.0);
+  EXPECT_EQ(person.speed_scale(), 0.5);
+  // "On course" keeps the pace; an ordinary cue restores the full speed.
+  person.Feel(EncodeCue(geometry, options, Error(0)), milliseconds(600));
+  person.Update(milliseconds(1100), {0, 0}, 0.0);
+  EXPECT_EQ(person.speed_scale(), 0.5);
+  person.Feel(EncodeCue(geometry, options, Error(40)), milliseconds(1200));
+  person.Update(milliseconds(1700), {0, 0}, 0.0);
+  EXPECT_EQ(person.speed_scale(), 1.0);
+  person.Feel(caution, milliseconds(1800));
+  person.Update(milliseconds(2300), {0, 0}, 0.0);
+  CueRequest stop;
+  stop.stop = true;
+  person.Feel(EncodeCue(geometry, options, stop), milliseconds(2400));
+  person.Update(milliseconds(2900), {0, 0}, 0.0);
+  EXPECT_EQ(person.speed_scale(), 1.0);
+  // The perceived direction of a caution cue has the same statistics as an ordinary one.
+  CuePerception a(geometry, profile, 9), b(geometry, profile, 9);
+  for (int i = 0; i < 100; ++i) {
+    EXPECT_EQ(a.Decode(caution).angle_rad, b.Decode(EncodeCue(geometry, options, Error(40))).angle_rad);
+  }
+  profile.caution_speed_factor = 0;
+  EXPECT_THROW(CuePerception(geometry, profile, 1), wf::InputError);
 }
 
 }  // namespace

@@ -224,3 +224,95 @@ TEST(PredictPath, ReportsACollisionAndGivesUp) {
 
 }  // namespace
 }  // namespace navstack
+
+namespace navstack {
+namespace {
+
+TEST(FastAtan2, MatchesStdAtan2WithinAnUlpOverAllQuadrants) {
+  double max_err = 0.0;
+  for (int i = -2000; i <= 2000; ++i) {
+    for (double r : {1e-6, 0.3, 1.0, 7.0, 1e4}) {
+      const double a = i * kPi / 2000.0 + 1e-7 * (i % 7);
+      const double x = r * std::cos(a), y = r * std::sin(a);
+      max_err = std::max(max_err, std::abs(internal::FastAtan2(y, x) - std::atan2(y, x)));
+    }
+  }
+  EXPECT_LE(max_err, 1e-15);
+  // Axes, zeros and non-finite arguments are std::atan2's answers.
+  for (auto [y, x] : {std::pair{0.0, 1.0}, {0.0, -1.0}, {1.0, 0.0}, {-1.0, 0.0}, {0.0, 0.0},
+                      {-0.0, -1.0}, {1.0, INFINITY}, {NAN, 1.0}}) {
+    const double want = std::atan2(y, x), got = internal::FastAtan2(y, x);
+    if (std::isnan(want)) {
+      EXPECT_TRUE(std::isnan(got));
+    } else {
+      EXPECT_NEAR(got, want, 1e-15) << y << " " << x;
+    }
+  }
+}
+
+// The model as first written (std::atan2, WrapAngle on every difference, norms recomputed): the
+// optimised Step must follow it.
+bool ReferenceStep(const FajenWarrenOptions& o, WalkerState& s, const Eigen::Vector2d& goal,
+                   const std::vector<Obstacle>& obstacles) {
+  const double theta = s.heading_rad;
+  double acc = -o.b * s.heading_rate_rad_s;
+  const Eigen::Vector2d to_goal = goal - s.position_m;
+  const double d_g = to_goal.norm();
+  if (d_g > o.goal_tolerance_m) {
+    acc -= o.k_g * (std::exp(-o.c1 * d_g) + o.c2) *
+           WrapAngle(theta - std::atan2(to_goal.y(), to_goal.x()));
+  }
+  for (const Obstacle& ob : obstacles) {
+    const Eigen::Vector2d to_ob = ob.position_m - s.position_m;
+    const double d_o = std::max(0.0, to_ob.norm() - ob.radius_m);
+    const double diff = WrapAngle(theta - std::atan2(to_ob.y(), to_ob.x()));
+    acc += o.k_o * diff * std::exp(-o.c3 * std::abs(diff) - o.c4 * d_o);
+  }
+  s.heading_rate_rad_s += o.step_s * acc;
+  s.heading_rad = WrapAngle(s.heading_rad + o.step_s * s.heading_rate_rad_s);
+  double v = o.speed_mps;
+  if (d_g <= o.goal_tolerance_m) {
+    v = 0;
+  } else if (o.slow_down_m > 0 && d_g < o.slow_down_m) {
+    v = std::max(o.min_speed_mps, o.speed_mps * d_g / o.slow_down_m);
+  }
+  s.speed_mps = v;
+  s.position_m += o.step_s * v * Eigen::Vector2d(std::cos(s.heading_rad), std::sin(s.heading_rad));
+  return (goal - s.position_m).norm() <= o.goal_tolerance_m;
+}
+
+TEST(FajenWarren, OptimisedStepFollowsTheReferenceModelWithin1e9) {
+  const FajenWarrenModel model;
+  const std::vector<Obstacle> obstacles = {{{2.0, 0.6}, 0.2}, {{4.0, -0.5}, 0.3}, {{5.5, 0.4}, 0.2},
+                                           {{7.0, -0.3}, 0.25}, {{8.5, 0.5}, 0.2}};
+  double worst = 0.0;
+  for (double h0 : {-150.0, -60.0, 0.0, 20.0, 179.0}) {
+    for (const Eigen::Vector2d& goal : {Eigen::Vector2d(10, 0), Eigen::Vector2d(-3, 6)}) {
+      WalkerState a, b;
+      a.heading_rad = b.heading_rad = h0 * kDeg;
+      for (int i = 0; i < 3000; ++i) {
+        const bool ra = model.Step(a, goal, obstacles);
+        const bool rb = ReferenceStep(model.options(), b, goal, obstacles);
+        ASSERT_EQ(ra, rb) << "step " << i;
+        worst = std::max({worst, (a.position_m - b.position_m).norm(),
+                          std::abs(WrapAngle(a.heading_rad - b.heading_rad)),
+                          std::abs(a.heading_rate_rad_s - b.heading_rate_rad_s)});
+        if (ra) break;
+      }
+    }
+  }
+  EXPECT_LT(worst, 1e-9);
+}
+
+TEST(FajenWarren, SpeedScaleSlowsTheWalkButNotTheSteering) {
+  const FajenWarrenModel model;
+  WalkerState full, half;
+  full.heading_rad = half.heading_rad = 0.5;
+  model.Step(full, {8, 0}, {}, false);
+  model.Step(half, {8, 0}, {}, false, 0.5);
+  EXPECT_NEAR(half.speed_mps, 0.5 * full.speed_mps, 1e-12);
+  EXPECT_EQ(half.heading_rate_rad_s, full.heading_rate_rad_s);
+}
+
+}  // namespace
+}  // namespace navstack

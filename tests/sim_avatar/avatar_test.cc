@@ -3,12 +3,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iostream>
 #include <numbers>
 
 #include "belt_model/cue_policy.h"
 #include "common/error.h"
 #include "sim/sim_belt.h"
 #include "tests/sim_avatar/avatar_world.h"
+#include "tests/sim_avatar/guided_walk.h"
 #include "tests/support/test_support.h"
 
 namespace sim {
@@ -18,104 +20,26 @@ using std::chrono::milliseconds;
 using std::chrono::nanoseconds;
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-// The point `ahead_m` along `route` past the route point closest to `p` (pure pursuit).
-Eigen::Vector2d Carrot(const std::vector<Eigen::Vector2d>& route, const Eigen::Vector2d& p,
-                       double ahead_m) {
-  double best = 1e9, best_s = 0, s = 0;
-  for (size_t i = 0; i + 1 < route.size(); ++i) {
-    const Eigen::Vector2d a = route[i], ab = route[i + 1] - route[i];
-    const double len = ab.norm();
-    const double t = std::clamp((p - a).dot(ab) / (len * len), 0.0, 1.0);
-    const double d = (a + t * ab - p).norm();
-    if (d < best) {
-      best = d;
-      best_s = s + t * len;
-    }
-    s += len;
-  }
-  double target = std::min(best_s + ahead_m, s);
-  for (size_t i = 0; i + 1 < route.size(); ++i) {
-    const double len = (route[i + 1] - route[i]).norm();
-    if (target <= len) return route[i] + target / len * (route[i + 1] - route[i]);
-    target -= len;
-  }
-  return route.back();
-}
+// The route: along the corridor's right half, a stop-and-turn in front of the 1 m door (centre
+// (5.5, 1.05)), through it on its normal and on to a point inside the room.
+const std::vector<Eigen::Vector2d> kDoorRoute = {
+    {1.0, -0.6}, {5.5, -0.6}, {5.5, 1.05}, {5.5, 2.2}, {6.5, 2.8}};
 
-// Guidance of the test route: pure pursuit 1.5 m ahead, a stop 0.3 m before sharp corners.
-constexpr double kCarrotAheadM = 1.5;
-constexpr double kCornerStopM = 0.3;
-
-struct GuidedRun {
-  std::vector<Collision> collisions;
-  Eigen::Vector2d final_position_m;
-  double max_y_m = -1e9;
-  long commands = 0;
-  bool stopped = false;
-};
-
-// The avatar walks `route` guided by the nearest-motor policy computed from its true pose at 30 Hz.
-GuidedRun WalkRoute(const std::vector<Eigen::Vector2d>& route, double heading_rad, uint32_t seed,
-                    double sigma_deg = 10.0, double max_s = 40.0) {
+sim_test::GuidedRun WalkDoorRoute(uint32_t seed, double sigma_deg) {
   AvatarOptions options;
   MjModelPtr model = LoadModelFromString(InjectAvatar(sim_test::kCorridorAndRoom, options));
-  MjDataPtr data = MakeData(*model);
-  belt_model::BeltGeometry geometry;
   belt_model::UserProfile profile;  // defaults: 10 deg error, 0.4 s latency, 1.2 m/s
   profile.single_motor_sigma_deg = sigma_deg;
-  Avatar avatar(*model, *data, options, geometry, profile, seed, {route.front(), heading_rad});
-  SimBelt belt(avatar);
-  belt_model::CuePolicyOptions policy_options;
-  policy_options.encoding = belt_model::CueEncoding::kNearestMotor;
-  belt_model::CuePolicy policy(geometry, policy_options);
-  GuidedRun run;
-  const nanoseconds period = milliseconds(1000) / 30;
-  nanoseconds next_cue{0};
-  // Guidance as the stack gives it at sharp corners: stop the walker on the corner, then cue the
-  // new leg (the person turns on the spot for a sharp cue). `leg` is the route point the carrot
-  // follows from.
-  size_t leg = 0;
-  bool halting = false;
-  while (avatar.time() < std::chrono::duration_cast<nanoseconds>(std::chrono::duration<double>(max_s))) {
-    if (avatar.time() >= next_cue) {
-      const AvatarPose pose = avatar.pose();
-      const std::vector<Eigen::Vector2d> rest(route.begin() + leg, route.end());
-      const Eigen::Vector2d to = Carrot(rest, pose.position_m, kCarrotAheadM) - pose.position_m;
-      belt_model::CueRequest request;
-      request.heading_error_rad = navstack::WrapAngle(std::atan2(to.y(), to.x()) - pose.heading_rad);
-      const bool at_goal = (route.back() - pose.position_m).norm() < 0.4;
-      if (!halting && leg + 2 < route.size() &&
-          (route[leg + 1] - pose.position_m).norm() < kCornerStopM) {
-        const Eigen::Vector2d in = route[leg + 1] - route[leg], out = route[leg + 2] - route[leg + 1];
-        const double turn = std::abs(navstack::WrapAngle(std::atan2(out.y(), out.x()) -
-                                                         std::atan2(in.y(), in.x())));
-        ++leg;
-        halting = turn > 60 * kDeg;
-      }
-      if (halting && pose.speed_mps < 1e-6 && !avatar.perception().walking()) halting = false;
-      request.stop = at_goal || halting;
-      policy.Drive(belt, request, avatar.time());
-      belt.Poll(avatar.time());
-      next_cue += period;
-      if (at_goal && pose.speed_mps < 1e-6 && !avatar.perception().walking()) {
-        run.stopped = true;
-        break;
-      }
-    }
-    avatar.Step();
-    run.max_y_m = std::max(run.max_y_m, avatar.pose().position_m.y());
-  }
-  run.collisions = avatar.collisions();
-  run.final_position_m = avatar.pose().position_m;
-  run.commands = belt.commands_sent();
-  return run;
+  sim_test::GuideOptions guide;  // nearest-motor policy, cues from the true pose at 30 Hz
+  guide.door_point = 2;
+  guide.assumed_latency_s = 0.4;
+  guide.door_caution = true;
+  guide.door_carrot_ahead_m = 0.8;
+  guide.max_s = 40.0;
+  return sim_test::WalkRoute(*model, kDoorRoute, 0.0, profile, seed, guide, options);
 }
 
-// The route: along the corridor's right half, a stop-and-turn in front of the 1 m door, through it
-// and on to a point inside the room.
-const std::vector<Eigen::Vector2d> kDoorRoute = {{1.0, -0.6}, {5.5, -0.6}, {5.5, 2.2}, {6.5, 2.8}};
-
-bool Succeeded(const GuidedRun& run) {
+bool Succeeded(const sim_test::GuidedRun& run) {
   return run.collisions.empty() && run.stopped &&
          (run.final_position_m - kDoorRoute.back()).norm() < 0.6 && run.final_position_m.y() > 1.5;
 }
@@ -123,7 +47,7 @@ bool Succeeded(const GuidedRun& run) {
 TEST(Avatar, WalksFromTheCorridorThroughTheDoorIntoTheRoomWithoutCollision) {
   // A user who localises the motors well (3 degrees): every run gets through.
   for (uint32_t seed = 1; seed <= 10; ++seed) {
-    const GuidedRun run = WalkRoute(kDoorRoute, 0.0, seed, /*sigma_deg=*/3.0);
+    const sim_test::GuidedRun run = WalkDoorRoute(seed, /*sigma_deg=*/3.0);
     EXPECT_TRUE(run.collisions.empty())
         << "seed " << seed << ": hit " << run.collisions.front().geom << " at "
         << run.collisions.front().position_m.transpose();
@@ -136,12 +60,13 @@ TEST(Avatar, WalksFromTheCorridorThroughTheDoorIntoTheRoomWithoutCollision) {
 }
 
 TEST(Avatar, TheDefaultUserGetsThroughTheDoorMostOfTheTime) {
-  // With the default 10 degree localisation error the nearest-motor cue (edge motor at 75 degrees,
-  // 0.4 s latency) leaves little margin in a 1 m door: 14 of these 20 seeds succeed; the others
-  // brush a door jamb. This pins the figure so that policy or model changes that move it show up.
+  // With the default 10 degree localisation error, the guide's stops ahead of the reaction time,
+  // caution (slow) cues near the door and the person's turn on the spot from standing bring most
+  // seeds through the 1 m door; the rest brush a jamb. Pinned so that changes that move it show up.
   int ok = 0;
-  for (uint32_t seed = 1; seed <= 20; ++seed) ok += Succeeded(WalkRoute(kDoorRoute, 0.0, seed));
-  EXPECT_GE(ok, 12);
+  for (uint32_t seed = 1; seed <= 20; ++seed) ok += Succeeded(WalkDoorRoute(seed, 10.0));
+  std::cout << "default user, inline door: " << ok << " / 20\n";
+  EXPECT_GE(ok, 16);
 }
 
 constexpr char kWallAhead[] = R"(
