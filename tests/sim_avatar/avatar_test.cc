@@ -34,7 +34,9 @@ sim_test::GuidedRun WalkDoorRoute(uint32_t seed, double sigma_deg) {
   guide.door_point = 2;
   guide.assumed_latency_s = 0.4;
   guide.door_caution = true;
-  guide.door_carrot_ahead_m = 0.8;
+  guide.door_carrot_ahead_m = 1.0;
+  guide.door_zone_m = 2.5;
+  guide.corner_stop_m = 0.0;
   guide.max_s = 40.0;
   return sim_test::WalkRoute(*model, kDoorRoute, 0.0, profile, seed, guide, options);
 }
