@@ -9,6 +9,13 @@
 
 #include "common/error.h"
 
+#if defined(__x86_64__) && defined(__GLIBC__) && defined(__SSE2__)
+#define WF_FW_LIBMVEC 1
+#include <emmintrin.h>
+#else
+#define WF_FW_LIBMVEC 0
+#endif
+
 namespace navstack {
 namespace {
 
@@ -34,37 +41,32 @@ double WrapAngle(double angle_rad) {
 
 namespace internal {
 
-// Cephes' atan (S. Moshier): the ratio is reduced to [0, 1] by swapping the legs, then to
-// |t| <= tan(pi/8) by atan z = pi/4 + atan((z - 1) / (z + 1)); a rational P(t^2)/Q(t^2) of degree
-// 4/5 gives atan t to about 1 ulp. The pi/2 and pi/4 constants carry their low bits (kMoreBits) so
-// the reconstruction loses nothing. Tested against std::atan2 in tests/navstack_fw.
-double FastAtan2(double y, double x) {
-  constexpr double kPi = std::numbers::pi;
-  constexpr double kPiOver2 = std::numbers::pi / 2;
-  constexpr double kPiOver4 = std::numbers::pi / 4;
-  constexpr double kMoreBits = 6.123233995736765886130e-17;  // pi/2 - double(pi/2)
-  const double ax = std::abs(x), ay = std::abs(y);
-  const bool swap = ay > ax;
-  const double num = swap ? ax : ay, den = swap ? ay : ax;
-  if (!(den > 0) || !std::isfinite(den)) return std::atan2(y, x);  // zeros, inf, NaN
-  const double z = num / den;  // [0, 1]
-  double t = z, a = 0.0;
-  if (z > 0.41421356237309504880) {  // tan(pi/8)
-    t = (z - 1.0) / (z + 1.0);
-    a = kPiOver4 + 0.5 * kMoreBits;
+#if WF_FW_LIBMVEC
+// glibc's vector math library (libmvec, the x86-64 vector function ABI; pulled in by libm's linker
+// script): two atan2 / exp per call, within 4 ulp of the scalar functions.
+extern "C" __m128d _ZGVbN2vv_atan2(__m128d y, __m128d x);
+extern "C" __m128d _ZGVbN2v_exp(__m128d x);
+
+void Atan2Pairs(const double* y, const double* x, double* out, int n) {
+  int i = 0;
+  for (; i + 1 < n; i += 2) {
+    _mm_storeu_pd(out + i, _ZGVbN2vv_atan2(_mm_loadu_pd(y + i), _mm_loadu_pd(x + i)));
   }
-  const double zz = t * t;
-  const double p = (((-8.750608600031904122785e-1 * zz - 1.615753718733365076637e1) * zz -
-                     7.500855792314704667340e1) * zz - 1.228866684490136173410e2) * zz -
-                   6.485021904942025371773e1;
-  const double q = ((((zz + 2.485846490142306297962e1) * zz + 1.650270098316988542046e2) * zz +
-                     4.328810604912902668951e2) * zz + 4.853903996359136964868e2) * zz +
-                   1.945506571482613964425e2;
-  a += t + t * zz * p / q;
-  if (swap) a = (kPiOver2 - a) + kMoreBits;
-  if (x < 0) a = (kPi - a) + 2.0 * kMoreBits;
-  return std::signbit(y) ? -a : a;
+  if (i < n) out[i] = std::atan2(y[i], x[i]);
 }
+void ExpPairs(const double* x, double* out, int n) {
+  int i = 0;
+  for (; i + 1 < n; i += 2) _mm_storeu_pd(out + i, _ZGVbN2v_exp(_mm_loadu_pd(x + i)));
+  if (i < n) out[i] = std::exp(x[i]);
+}
+#else
+void Atan2Pairs(const double* y, const double* x, double* out, int n) {
+  for (int i = 0; i < n; ++i) out[i] = std::atan2(y[i], x[i]);
+}
+void ExpPairs(const double* x, double* out, int n) {
+  for (int i = 0; i < n; ++i) out[i] = std::exp(x[i]);
+}
+#endif
 
 }  // namespace internal
 
@@ -126,7 +128,7 @@ double FajenWarrenModel::HeadingAcceleration(const WalkerState& state, const Eig
 }
 
 // The hot loop of every use (avatar, prediction): one sqrt and one atan2 per goal and obstacle, one
-// exp for both obstacle decays. The heading lies in (-pi, pi] after every Step, so differences need
+// exp for both obstacle decays, the obstacles' atan2 and exp two at a time. The heading lies in (-pi, pi] after every Step, so differences need
 // one correction (WrapDifference); a heading set from outside is wrapped once here.
 double FajenWarrenModel::Acceleration(const WalkerState& state, const Eigen::Vector2d& to_goal,
                                       double d_g, std::span<const Obstacle> obstacles) const {
@@ -135,17 +137,32 @@ double FajenWarrenModel::Acceleration(const WalkerState& state, const Eigen::Vec
   double acc = -o.b * state.heading_rate_rad_s;
   // Inside the tolerance the goal's bearing is meaningless; the walker only damps its turning.
   if (d_g > o.goal_tolerance_m) {
-    const double psi_g = internal::FastAtan2(to_goal.y(), to_goal.x());
+    const double psi_g = std::atan2(to_goal.y(), to_goal.x());
     acc -= GoalStiffness(d_g) * WrapDifference(theta, psi_g);
   }
+  // Obstacles in blocks, so that atan2 and exp run two at a time (internal::Atan2Pairs).
   const double x = state.position_m.x(), y = state.position_m.y();
-  for (const Obstacle& ob : obstacles) {
-    const double dx = ob.position_m.x() - x, dy = ob.position_m.y() - y;
-    const double centre = std::sqrt(dx * dx + dy * dy);
-    if (centre <= 0) continue;
-    const double d_o = std::max(0.0, centre - ob.radius_m);
-    const double diff = WrapDifference(theta, internal::FastAtan2(dy, dx));
-    acc += o.k_o * diff * std::exp(-o.c3 * std::abs(diff) - o.c4 * d_o);
+  constexpr int kBlock = 8;
+  double dx[kBlock], dy[kBlock], d_o[kBlock], psi[kBlock], diff[kBlock], arg[kBlock], decay[kBlock];
+  for (size_t first = 0; first < obstacles.size(); first += kBlock) {
+    int n = 0;
+    for (size_t i = first; i < obstacles.size() && i < first + kBlock; ++i) {
+      const Obstacle& ob = obstacles[i];
+      const double ox = ob.position_m.x() - x, oy = ob.position_m.y() - y;
+      const double centre = std::sqrt(ox * ox + oy * oy);
+      if (centre <= 0) continue;
+      dx[n] = ox;
+      dy[n] = oy;
+      d_o[n] = std::max(0.0, centre - ob.radius_m);
+      ++n;
+    }
+    internal::Atan2Pairs(dy, dx, psi, n);
+    for (int i = 0; i < n; ++i) {
+      diff[i] = WrapDifference(theta, psi[i]);
+      arg[i] = -o.c3 * std::abs(diff[i]) - o.c4 * d_o[i];
+    }
+    internal::ExpPairs(arg, decay, n);
+    for (int i = 0; i < n; ++i) acc += o.k_o * diff[i] * decay[i];
   }
   return acc;
 }

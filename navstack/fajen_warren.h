@@ -58,10 +58,11 @@ struct WalkerState {
 double WrapAngle(double angle_rad);
 
 namespace internal {
-// atan2 for finite arguments by Cephes' rational approximation: within 1e-15 rad of std::atan2 (the
-// test checks 2e-16 over a dense grid) at about half its cost; non-finite or zero arguments fall back
-// to std::atan2. Exposed for the test.
-double FastAtan2(double y, double x);
+// out[i] = atan2(y[i], x[i]) and out[i] = exp(x[i]) for i < n, two at a time with glibc's vector
+// math library on x86-64 (within 4 ulp of std::atan2 / std::exp; the test checks 1e-15), else the
+// scalar functions. Exposed for the test.
+void Atan2Pairs(const double* y, const double* x, double* out, int n);
+void ExpPairs(const double* x, double* out, int n);
 }  // namespace internal
 
 class FajenWarrenModel {

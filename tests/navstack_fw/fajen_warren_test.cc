@@ -228,26 +228,35 @@ TEST(PredictPath, ReportsACollisionAndGivesUp) {
 namespace navstack {
 namespace {
 
-TEST(FastAtan2, MatchesStdAtan2WithinAnUlpOverAllQuadrants) {
-  double max_err = 0.0;
+TEST(VectorMath, PairsMatchTheScalarFunctionsWithinAFewUlp) {
+  std::vector<double> xs, ys, args;
   for (int i = -2000; i <= 2000; ++i) {
     for (double r : {1e-6, 0.3, 1.0, 7.0, 1e4}) {
       const double a = i * kPi / 2000.0 + 1e-7 * (i % 7);
-      const double x = r * std::cos(a), y = r * std::sin(a);
-      max_err = std::max(max_err, std::abs(internal::FastAtan2(y, x) - std::atan2(y, x)));
+      xs.push_back(r * std::cos(a));
+      ys.push_back(r * std::sin(a));
+      args.push_back(-0.01 * i - 1e-3 * r);
     }
   }
-  EXPECT_LE(max_err, 1e-15);
-  // Axes, zeros and non-finite arguments are std::atan2's answers.
-  for (auto [y, x] : {std::pair{0.0, 1.0}, {0.0, -1.0}, {1.0, 0.0}, {-1.0, 0.0}, {0.0, 0.0},
-                      {-0.0, -1.0}, {1.0, INFINITY}, {NAN, 1.0}}) {
-    const double want = std::atan2(y, x), got = internal::FastAtan2(y, x);
-    if (std::isnan(want)) {
-      EXPECT_TRUE(std::isnan(got));
-    } else {
-      EXPECT_NEAR(got, want, 1e-15) << y << " " << x;
-    }
+  // Axes and signed zeros too; odd n exercises the scalar tail.
+  for (auto [y, x] : {std::pair{0.0, 1.0}, {0.0, -1.0}, {1.0, 0.0}, {-1.0, 0.0}, {-0.0, -1.0},
+                      {0.5, 0.5}}) {
+    xs.push_back(x);
+    ys.push_back(y);
+    args.push_back(0.0);
   }
+  const int n = static_cast<int>(xs.size());
+  ASSERT_EQ(n % 2, 1);
+  std::vector<double> psi(n), e(n);
+  internal::Atan2Pairs(ys.data(), xs.data(), psi.data(), n);
+  internal::ExpPairs(args.data(), e.data(), n);
+  double max_atan = 0.0, max_exp = 0.0;
+  for (int i = 0; i < n; ++i) {
+    max_atan = std::max(max_atan, std::abs(psi[i] - std::atan2(ys[i], xs[i])));
+    max_exp = std::max(max_exp, std::abs(e[i] - std::exp(args[i])) / std::exp(args[i]));
+  }
+  EXPECT_LE(max_atan, 1e-15);
+  EXPECT_LE(max_exp, 1e-15);
 }
 
 // The model as first written (std::atan2, WrapAngle on every difference, norms recomputed): the
@@ -283,8 +292,10 @@ bool ReferenceStep(const FajenWarrenOptions& o, WalkerState& s, const Eigen::Vec
 
 TEST(FajenWarren, OptimisedStepFollowsTheReferenceModelWithin1e9) {
   const FajenWarrenModel model;
-  const std::vector<Obstacle> obstacles = {{{2.0, 0.6}, 0.2}, {{4.0, -0.5}, 0.3}, {{5.5, 0.4}, 0.2},
-                                           {{7.0, -0.3}, 0.25}, {{8.5, 0.5}, 0.2}};
+  // 11 obstacles: more than one block of 8, an odd count in the last block.
+  std::vector<Obstacle> obstacles = {{{2.0, 0.6}, 0.2}, {{4.0, -0.5}, 0.3}, {{5.5, 0.4}, 0.2},
+                                     {{7.0, -0.3}, 0.25}, {{8.5, 0.5}, 0.2}};
+  for (int i = 0; i < 6; ++i) obstacles.push_back({{-4.0 + 2.5 * i, 3.0 + 0.3 * i}, 0.1 * i});
   double worst = 0.0;
   for (double h0 : {-150.0, -60.0, 0.0, 20.0, 179.0}) {
     for (const Eigen::Vector2d& goal : {Eigen::Vector2d(10, 0), Eigen::Vector2d(-3, 6)}) {
