@@ -8,5 +8,5 @@ wayfinder_test(NAME sim_avatar_building_test
   LIBS wf_avatar_guide wayfinder::sim wayfinder::worlds opencv_imgcodecs opencv_imgproc)
 wayfinder_test(NAME sim_avatar_render_test
   SOURCES avatar_render_test.cc
-  LIBS wayfinder::sim
+  LIBS wf_avatar_guide wayfinder::sim opencv_imgcodecs opencv_imgproc
   LABELS egl)
