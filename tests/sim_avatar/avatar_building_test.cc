@@ -1,5 +1,10 @@
 // The avatar in generated buildings: guided by the nearest-motor policy from its true pose, it walks
 // from a corridor through a door to a point inside a room, without collision.
+//
+// Four generated floors (double, L, T, loop), three rooms each, two starts per room (standing at the
+// anchor; walking from a corridor point 3 m before the anchor's foot) = 24 routes. Environment for
+// longer runs: WF_DOOR_SEEDS=N walks every route with N seeds in the default-user test (2 by
+// default); WF_DOOR_TRACE_DIR=dir writes a plan crop with the trace of every failed walk.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -39,26 +44,14 @@ Outcome Judge(const DoorRoute& route, const GuidedRun& run) {
 }
 
 GuideOptions DoorGuide(const DoorRoute& route) {
-  GuideOptions g;
+  GuideOptions g;  // the tuned defaults: stops ahead of the reaction time, caution at the door
   g.door_point = route.door_point;
-  g.assumed_latency_s = 0.4;
-  g.door_caution = true;
-  g.door_carrot_ahead_m = 1.0;
-  g.door_zone_m = 2.5;
-  g.corner_stop_m = 0.0;
-  if (const char* v = std::getenv("WF_GUIDE_LATENCY")) g.assumed_latency_s = std::atof(v);
-  if (const char* v = std::getenv("WF_GUIDE_DOOR_AHEAD")) g.door_carrot_ahead_m = std::atof(v);
-  if (const char* v = std::getenv("WF_GUIDE_AHEAD")) g.carrot_ahead_m = std::atof(v);
-  if (const char* v = std::getenv("WF_GUIDE_CAUTION")) g.door_caution = std::atoi(v) != 0;
-  if (const char* v = std::getenv("WF_GUIDE_CORNER")) g.corner_stop_m = std::atof(v);
-  if (const char* v = std::getenv("WF_GUIDE_ZONE")) g.door_zone_m = std::atof(v);
   return g;
 }
 
 belt_model::UserProfile StandingUser(const DoorRoute& route) {
   belt_model::UserProfile p;  // defaults: 10 degree localisation error, 0.4 s latency, 1.2 m/s
   p.starts_walking = !route.from_anchor;  // at the anchor the person stands and waits for a cue
-  if (const char* v = std::getenv("WF_USER_SIGMA")) p.single_motor_sigma_deg = std::atof(v);
   return p;
 }
 

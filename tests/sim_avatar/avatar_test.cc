@@ -32,11 +32,6 @@ sim_test::GuidedRun WalkDoorRoute(uint32_t seed, double sigma_deg) {
   profile.single_motor_sigma_deg = sigma_deg;
   sim_test::GuideOptions guide;  // nearest-motor policy, cues from the true pose at 30 Hz
   guide.door_point = 2;
-  guide.assumed_latency_s = 0.4;
-  guide.door_caution = true;
-  guide.door_carrot_ahead_m = 1.0;
-  guide.door_zone_m = 2.5;
-  guide.corner_stop_m = 0.0;
   guide.max_s = 40.0;
   return sim_test::WalkRoute(*model, kDoorRoute, 0.0, profile, seed, guide, options);
 }

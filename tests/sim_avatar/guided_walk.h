@@ -25,19 +25,20 @@
 
 namespace sim_test {
 
+// Defaults: what the door walks in generated buildings were tuned to (avatar_building_test.cc).
 struct GuideOptions {
   double cue_rate_hz = 30.0;
   double carrot_ahead_m = 1.5;
   double sharp_turn_deg = 60.0;
-  double corner_stop_m = 0.3;
-  double assumed_latency_s = 0.0;  // 0: no anticipation of the reaction time
+  double corner_stop_m = 0.0;      // stop this far before a sharp corner, plus the reaction distance
+  double assumed_latency_s = 0.4;  // the guide's estimate of the person's reaction time (0: none)
   double goal_radius_m = 0.4;
   double max_s = 60.0;
   // Index of the route point at the door's gap centre (-1: no door handling).
   int door_point = -1;
-  double door_zone_m = 1.5;
-  double door_carrot_ahead_m = 1.5;
-  bool door_caution = false;
+  double door_zone_m = 2.5;          // within this of the gap centre:
+  double door_carrot_ahead_m = 1.0;  //   the pursuit's look-ahead
+  bool door_caution = true;          //   cues ask for caution (the person slows down)
   belt_model::CuePolicyOptions policy;  // nearest motor by default
 };
 
@@ -47,7 +48,6 @@ struct GuidedRun {
   long commands = 0;
   bool stopped = false;  // stopped at the goal before max_s
   double duration_s = 0.0;
-  double min_wall_gap_m = 1e9;  // not measured here (see the tests)
   std::vector<Eigen::Vector2d> trace_m;  // position every 0.1 s
 };
 
