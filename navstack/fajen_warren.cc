@@ -9,6 +9,13 @@
 
 #include "common/error.h"
 
+#if defined(__x86_64__) && defined(__GLIBC__) && defined(__SSE2__)
+#define WF_FW_LIBMVEC 1
+#include <emmintrin.h>
+#else
+#define WF_FW_LIBMVEC 0
+#endif
+
 namespace navstack {
 namespace {
 
@@ -31,6 +38,54 @@ double WrapAngle(double angle_rad) {
   a -= kPi;  // now in [-pi, pi)
   return a == -kPi ? kPi : a;
 }
+
+namespace internal {
+
+#if WF_FW_LIBMVEC
+// glibc's vector math library (libmvec, the x86-64 vector function ABI; pulled in by libm's linker
+// script): two atan2 / exp per call, within 4 ulp of the scalar functions.
+extern "C" __m128d _ZGVbN2vv_atan2(__m128d y, __m128d x);
+extern "C" __m128d _ZGVbN2v_exp(__m128d x);
+
+void Atan2Pairs(const double* y, const double* x, double* out, int n) {
+  int i = 0;
+  for (; i + 1 < n; i += 2) {
+    _mm_storeu_pd(out + i, _ZGVbN2vv_atan2(_mm_loadu_pd(y + i), _mm_loadu_pd(x + i)));
+  }
+  if (i < n) out[i] = std::atan2(y[i], x[i]);
+}
+void ExpPairs(const double* x, double* out, int n) {
+  int i = 0;
+  for (; i + 1 < n; i += 2) _mm_storeu_pd(out + i, _ZGVbN2v_exp(_mm_loadu_pd(x + i)));
+  if (i < n) out[i] = std::exp(x[i]);
+}
+#else
+void Atan2Pairs(const double* y, const double* x, double* out, int n) {
+  for (int i = 0; i < n; ++i) out[i] = std::atan2(y[i], x[i]);
+}
+void ExpPairs(const double* x, double* out, int n) {
+  for (int i = 0; i < n; ++i) out[i] = std::exp(x[i]);
+}
+#endif
+
+}  // namespace internal
+
+namespace {
+
+// theta - psi for theta in (-pi, pi] and psi in [-pi, pi] (atan2's range), wrapped to (-pi, pi]
+// with one correction instead of WrapAngle's fmod.
+double WrapDifference(double theta, double psi) {
+  constexpr double kPi = std::numbers::pi;
+  double d = theta - psi;
+  if (d > kPi) {
+    d -= 2.0 * kPi;
+  } else if (d <= -kPi) {
+    d += 2.0 * kPi;
+  }
+  return d;
+}
+
+}  // namespace
 
 void FajenWarrenOptions::Validate() const {
   constexpr const char* p = "fajen_warren";
@@ -68,40 +123,71 @@ double FajenWarrenModel::SpeedAt(double goal_distance_m) const {
 
 double FajenWarrenModel::HeadingAcceleration(const WalkerState& state, const Eigen::Vector2d& goal_m,
                                              std::span<const Obstacle> obstacles) const {
-  const FajenWarrenOptions& o = options_;
-  const double theta = state.heading_rad;
-  double acc = -o.b * state.heading_rate_rad_s;
   const Eigen::Vector2d to_goal = goal_m - state.position_m;
-  const double d_g = to_goal.norm();
+  return Acceleration(state, to_goal, to_goal.norm(), obstacles);
+}
+
+// The hot loop of every use (avatar, prediction): one sqrt and one atan2 per goal and obstacle, one
+// exp for both obstacle decays, the obstacles' atan2 and exp two at a time. The heading lies in (-pi, pi] after every Step, so differences need
+// one correction (WrapDifference); a heading set from outside is wrapped once here.
+double FajenWarrenModel::Acceleration(const WalkerState& state, const Eigen::Vector2d& to_goal,
+                                      double d_g, std::span<const Obstacle> obstacles) const {
+  const FajenWarrenOptions& o = options_;
+  const double theta = WrapAngle(state.heading_rad);
+  double acc = -o.b * state.heading_rate_rad_s;
   // Inside the tolerance the goal's bearing is meaningless; the walker only damps its turning.
   if (d_g > o.goal_tolerance_m) {
     const double psi_g = std::atan2(to_goal.y(), to_goal.x());
-    acc -= GoalStiffness(d_g) * WrapAngle(theta - psi_g);
+    acc -= GoalStiffness(d_g) * WrapDifference(theta, psi_g);
   }
-  for (const Obstacle& ob : obstacles) {
-    const Eigen::Vector2d to_ob = ob.position_m - state.position_m;
-    const double centre = to_ob.norm();
-    if (centre <= 0) continue;
-    const double d_o = std::max(0.0, centre - ob.radius_m);
-    const double diff = WrapAngle(theta - std::atan2(to_ob.y(), to_ob.x()));
-    acc += o.k_o * diff * std::exp(-o.c3 * std::abs(diff) - o.c4 * d_o);
+  // Obstacles in blocks, so that atan2 and exp run two at a time (internal::Atan2Pairs).
+  const double x = state.position_m.x(), y = state.position_m.y();
+  constexpr int kBlock = 8;
+  double dx[kBlock], dy[kBlock], d_o[kBlock], psi[kBlock], diff[kBlock], arg[kBlock], decay[kBlock];
+  for (size_t first = 0; first < obstacles.size(); first += kBlock) {
+    int n = 0;
+    for (size_t i = first; i < obstacles.size() && i < first + kBlock; ++i) {
+      const Obstacle& ob = obstacles[i];
+      const double ox = ob.position_m.x() - x, oy = ob.position_m.y() - y;
+      const double centre = std::sqrt(ox * ox + oy * oy);
+      if (centre <= 0) continue;
+      dx[n] = ox;
+      dy[n] = oy;
+      d_o[n] = std::max(0.0, centre - ob.radius_m);
+      ++n;
+    }
+    internal::Atan2Pairs(dy, dx, psi, n);
+    for (int i = 0; i < n; ++i) {
+      diff[i] = WrapDifference(theta, psi[i]);
+      arg[i] = -o.c3 * std::abs(diff[i]) - o.c4 * d_o[i];
+    }
+    internal::ExpPairs(arg, decay, n);
+    for (int i = 0; i < n; ++i) acc += o.k_o * diff[i] * decay[i];
   }
   return acc;
 }
 
 bool FajenWarrenModel::Step(WalkerState& state, const Eigen::Vector2d& goal_m,
                             std::span<const Obstacle> obstacles, bool stop) const {
+  return Step(state, goal_m, obstacles, stop, 1.0);
+}
+
+bool FajenWarrenModel::Step(WalkerState& state, const Eigen::Vector2d& goal_m,
+                            std::span<const Obstacle> obstacles, bool stop,
+                            double speed_scale) const {
   // Semi-implicit (symplectic) Euler: the rate is updated first and the new rate moves the heading.
   // For the linearised goal term it is stable for dt < 2/sqrt(k) and damps like the continuous
   // system at 100 Hz; the obstacle term is a bounded repulsion, so no adaptive step is needed.
   const double dt = options_.step_s;
-  const double d_g = (goal_m - state.position_m).norm();
-  state.heading_rate_rad_s += dt * HeadingAcceleration(state, goal_m, obstacles);
+  const Eigen::Vector2d to_goal = goal_m - state.position_m;
+  const double d_g = to_goal.norm();
+  state.heading_rate_rad_s += dt * Acceleration(state, to_goal, d_g, obstacles);
   state.heading_rad = WrapAngle(state.heading_rad + dt * state.heading_rate_rad_s);
-  state.speed_mps = stop ? 0.0 : SpeedAt(d_g);
+  state.speed_mps = stop ? 0.0 : std::clamp(speed_scale, 0.0, 1.0) * SpeedAt(d_g);
   state.position_m += dt * state.speed_mps *
                       Eigen::Vector2d(std::cos(state.heading_rad), std::sin(state.heading_rad));
-  return (goal_m - state.position_m).norm() <= options_.goal_tolerance_m;
+  return (goal_m - state.position_m).squaredNorm() <=
+         options_.goal_tolerance_m * options_.goal_tolerance_m;
 }
 
 void PredictionOptions::Validate() const {

@@ -57,6 +57,14 @@ struct WalkerState {
 // Wraps an angle to (-pi, pi].
 double WrapAngle(double angle_rad);
 
+namespace internal {
+// out[i] = atan2(y[i], x[i]) and out[i] = exp(x[i]) for i < n, two at a time with glibc's vector
+// math library on x86-64 (within 4 ulp of std::atan2 / std::exp; the test checks 1e-15), else the
+// scalar functions. Exposed for the test.
+void Atan2Pairs(const double* y, const double* x, double* out, int n);
+void ExpPairs(const double* x, double* out, int n);
+}  // namespace internal
+
 class FajenWarrenModel {
  public:
   // Throws wf::InputError for invalid options.
@@ -77,8 +85,15 @@ class FajenWarrenModel {
   // is within the goal tolerance.
   bool Step(WalkerState& state, const Eigen::Vector2d& goal_m, std::span<const Obstacle> obstacles,
             bool stop = false) const;
+  // The same with the walking speed scaled by `speed_scale` (clamped to [0, 1]): a person who
+  // slows down (near a door, on a caution cue) but steers by the same dynamics.
+  bool Step(WalkerState& state, const Eigen::Vector2d& goal_m, std::span<const Obstacle> obstacles,
+            bool stop, double speed_scale) const;
 
  private:
+  double Acceleration(const WalkerState& state, const Eigen::Vector2d& to_goal, double d_g,
+                      std::span<const Obstacle> obstacles) const;
+
   FajenWarrenOptions options_;
 };
 
