@@ -1,11 +1,14 @@
 #include "navstack/plan_parser.h"
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <cmath>
 #include <map>
 #include <numeric>
+#include <optional>
 #include <regex>
+#include <set>
 
 #include <opencv2/imgproc.hpp>
 
@@ -91,6 +94,44 @@ double EstimateSkewDeg(const cv::Mat& small, double max_deg) {
   return (peak - half + offset) * kBin;
 }
 
+/* A bright sheet (the posted plan) photographed on a darker background: the largest bright region,
+ * when it covers a fair part of the picture without being all of it, simplified to 4 corners
+ * (top-left, top-right, bottom-right, bottom-left; input pixels). */
+std::optional<std::array<cv::Point2f, 4>> FindSheet(const cv::Mat& gray) {
+  const double f = std::min(1.0, 600.0 / std::max(gray.cols, gray.rows));
+  cv::Mat small, bw;
+  cv::resize(gray, small, {}, f, f, cv::INTER_AREA);
+  cv::threshold(small, bw, 0, 255, cv::THRESH_BINARY | cv::THRESH_OTSU);
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(bw, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
+  int best = -1;
+  double best_area = 0;
+  for (int i = 0; i < static_cast<int>(contours.size()); ++i) {
+    const double a = cv::contourArea(contours[i]);
+    if (a > best_area) best_area = a, best = i;
+  }
+  const double all = static_cast<double>(small.cols) * small.rows;
+  if (best < 0 || best_area < 0.2 * all || best_area > 0.9 * all) return std::nullopt;
+  std::vector<cv::Point> hull, poly;
+  cv::convexHull(contours[best], hull);
+  cv::approxPolyDP(hull, poly, 0.02 * cv::arcLength(hull, true), true);
+  if (poly.size() != 4) return std::nullopt;
+  std::array<cv::Point2f, 4> q;
+  // Order by x + y (top-left smallest, bottom-right largest) and x - y (top-right largest).
+  auto by = [&](auto key, bool largest) {
+    int k = 0;
+    for (int i = 1; i < 4; ++i) {
+      if (largest ? key(poly[i]) > key(poly[k]) : key(poly[i]) < key(poly[k])) k = i;
+    }
+    return cv::Point2f((poly[k].x + 0.5f) / f - 0.5f, (poly[k].y + 0.5f) / f - 0.5f);
+  };
+  q[0] = by([](const cv::Point& p) { return p.x + p.y; }, false);
+  q[2] = by([](const cv::Point& p) { return p.x + p.y; }, true);
+  q[1] = by([](const cv::Point& p) { return p.x - p.y; }, true);
+  q[3] = by([](const cv::Point& p) { return p.x - p.y; }, false);
+  return q;
+}
+
 std::string Upper(std::string s) {
   for (char& c : s) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
   return s;
@@ -105,7 +146,8 @@ std::vector<Group> GroupCharacters(std::vector<Box>& boxes, bool vertical, int m
   auto size = [&](const cv::Rect& r) { return vertical ? r.width : r.height; };  // character height
   std::vector<int> order;
   for (int i = 0; i < static_cast<int>(boxes.size()); ++i) {
-    if (!boxes[i].used && len(boxes[i].r) <= 1.4 * size(boxes[i].r)) order.push_back(i);
+    // Up to 2.6 heights long: two characters that touch (resampling, tight kerning) make one box.
+    if (!boxes[i].used && len(boxes[i].r) <= 2.6 * size(boxes[i].r)) order.push_back(i);
   }
   std::sort(order.begin(), order.end(), [&](int a, int b) { return along(boxes[a].r) < along(boxes[b].r); });
   std::vector<int> parent(boxes.size());
@@ -135,10 +177,12 @@ std::vector<Group> GroupCharacters(std::vector<Box>& boxes, bool vertical, int m
   for (int i : order) chains[find(i)].push_back(i);
   std::vector<Group> groups;
   for (auto& [root, members] : chains) {
-    if (static_cast<int>(members.size()) < min_count || members.size() > 14) continue;
+    int chars = 0;
+    for (int m : members) chars += len(boxes[m].r) > 1.35 * size(boxes[m].r) ? 2 : 1;
+    if (chars < min_count || chars > 14) continue;
     Group g;
     g.vertical = vertical;
-    g.count = static_cast<int>(members.size());
+    g.count = chars;
     g.r = boxes[members[0]].r;
     std::vector<int> sizes;
     for (int m : members) g.r |= boxes[m].r, sizes.push_back(size(boxes[m].r)), boxes[m].used = true;
@@ -242,28 +286,53 @@ PlanParse PlanParser::Parse(const cv::Mat& image) {
   // --- preprocess: grey, deskew, ink -------------------------------------------------------------
   const cv::Mat gray0 = ToGray(image);
   cv::Mat gray = gray0;
-  cv::Mat M = cv::Mat::eye(2, 3, CV_64F), Minv = cv::Mat::eye(2, 3, CV_64F);
+  // Working pixels = M * input pixels (homogeneous): the sheet's perspective undone, then its rotation.
+  cv::Mat M = cv::Mat::eye(3, 3, CV_64F);
+  if (options_.rectify_sheet) {
+    if (const auto quad = FindSheet(gray0)) {
+      const auto& q = *quad;
+      const double w = std::max(cv::norm(q[1] - q[0]), cv::norm(q[2] - q[3]));
+      const double h = std::max(cv::norm(q[3] - q[0]), cv::norm(q[2] - q[1]));
+      const std::array<cv::Point2f, 4> dst = {cv::Point2f(0, 0), cv::Point2f(w - 1, 0), cv::Point2f(w - 1, h - 1),
+                                              cv::Point2f(0, h - 1)};
+      M = cv::getPerspectiveTransform(q.data(), dst.data());
+      cv::warpPerspective(gray0, gray, M, cv::Size(cvRound(w), cvRound(h)), cv::INTER_LINEAR, cv::BORDER_CONSTANT,
+                          cv::Scalar(255));
+      out.rectified = true;
+    }
+  }
   if (options_.max_deskew_deg > 0) {
     cv::Mat small;
-    const double f = std::min(1.0, 800.0 / std::max(gray0.cols, gray0.rows));
-    cv::resize(gray0, small, {}, f, f, cv::INTER_AREA);
+    const double f = std::min(1.0, 800.0 / std::max(gray.cols, gray.rows));
+    cv::resize(gray, small, {}, f, f, cv::INTER_AREA);
     out.deskew_deg = EstimateSkewDeg(small, options_.max_deskew_deg);
-    if (std::abs(out.deskew_deg) > 0.15) {
-      const cv::Point2f c(gray0.cols / 2.0f, gray0.rows / 2.0f);
-      M = cv::getRotationMatrix2D(c, out.deskew_deg, 1.0);
-      cv::invertAffineTransform(M, Minv);
-      cv::warpAffine(gray0, gray, M, gray0.size(), cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(255));
+    // Below half a degree the estimate is mostly text and arcs, and resampling costs more (it joins
+    // neighbouring characters) than the rotation does.
+    if (std::abs(out.deskew_deg) > 0.5) {
+      const cv::Point2f c(gray.cols / 2.0f, gray.rows / 2.0f);
+      cv::Mat R = cv::Mat::eye(3, 3, CV_64F);
+      cv::getRotationMatrix2D(c, out.deskew_deg, 1.0).copyTo(R.rowRange(0, 2));
+      cv::Mat rotated;
+      cv::warpAffine(gray, rotated, R.rowRange(0, 2), gray.size(), cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(255));
+      gray = rotated;
+      M = R * M;
     } else {
       out.deskew_deg = 0.0;
     }
   }
-  auto to_input = [&](const cv::Point2d& p) {
-    const double* m = Minv.ptr<double>(0);
-    const double* n = Minv.ptr<double>(1);
-    return cv::Point2d(m[0] * p.x + m[1] * p.y + m[2], n[0] * p.x + n[1] * p.y + n[2]);
+  const cv::Mat Minv = M.inv();
+  auto apply = [](const cv::Mat& H, double x, double y) {
+    const double* a = H.ptr<double>(0);
+    const double* b = H.ptr<double>(1);
+    const double* c = H.ptr<double>(2);
+    const double wz = c[0] * x + c[1] * y + c[2];
+    return cv::Point2d((a[0] * x + a[1] * y + a[2]) / wz, (b[0] * x + b[1] * y + b[2]) / wz);
   };
+  auto to_input = [&](const cv::Point2d& p) { return apply(Minv, p.x, p.y); };
   cv::Mat ink;
-  cv::adaptiveThreshold(gray, ink, 255, cv::ADAPTIVE_THRESH_MEAN_C, cv::THRESH_BINARY_INV, 31, 25);
+  // A photographed sheet is blurred: its thin lines (door arcs) lose contrast, so the ink threshold is
+  // lowered there lest rooms leak into the corridor.
+  cv::adaptiveThreshold(gray, ink, 255, cv::ADAPTIVE_THRESH_MEAN_C, cv::THRESH_BINARY_INV, 31, out.rectified ? 12 : 25);
   lap(out.timings.preprocess);
 
   // --- edges: Canny, connected edge pixels, one box each ------------------------------------------
@@ -278,7 +347,7 @@ PlanParse PlanParser::Parse(const cv::Mat& image) {
   }
   lap(out.timings.edges);
 
-  // --- grouping: drop boxes inside others (inner rings of 0, 8, a...), chain rows, then columns ---
+  // --- grouping: drop boxes inside characters (inner rings of 0, 8, a...), chain rows, then columns ---
   {
     const int cell = std::max(16, options_.max_char_px);
     std::map<std::pair<int, int>, std::vector<int>> grid;
@@ -294,7 +363,10 @@ PlanParse PlanParser::Parse(const cv::Mat& image) {
           auto it = grid.find({gx, gy});
           if (it == grid.end()) continue;
           for (int j : it->second) {
-            if (j != i && (a & boxes[j].r) == a && boxes[j].r.area() > a.area()) {
+            // Only a character's own inner ring: a container much larger than the box is a room
+            // outline (double-line walls draw each room as its own small contour) or a symbol.
+            if (j != i && (a & boxes[j].r) == a && boxes[j].r.area() > a.area() &&
+                boxes[j].r.area() <= 12 * a.area()) {
               inside = true;
               break;
             }
@@ -322,6 +394,7 @@ PlanParse PlanParser::Parse(const cv::Mat& image) {
     OcrResult best;
     std::string best_room, best_landmark;
     int best_score = -1;
+    bool best_exact = false;
     const std::vector<int> codes = g.vertical ? std::vector<int>{cv::ROTATE_90_CLOCKWISE, cv::ROTATE_90_COUNTERCLOCKWISE}
                                               : std::vector<int>{-1};
     for (int code : codes) {
@@ -329,11 +402,14 @@ PlanParse PlanParser::Parse(const cv::Mat& image) {
         const cv::Mat crop = PrepareCrop(gray, g, code, thicken);
         const OcrResult r = reader_->ReadLine(crop);
         const std::string room = RoomLabel(r.text), lm = room.empty() ? LandmarkKind(r.text) : "";
-        const bool valid = (!room.empty() || !lm.empty()) && r.confidence >= options_.min_ocr_confidence;
         const bool right_length = static_cast<int>(r.text.size()) == g.count;
+        // Tesseract's LSTM often reports confidence 0 for a whitelisted line it read right; a room
+        // label read verbatim, one character per box, is trusted whatever the confidence.
+        const bool exact = right_length && ((!room.empty() && room == Upper(r.text)) || (!lm.empty() && lm == Upper(r.text)));
+        const bool valid = (!room.empty() || !lm.empty()) && (exact || r.confidence >= options_.min_ocr_confidence);
         const int score = (valid ? 2 : 0) + (right_length ? 1 : 0);
         if (score > best_score || (score == best_score && r.confidence > best.confidence)) {
-          best = r, best_room = room, best_landmark = lm, best_score = score;
+          best = r, best_room = room, best_landmark = lm, best_score = score, best_exact = exact;
         }
         if (best_score == 3) break;
       }
@@ -344,7 +420,7 @@ PlanParse PlanParser::Parse(const cv::Mat& image) {
     rd.t.vertical = g.vertical;
     rd.t.text = best_room.empty() ? best.text : best_room;
     rd.t.landmark = best_landmark;
-    if (best.confidence >= options_.min_ocr_confidence) {
+    if (best_exact || best.confidence >= options_.min_ocr_confidence) {
       if (!best_room.empty()) rd.t.kind = TextRead::Kind::kRoom;
       else if (!best_landmark.empty()) rd.t.kind = TextRead::Kind::kLandmark;
     }
@@ -389,13 +465,21 @@ PlanParse PlanParser::Parse(const cv::Mat& image) {
     }
     return best;
   };
-  std::vector<int> rooms_in(nfree, 0);
+  // Landmarks in a space of their own (MEN, STAIRS, ELEVATOR...) get their door found like a room's,
+  // but do not stop a space from being hallway (a sliding door leaves the lift open to the corridor).
+  static const std::set<std::string> kCorridorWords = {"HALLWAY", "HALL", "CORRIDOR", "WALKWAY", "LOBBY",
+                                                       "LOUNGE", "COURT", "MAJLIS", "ENTRANCE", "RECEPTION"};
+  auto space_landmark = [&](const Read& rd) {
+    return rd.t.kind == TextRead::Kind::kLandmark && rd.t.landmark != "EXIT" && !kCorridorWords.count(rd.t.landmark);
+  };
+  std::vector<int> rooms_in(nfree, 0), landmarks_in(nfree, 0);
   std::vector<int> room_comp(reads.size(), -1);
   for (size_t i = 0; i < reads.size(); ++i) {
-    if (reads[i].t.kind != TextRead::Kind::kRoom) continue;
+    const bool room = reads[i].t.kind == TextRead::Kind::kRoom;
+    if (!room && !space_landmark(reads[i])) continue;
     const int c = surrounding(reads[i].g);
     room_comp[i] = c;
-    if (c > 0) ++rooms_in[c];
+    if (c > 0) ++(room ? rooms_in : landmarks_in)[c];
   }
   double char_px = 0;  // typical room-number height: the plan's own yardstick
   {
@@ -410,94 +494,171 @@ PlanParse PlanParser::Parse(const cv::Mat& image) {
   }
   std::vector<SchemaRoom> rooms;
   std::vector<int> room_read;
+  std::vector<Eigen::Vector2d> hall_probes;  // input pixels, hallway space in front of each door
+  cv::Mat swing_hall(walls.size(), CV_8UC1, cv::Scalar(0));  // sectors of doors opening outwards
+  std::map<int, Eigen::Vector2d> landmark_entry;  // read index -> entry, input pixels
   for (size_t i = 0; i < reads.size(); ++i) {
-    if (reads[i].t.kind != TextRead::Kind::kRoom) continue;
+    const bool is_landmark = space_landmark(reads[i]);
+    if (reads[i].t.kind != TextRead::Kind::kRoom && !is_landmark) continue;
     SchemaRoom room;
     room.label = reads[i].t.text;
     room.label_px = reads[i].t.centre_px;
     const int c = room_comp[i];
-    if (c > 0 && rooms_in[c] == 1) {
-      cv::Rect B(fstats.at<int>(c, 0), fstats.at<int>(c, 1), fstats.at<int>(c, 2), fstats.at<int>(c, 3));
-      B = B + cv::Point(1, 1) - cv::Size(2, 2);
-      // Hallway pixels inside the room's rectangle: where a door's swing reaches into the room.
-      cv::Mat sector(B.size(), CV_8UC1, cv::Scalar(0));
+    if (c > 0 && (is_landmark ? rooms_in[c] == 0 && landmarks_in[c] == 1 : rooms_in[c] == 1)) {
+      const cv::Rect B(fstats.at<int>(c, 0), fstats.at<int>(c, 1), fstats.at<int>(c, 2), fstats.at<int>(c, 3));
+      cv::Mat mine(B.size(), CV_8UC1), hallish(B.size(), CV_8UC1);
+      std::vector<int> row_n(B.height, 0), col_n(B.width, 0);
       for (int y = 0; y < B.height; ++y) {
         const int* fl = free_labels.ptr<int>(B.y + y) + B.x;
-        uchar* s = sector.ptr<uchar>(y);
+        uchar* m = mine.ptr<uchar>(y);
+        uchar* h = hallish.ptr<uchar>(y);
         for (int x = 0; x < B.width; ++x) {
           const int l = fl[x];
-          s[x] = (l > 0 && l != c && rooms_in[l] == 0) ? 255 : 0;
+          m[x] = l == c ? 255 : 0;
+          h[x] = (l > 0 && l != c && rooms_in[l] == 0) ? 255 : 0;
+          if (l == c) ++row_n[y], ++col_n[x];
         }
       }
-      cv::Mat sl, ss, sc;
-      const int ns = cv::connectedComponentsWithStats(sector, sl, ss, sc, 4, CV_32S);
-      int best = -1;
-      double best_area = 0;
-      for (int k = 1; k < ns; ++k) {
-        const int w = ss.at<int>(k, 2), h = ss.at<int>(k, 3), a = ss.at<int>(k, 4);
-        const double aspect = static_cast<double>(w) / h;
-        const double fill = static_cast<double>(a) / (w * h);
-        const int x0 = ss.at<int>(k, 0), y0 = ss.at<int>(k, 1);
-        const bool touches = x0 <= 2 || y0 <= 2 || x0 + w >= B.width - 2 || y0 + h >= B.height - 2;
-        if (touches && std::max(w, h) >= 0.8 * char_px && std::max(w, h) <= 6 * char_px && aspect > 0.3 &&
-            aspect < 3.3 && fill > 0.3 && fill < 0.97 && a > best_area) {
-          best = k, best_area = a;
+      // The room's core rectangle: without a door sector that bulges out into the corridor (a door
+      // opening outwards belongs to the room's free space), i.e. rows and columns where the room is
+      // less than half as wide as at its widest.
+      const int max_r = *std::max_element(row_n.begin(), row_n.end());
+      const int max_c = *std::max_element(col_n.begin(), col_n.end());
+      int top = 0, bottom = B.height - 1, left = 0, right = B.width - 1;
+      while (top < bottom && row_n[top] < 0.5 * max_r) ++top;
+      while (bottom > top && row_n[bottom] < 0.5 * max_r) --bottom;
+      while (left < right && col_n[left] < 0.5 * max_c) ++left;
+      while (right > left && col_n[right] < 0.5 * max_c) --right;
+      const cv::Rect core(left, top, right - left + 1, bottom - top + 1);
+      // Candidate sectors: hallway space reaching into the core (a door opening into the room), or
+      // room space outside the core (a door opening into the corridor). `inside` tells which.
+      struct Sector {
+        cv::Mat mask;  // B-sized
+        cv::Rect ref;  // the rectangle whose side holds the wall, B pixels
+        bool inside = true;
+        double area = 0;
+      };
+      std::optional<Sector> chosen;
+      auto consider = [&](const cv::Mat& m, const cv::Rect& ref, bool inside) {
+        cv::Mat sl, ss, sc;
+        const int ns = cv::connectedComponentsWithStats(m, sl, ss, sc, 4, CV_32S);
+        for (int k = 1; k < ns; ++k) {
+          const int w = ss.at<int>(k, 2), h = ss.at<int>(k, 3), a = ss.at<int>(k, 4);
+          const int x0 = ss.at<int>(k, 0), y0 = ss.at<int>(k, 1);
+          const double aspect = static_cast<double>(w) / h;
+          const double fill = static_cast<double>(a) / (w * h);
+          const bool touches = inside ? (x0 <= ref.x + 2 || y0 <= ref.y + 2 || x0 + w >= ref.x + ref.width - 2 ||
+                                         y0 + h >= ref.y + ref.height - 2)
+                                      : true;  // outside the core and part of the room: it touches it
+          if (touches && std::max(w, h) >= 0.8 * char_px && std::max(w, h) <= 6 * char_px && aspect > 0.3 &&
+              aspect < 3.3 && fill > 0.3 && fill < 0.97 && (!chosen || a > chosen->area)) {
+            chosen = Sector{sl == k, ref, inside, static_cast<double>(a)};
+          }
         }
+      };
+      {
+        const cv::Rect in_core = core + cv::Point(1, 1) - cv::Size(2, 2);
+        cv::Mat m(B.size(), CV_8UC1, cv::Scalar(0));
+        if (in_core.width > 0 && in_core.height > 0) hallish(in_core).copyTo(m(in_core));
+        consider(m, in_core, true);
       }
-      if (best > 0) {
-        // The wall side is the rectangle side the sector touches over the longest run.
+      if (!chosen) {
+        cv::Mat m = mine.clone();
+        m(core).setTo(0);
+        consider(m, core, false);
+      }
+      if (chosen) {
+        const cv::Mat& S = chosen->mask;
+        const cv::Rect& R = chosen->ref;
+        const bool inside = chosen->inside;
+        // Signed depth of a pixel from side s of R: into R for an inward sector, away from it outwards.
+        auto depth_of = [&](int s, int x, int y) {
+          if (inside) return s == 0 ? x - R.x : s == 1 ? R.x + R.width - 1 - x : s == 2 ? y - R.y : R.y + R.height - 1 - y;
+          return s == 0 ? R.x - 1 - x : s == 1 ? x - (R.x + R.width) : s == 2 ? R.y - 1 - y : y - (R.y + R.height);
+        };
         const int strip = 3;
         int counts[4] = {0, 0, 0, 0};  // left, right, top, bottom
         for (int y = 0; y < B.height; ++y) {
           for (int x = 0; x < B.width; ++x) {
-            if (sl.at<int>(y, x) != best) continue;
-            counts[0] += x < strip, counts[1] += x >= B.width - strip;
-            counts[2] += y < strip, counts[3] += y >= B.height - strip;
+            if (!S.at<uchar>(y, x)) continue;
+            for (int s = 0; s < 4; ++s) {
+              const int d = depth_of(s, x, y);
+              counts[s] += inside ? d < strip : d >= 0;
+            }
           }
         }
         const int side = static_cast<int>(std::max_element(counts, counts + 4) - counts);
         const bool horizontal_wall = side >= 2;
-        // Gap extent along the wall and the sector's depth into the room at each end.
         int lo = 1 << 30, hi = -1;
         std::vector<int> depth(horizontal_wall ? B.width : B.height, 0);
         for (int y = 0; y < B.height; ++y) {
           for (int x = 0; x < B.width; ++x) {
-            if (sl.at<int>(y, x) != best) continue;
+            if (!S.at<uchar>(y, x)) continue;
+            const int d = depth_of(side, x, y);
+            if (d < 0) continue;
             const int pos = horizontal_wall ? x : y;
-            const int d = side == 0 ? x : side == 1 ? B.width - 1 - x : side == 2 ? y : B.height - 1 - y;
             depth[pos] = std::max(depth[pos], d + 1);
-            const bool at_wall = d < strip;
-            if (at_wall) lo = std::min(lo, pos), hi = std::max(hi, pos);
+            if (d < strip) lo = std::min(lo, pos), hi = std::max(hi, pos);
           }
         }
         if (hi >= lo) {
-          const double wall = side == 0 ? B.x - 1 : side == 1 ? B.x + B.width : side == 2 ? B.y - 1 : B.y + B.height;
+          // Image coordinate of the room's inner wall face on that side, and the outward normal.
+          const double face = side == 0 ? B.x + R.x - 1 : side == 1 ? B.x + R.x + R.width
+                            : side == 2 ? B.y + R.y - 1 : B.y + R.y + R.height;
           const double org = horizontal_wall ? B.x : B.y;
-          const double mid = org + (lo + hi) / 2.0;
-          const cv::Point2d door = horizontal_wall ? cv::Point2d(mid, wall) : cv::Point2d(wall, mid);
-          const bool hinge_lo = depth[lo] + depth[std::min(lo + 2, hi)] >= depth[hi] + depth[std::max(hi - 2, lo)];
-          const double ph = org + (hinge_lo ? lo : hi), pl = org + (hinge_lo ? hi : lo);
-          const cv::Point2d hinge = horizontal_wall ? cv::Point2d(ph, wall) : cv::Point2d(wall, ph);
-          const cv::Point2d latch = horizontal_wall ? cv::Point2d(pl, wall) : cv::Point2d(wall, pl);
           const cv::Point2d normal = side == 0 ? cv::Point2d(-1, 0) : side == 1 ? cv::Point2d(1, 0)
                                    : side == 2 ? cv::Point2d(0, -1) : cv::Point2d(0, 1);
-          // The anchor: cross the wall into hallway space, then half a door width further.
+          // Wall thickness beside the gap: from the face to the next large free space.
+          int thick = 0;
+          {
+            const double beside = org + lo - 3;
+            cv::Point2d p = horizontal_wall ? cv::Point2d(beside, face) : cv::Point2d(face, beside);
+            for (int s = 0; s < 4 * char_px + 8; ++s) {
+              const cv::Point q(cvRound(p.x + normal.x * s), cvRound(p.y + normal.y * s));
+              if (!cv::Rect(0, 0, walls.cols, walls.rows).contains(q)) break;
+              // Ink, or the small pockets between the lines of a hatched double-line wall.
+              const int l = free_labels.at<int>(q);
+              if (l > 0 && fstats.at<int>(l, cv::CC_STAT_AREA) > char_px * char_px) break;
+              ++thick;
+            }
+          }
+          const double mid = org + (lo + hi) / 2.0;
+          const cv::Point2d wall_pt = horizontal_wall ? cv::Point2d(mid, face) : cv::Point2d(face, mid);
+          const cv::Point2d door = wall_pt + normal * (0.5 * std::max(thick - 1, 0));
+          const bool hinge_lo = depth[lo] + depth[std::min(lo + 2, hi)] >= depth[hi] + depth[std::max(hi - 2, lo)];
+          const double ph = org + (hinge_lo ? lo : hi), pl = org + (hinge_lo ? hi : lo);
+          const cv::Point2d hinge = horizontal_wall ? cv::Point2d(ph, face) : cv::Point2d(face, ph);
+          const cv::Point2d latch = horizontal_wall ? cv::Point2d(pl, face) : cv::Point2d(face, pl);
+          // Anchor: ~0.7 m in front of the gap. A single leaf is ~0.9-1 m wide (0.73 of it); a double
+          // door (sector deep at both ends) ~1.7 m.
           const double width = hi - lo + 1;
-          cv::Point2d entry = door + normal * (0.75 * width);
+          const int dmax = *std::max_element(depth.begin() + lo, depth.begin() + hi + 1);
+          const bool double_leaf = std::min(depth[lo], depth[hi]) > 0.6 * dmax && dmax > 0.3 * width;
+          const double ahead = (double_leaf ? 0.41 : 0.73) * width;
+          const cv::Point2d entry = door + normal * ahead;
+          // The first hallway pixel in front of the door: marks the hallway space for the graph.
+          cv::Point2d probe = entry;
           for (int s = 1; s < 4 * width; ++s) {
             const cv::Point q(cvRound(door.x + normal.x * s), cvRound(door.y + normal.y * s));
             if (!cv::Rect(0, 0, walls.cols, walls.rows).contains(q)) break;
             const int l = free_labels.at<int>(q);
             if (l > 0 && l != c && rooms_in[l] == 0) {
-              entry = cv::Point2d(q) + normal * (0.5 * width);
+              probe = cv::Point2d(q) + normal * 2.0;
               break;
             }
           }
+          hall_probes.push_back(ToE(to_input(probe)));
+          if (!inside) swing_hall(B) |= S;
           room.door_px = ToE(to_input(door));
           room.entry_px = ToE(to_input(entry));
           out.doors.push_back({room.label, *room.door_px, ToE(to_input(hinge)), ToE(to_input(latch)), *room.entry_px});
         }
       }
+    }
+    if (is_landmark) {
+      if (room.entry_px) landmark_entry[static_cast<int>(i)] = *room.entry_px;
+      if (!out.doors.empty() && out.doors.back().room == room.label) out.doors.pop_back();
+      continue;
     }
     rooms.push_back(room);
     room_read.push_back(static_cast<int>(i));
@@ -510,17 +671,19 @@ PlanParse PlanParser::Parse(const cv::Mat& image) {
   parts.image_height = image.rows;
   parts.scale_m_per_px = options_.scale_m_per_px;
   parts.rooms = rooms;
-  for (const Read& rd : reads) {
-    if (rd.t.kind == TextRead::Kind::kLandmark) parts.landmarks.push_back({rd.t.landmark, rd.t.text, rd.t.centre_px});
+  std::vector<Eigen::Vector2d> landmark_key_px;  // where each landmark joins the hallway graph
+  for (size_t i = 0; i < reads.size(); ++i) {
+    const Read& rd = reads[i];
+    if (rd.t.kind != TextRead::Kind::kLandmark) continue;
+    parts.landmarks.push_back({rd.t.landmark, rd.t.text, rd.t.centre_px});
+    const auto e = landmark_entry.find(static_cast<int>(i));
+    landmark_key_px.push_back(e != landmark_entry.end() ? e->second : rd.t.centre_px);
   }
   const double f = std::clamp(std::round(std::max(char_px, 12.0) / 6.0), 1.0, 8.0);
   // Hallway space: free components that hold an anchor (or a landmark word) and no room number.
   std::vector<char> hallway(nfree, 0);
   auto mark = [&](const cv::Point2d& p_in, double radius) {
-    // p_in is in input pixels; go back to working pixels.
-    const double* m = M.ptr<double>(0);
-    const double* n = M.ptr<double>(1);
-    const cv::Point2d p(m[0] * p_in.x + m[1] * p_in.y + m[2], n[0] * p_in.x + n[1] * p_in.y + n[2]);
+    const cv::Point2d p = apply(M, p_in.x, p_in.y);  // input -> working pixels
     for (int dy = -radius; dy <= radius; ++dy) {
       for (int dx = -radius; dx <= radius; ++dx) {
         const cv::Point q(cvRound(p.x) + dx, cvRound(p.y) + dy);
@@ -533,13 +696,22 @@ PlanParse PlanParser::Parse(const cv::Mat& image) {
   for (const SchemaRoom& r : rooms) {
     if (r.entry_px) mark({r.entry_px->x(), r.entry_px->y()}, 1);
   }
-  for (const SchemaLandmark& l : parts.landmarks) mark({l.px.x(), l.px.y()}, 1);
+  for (const Eigen::Vector2d& p : hall_probes) mark({p.x(), p.y()}, 1);
+  // Words that name corridor space make their space hallway; a landmark in its own room (MEN,
+  // STAIRS, ...) or outside (EXIT) does not: the graph must not run through it.
+  for (const SchemaLandmark& l : parts.landmarks) {
+    if (kCorridorWords.count(l.kind)) mark({l.px.x(), l.px.y()}, 1);
+  }
   cv::Mat hall(walls.size(), CV_8UC1);
   for (int y = 0; y < hall.rows; ++y) {
     const int* fl = free_labels.ptr<int>(y);
     uchar* h = hall.ptr<uchar>(y);
     for (int x = 0; x < hall.cols; ++x) h[x] = hallway[fl[x]] && fl[x] > 0 ? 255 : 0;
   }
+  // Doors that swing into the corridor: their swept sectors are walkable corridor space (opposite
+  // doors would otherwise cut the corridor in two), and their thin leaf and arc lines are bridged.
+  hall |= swing_hall;
+  cv::morphologyEx(hall, hall, cv::MORPH_CLOSE, cv::getStructuringElement(cv::MORPH_RECT, {5, 5}));
   cv::Mat hall_small;
   cv::resize(hall, hall_small, {}, 1.0 / f, 1.0 / f, cv::INTER_AREA);
   hall_small = hall_small >= 128;
@@ -558,17 +730,15 @@ PlanParse PlanParser::Parse(const cv::Mat& image) {
   const cv::Mat skel = ThinZhangSuen(hall_small);
   std::vector<cv::Point2d> keys;  // in skeleton pixels: entries first, then landmarks
   auto to_small = [&](const Eigen::Vector2d& p_in) {
-    const double* m = M.ptr<double>(0);
-    const double* n = M.ptr<double>(1);
-    const double x = m[0] * p_in.x() + m[1] * p_in.y() + m[2], y = n[0] * p_in.x() + n[1] * p_in.y() + n[2];
-    return cv::Point2d((x + 0.5) / f - 0.5, (y + 0.5) / f - 0.5);
+    const cv::Point2d w = apply(M, p_in.x(), p_in.y());
+    return cv::Point2d((w.x + 0.5) / f - 0.5, (w.y + 0.5) / f - 0.5);
   };
   std::vector<int> key_room, key_landmark;
   for (size_t i = 0; i < rooms.size(); ++i) {
     if (rooms[i].entry_px) keys.push_back(to_small(*rooms[i].entry_px)), key_room.push_back(static_cast<int>(i));
   }
   for (size_t i = 0; i < parts.landmarks.size(); ++i) {
-    keys.push_back(to_small(parts.landmarks[i].px)), key_landmark.push_back(static_cast<int>(i));
+    keys.push_back(to_small(landmark_key_px[i])), key_landmark.push_back(static_cast<int>(i));
   }
   std::vector<int> snapped;
   const SkeletonGraph sg = SkeletonToGraph(skel, keys, 1.5, 2.5 * std::max(char_px, 12.0) / f, &snapped);
@@ -592,6 +762,34 @@ PlanParse PlanParser::Parse(const cv::Mat& image) {
     if (used[k]) id_of[k] = add(NodeKind::kHallway, "", from_small(sg.nodes[k]));
   }
   for (const auto& e : sg.edges) parts.edges.push_back({id_of[e.a], id_of[e.b], e.length * f});
+  {
+    // Bridge short breaks in the hallway skeleton (door swings from both sides, a symbol touching the
+    // corridor wall): join the closest nodes of two separate pieces when they are within a door width
+    // or two, closest pairs first (Kruskal over pieces).
+    const int n = static_cast<int>(parts.nodes.size());
+    std::vector<int> piece(n);
+    std::iota(piece.begin(), piece.end(), 0);
+    std::function<int(int)> root = [&](int i) { return piece[i] == i ? i : piece[i] = root(piece[i]); };
+    for (const SchemaEdge& e : parts.edges) piece[root(e.a)] = root(e.b);
+    struct Pair {
+      double d;
+      int a, b;
+    };
+    std::vector<Pair> pairs;
+    const double reach = 3.0 * std::max(char_px, 12.0);
+    for (int a = 0; a < n; ++a) {
+      for (int b = a + 1; b < n; ++b) {
+        const double d = (parts.nodes[a].px - parts.nodes[b].px).norm();
+        if (d <= reach && root(a) != root(b)) pairs.push_back({d, a, b});
+      }
+    }
+    std::sort(pairs.begin(), pairs.end(), [](const Pair& x, const Pair& y) { return x.d < y.d; });
+    for (const Pair& p : pairs) {
+      if (root(p.a) == root(p.b)) continue;
+      piece[root(p.a)] = root(p.b);
+      parts.edges.push_back({p.a, p.b, p.d});
+    }
+  }
   auto link = [&](int a, int b) {
     parts.edges.push_back({a, b, (parts.nodes[a].px - parts.nodes[b].px).norm()});
   };

@@ -7,7 +7,9 @@
 // space reaching into the room's rectangle; gap, hinge, anchor), graph (hallway free space thinned to
 // a skeleton, simplified to junctions, corners, anchors and landmarks, with lengths).
 //
-// Output pixels are those of the input image (deskewing is undone). Perspective is not corrected.
+// Snapshots: a photographed sheet (the posted plan: a bright quadrilateral on a darker background) is
+// found and warped to a rectangle (homography), then any remaining rotation is undone. Output pixels
+// are those of the input image (both are undone); graph edge lengths are in working (rectified) pixels.
 #pragma once
 
 #include <chrono>
@@ -27,6 +29,7 @@ struct PlanParseOptions {
   int min_char_px = 8;           // printed character height range, pixels
   int max_char_px = 120;
   double max_deskew_deg = 8.0;   // rotations beyond this are left alone
+  bool rectify_sheet = true;     // a photographed sheet (bright quad on a darker background) is warped flat
   float min_ocr_confidence = 40.0f;
   OcrOptions ocr;
   void Validate() const;  // throws wf::InputError naming the field, e.g. plan.min_char_px
@@ -59,6 +62,7 @@ struct PlanParse {
   std::vector<TextRead> texts;
   std::vector<DoorRead> doors;
   double deskew_deg = 0.0;  // rotation that was undone
+  bool rectified = false;   // a photographed sheet was found and its perspective undone
   int candidate_regions = 0;
   PlanParseTimings timings;
 };

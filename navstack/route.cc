@@ -29,6 +29,9 @@ std::string Distance(const Route& r, double px) {
 }  // namespace
 
 void RouteOptions::Validate() const {
+  if (!(turn_baseline_px >= 0.0)) {
+    throw wf::InputError("route.turn_baseline_px = " + std::to_string(turn_baseline_px) + ": must be >= 0");
+  }
   if (!(turn_threshold_deg > 0.0 && turn_threshold_deg < 180.0)) {
     throw wf::InputError("route.turn_threshold_deg = " + std::to_string(turn_threshold_deg) +
                          ": must be in (0, 180)");
@@ -118,9 +121,23 @@ Route PlanRoute(const Schema& s, const std::string& from, const std::string& to,
       else if (node.label == to_label) add_goal(id, "door of " + to_label);
       else r.landmarks.push_back({"door", node.label, dist[id]});
     } else if (node.kind == NodeKind::kHallway) {
-      const Eigen::Vector2d d0 = node.px - nodes[r.node_path[i - 1]].px;
-      const Eigen::Vector2d d1 = nodes[r.node_path[i + 1]].px - node.px;
-      if (d0.norm() > 1e-9 && d1.norm() > 1e-9) {
+      // Directions over a baseline on each side, so that the skeleton's small zig-zags (around door
+      // swings, a few pixels each) are not turns; and no second turn within a baseline of the last.
+      auto reach = [&](int step) {
+        size_t k = i;
+        while (true) {
+          const size_t next = step < 0 ? (k == 0 ? k : k - 1) : std::min(k + 1, r.node_path.size() - 1);
+          if (next == k) break;
+          k = next;
+          if ((nodes[r.node_path[k]].px - node.px).norm() >= options.turn_baseline_px) break;
+        }
+        return nodes[r.node_path[k]].px;
+      };
+      const Eigen::Vector2d d0 = node.px - reach(-1);
+      const Eigen::Vector2d d1 = reach(+1) - node.px;
+      const bool last_was_turn = !r.goals.empty() && r.goals.back().kind == NodeKind::kHallway;
+      const bool too_close = last_was_turn && dist[id] - r.goals.back().along_px < options.turn_baseline_px;
+      if (d0.norm() > 1e-9 && d1.norm() > 1e-9 && !too_close) {
         // Image v points down, so a positive cross product (u right, v down) is a right turn.
         const double cross = d0.x() * d1.y() - d0.y() * d1.x();
         const double turn = std::atan2(cross, d0.dot(d1)) * 180.0 / std::numbers::pi;

@@ -45,6 +45,7 @@ struct Route {
 
 struct RouteOptions {
   double turn_threshold_deg = 30.0;  // a hallway node is a goal where the route turns more than this
+  double turn_baseline_px = 24.0;    // directions are taken this far along the route on either side
   void Validate() const;             // throws wf::InputError naming the field
 };
 

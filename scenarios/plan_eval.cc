@@ -10,10 +10,12 @@
 #include <set>
 #include <sstream>
 
+#include <Eigen/LU>
 #include <opencv2/imgcodecs.hpp>
 
 #include "common/error.h"
 #include "navstack/route.h"
+#include "worlds/plan_generator.h"
 #include "worlds/plan_truth.h"
 
 namespace scenarios {
@@ -67,6 +69,17 @@ void ScoreRoomsAndDoors(const navstack::Schema& s, const std::map<std::string, V
 }
 
 }  // namespace
+
+void GeneratedEvalOptions::Validate() const {
+  if (count < 1 || count > 10000) throw wf::InputError("--generated = " + std::to_string(count) + ": must be in [1, 10000]");
+  if (!layout.empty() && layout != "double" && layout != "L" && layout != "T" && layout != "loop") {
+    throw wf::InputError("--layout = \"" + layout + "\": must be one of double, L, T, loop");
+  }
+  if (!wall_style.empty() && wall_style != "solid" && wall_style != "double") {
+    throw wf::InputError("--style = \"" + wall_style + "\": must be solid or double");
+  }
+  if (rooms < 10 || rooms > 60) throw wf::InputError("--rooms = " + std::to_string(rooms) + ": must be in [10, 60]");
+}
 
 std::vector<PlanScore> EvaluateCmuq(const std::filesystem::path& dir, navstack::PlanParser& parser,
                                     const PlanEvalOptions& o) {
@@ -130,6 +143,132 @@ std::vector<PlanScore> EvaluateCmuq(const std::filesystem::path& dir, navstack::
   return out;
 }
 
+navstack::Schema TruthSchema(const worlds::PlanTruth& truth) {
+  std::vector<const worlds::Room*> with_door;
+  for (const worlds::Room& r : truth.rooms) {
+    if (truth.FindDoor(r.door_id)) with_door.push_back(&r);
+  }
+  navstack::Schema::Parts tp;
+  tp.image_width = truth.image_width;
+  tp.image_height = truth.image_height;
+  std::map<int, int> id_of;
+  for (const worlds::GraphNode& n : truth.graph_nodes) {
+    id_of[n.id] = static_cast<int>(tp.nodes.size());
+    tp.nodes.push_back({static_cast<int>(tp.nodes.size()), navstack::NodeKind::kHallway, "", n.px});
+  }
+  for (const worlds::GraphEdge& e : truth.graph_edges) {
+    if (id_of.count(e.a) && id_of.count(e.b)) tp.edges.push_back({id_of[e.a], id_of[e.b], e.length_px});
+  }
+  for (const worlds::Room* r : with_door) {
+    const worlds::Door* d = truth.FindDoor(r->door_id);
+    const int room = static_cast<int>(tp.nodes.size());
+    tp.nodes.push_back({room, navstack::NodeKind::kRoom, r->label, r->label_px});
+    const Vec door_px = 0.5 * (d->hinge_px + d->latch_px);
+    tp.nodes.push_back({room + 1, navstack::NodeKind::kDoor, r->label, door_px});
+    tp.edges.push_back({room, room + 1, (r->label_px - door_px).norm()});
+    // Join the door to the truth graph at its anchor node (by label), else the nearest node.
+    int best = -1;
+    double best_d = 1e18;
+    for (const worlds::GraphNode& n : truth.graph_nodes) {
+      const double dd = n.label == r->label ? -1.0 : (n.px - d->anchor_px).norm();
+      if (dd < best_d) best_d = dd, best = id_of[n.id];
+    }
+    if (best >= 0) tp.edges.push_back({room + 1, best, (door_px - tp.nodes[best].px).norm()});
+  }
+  return navstack::Schema::Build(std::move(tp), "truth graph");
+}
+
+PlanScore ScoreAgainstTruth(const std::string& name, const worlds::PlanTruth& truth,
+                            const navstack::PlanParse& parse, const PlanEvalOptions& o, std::mt19937& rng) {
+  auto map = [&](const Vec& p) -> Vec {
+    if (!truth.H_snapshot_plan) return p;
+    const Eigen::Vector3d q = *truth.H_snapshot_plan * Eigen::Vector3d(p.x(), p.y(), 1.0);
+    return q.head<2>() / q.z();
+  };
+  // Back from the parse's (snapshot) pixels to clean-plan pixels, where the scale is known.
+  const Eigen::Matrix3d Hinv = truth.H_snapshot_plan ? Eigen::Matrix3d(truth.H_snapshot_plan->inverse())
+                                                     : Eigen::Matrix3d::Identity();
+  auto unmap = [&](const Vec& p) -> Vec {
+    const Eigen::Vector3d q = Hinv * Eigen::Vector3d(p.x(), p.y(), 1.0);
+    return q.head<2>() / q.z();
+  };
+  PlanScore score;
+  score.name = name;
+  score.parse_ms = parse.timings.total.count();
+  std::map<std::string, Vec> rooms;
+  std::map<std::string, std::vector<Vec>> doors;
+  for (const worlds::Room& r : truth.rooms) {
+    rooms[r.label] = map(r.label_px);
+    if (const worlds::Door* d = truth.FindDoor(r.door_id)) doors[r.label].push_back(map(0.5 * (d->hinge_px + d->latch_px)));
+  }
+  PlanEvalOptions tight = o;
+  tight.label_tolerance_px = 0.5 * o.label_tolerance_px;
+  ScoreRoomsAndDoors(parse.schema, rooms, doors, Vec::Zero(), tight, &score);
+  // Anchor error (metres) for rooms whose door we associated.
+  for (const worlds::Room& r : truth.rooms) {
+    const worlds::Door* d = truth.FindDoor(r.door_id);
+    const navstack::SchemaRoom* ours = parse.schema.FindRoom(r.label);
+    if (d && ours && ours->entry_px && ours->door_px &&
+        (*ours->door_px - map(0.5 * (d->hinge_px + d->latch_px))).norm() <= o.door_tolerance_px) {
+      score.anchor_error_m.push_back((unmap(*ours->entry_px) - d->anchor_px).norm() * truth.scale_m_per_px);
+    }
+  }
+  // Route agreement on random room pairs: same rooms' doors passed, length within 5 %. The truth
+  // route is Dijkstra on the truth graph between the rooms' anchor nodes plus the door legs.
+  std::vector<const worlds::Room*> with_door;
+  for (const worlds::Room& r : truth.rooms) {
+    if (truth.FindDoor(r.door_id)) with_door.push_back(&r);
+  }
+  if (with_door.size() >= 2 && !truth.graph_nodes.empty()) {
+    const navstack::Schema ts = TruthSchema(truth);
+    std::uniform_int_distribution<size_t> pick(0, with_door.size() - 1);
+    for (int k = 0; k < o.route_pairs; ++k) {
+      const size_t a = pick(rng), b = pick(rng);
+      if (a == b) continue;
+      ++score.routes;
+      const navstack::Route rt = navstack::PlanRoute(ts, with_door[a]->label, with_door[b]->label);
+      const navstack::Route rp = navstack::PlanRoute(parse.schema, with_door[a]->label, with_door[b]->label);
+      if (!rt.ok() || !rp.ok()) continue;
+      std::vector<std::string> pt, pp;
+      for (const auto& l : rt.landmarks) if (l.kind == "door") pt.push_back(l.label);
+      for (const auto& l : rp.landmarks) if (l.kind == "door") pp.push_back(l.label);
+      // Snapshot routes are measured in clean-plan pixels (node to node), so that the lengths compare.
+      double ours_px = rp.length_px;
+      if (truth.H_snapshot_plan) {
+        ours_px = 0;
+        for (size_t k = 1; k < rp.node_path.size(); ++k) {
+          ours_px += (unmap(parse.schema.nodes()[rp.node_path[k]].px) - unmap(parse.schema.nodes()[rp.node_path[k - 1]].px)).norm();
+        }
+      }
+      if (pt == pp && std::abs(ours_px - rt.length_px) <= 0.05 * rt.length_px) ++score.routes_agree;
+    }
+  }
+  return score;
+}
+
+std::vector<PlanScore> EvaluateGenerated(const GeneratedEvalOptions& g, navstack::PlanParser& parser,
+                                         const PlanEvalOptions& o) {
+  g.Validate();
+  static const char* const kLayouts[] = {"double", "L", "T", "loop"};
+  static const char* const kStyles[] = {"solid", "double"};
+  std::mt19937 rng(o.seed);
+  std::vector<PlanScore> out;
+  for (int i = 0; i < g.count; ++i) {
+    worlds::PlanGeneratorOptions p;
+    p.seed = g.first_seed + static_cast<unsigned>(i);
+    p.layout = g.layout.empty() ? kLayouts[i % 4] : g.layout;
+    p.wall_style = g.wall_style.empty() ? kStyles[(i / 4) % 2] : g.wall_style;
+    p.rooms = g.rooms;
+    p.snapshot = g.snapshot;
+    const worlds::GeneratedPlan plan = worlds::GeneratePlan(p);
+    const navstack::PlanParse parse = parser.Parse(plan.image);
+    const std::string name = "seed " + std::to_string(p.seed) + " " + p.layout + " " + p.wall_style +
+                             (g.snapshot ? " snap" : "");
+    out.push_back(ScoreAgainstTruth(name, plan.truth, parse, o, rng));
+  }
+  return out;
+}
+
 std::vector<PlanScore> EvaluateTruthDir(const std::filesystem::path& dir, navstack::PlanParser& parser,
                                         const PlanEvalOptions& o) {
   if (!std::filesystem::is_directory(dir)) throw wf::InputError(dir.string() + ": --truth-dir must be a folder");
@@ -147,83 +286,9 @@ std::vector<PlanScore> EvaluateTruthDir(const std::filesystem::path& dir, navsta
   for (const auto& f : folders) {
     const worlds::PlanTruth truth = worlds::ReadPlanTruth(f / "plan_truth.json");
     const navstack::PlanParse parse = parser.Parse(ReadPlanImage(f / "plan.png"));
-    auto map = [&](const Vec& p) -> Vec {
-      if (!truth.H_snapshot_plan) return p;
-      const Eigen::Vector3d q = *truth.H_snapshot_plan * Eigen::Vector3d(p.x(), p.y(), 1.0);
-      return q.head<2>() / q.z();
-    };
-    PlanScore score;
-    score.name = std::filesystem::relative(f, dir).string();
-    if (score.name == ".") score.name = f.filename().string();
-    score.parse_ms = parse.timings.total.count();
-    std::map<std::string, Vec> rooms;
-    std::map<std::string, std::vector<Vec>> doors;
-    for (const worlds::Room& r : truth.rooms) {
-      rooms[r.label] = map(r.label_px);
-      if (const worlds::Door* d = truth.FindDoor(r.door_id)) doors[r.label].push_back(map(0.5 * (d->hinge_px + d->latch_px)));
-    }
-    PlanEvalOptions tight = o;
-    tight.label_tolerance_px = 0.5 * o.label_tolerance_px;
-    ScoreRoomsAndDoors(parse.schema, rooms, doors, Vec::Zero(), tight, &score);
-    // Anchor error (metres) for rooms whose door we associated.
-    for (const worlds::Room& r : truth.rooms) {
-      const worlds::Door* d = truth.FindDoor(r.door_id);
-      const navstack::SchemaRoom* ours = parse.schema.FindRoom(r.label);
-      if (d && ours && ours->entry_px && ours->door_px &&
-          (*ours->door_px - map(0.5 * (d->hinge_px + d->latch_px))).norm() <= o.door_tolerance_px) {
-        score.anchor_error_m.push_back((*ours->entry_px - map(d->anchor_px)).norm() * truth.scale_m_per_px);
-      }
-    }
-    // Route agreement on random room pairs: same rooms' doors passed, length within 5 %. The truth
-    // route is Dijkstra on the truth graph between the rooms' anchor nodes plus the door legs.
-    std::vector<const worlds::Room*> with_door;
-    for (const worlds::Room& r : truth.rooms) {
-      if (truth.FindDoor(r.door_id)) with_door.push_back(&r);
-    }
-    navstack::Schema::Parts tp;
-    tp.image_width = truth.image_width;
-    tp.image_height = truth.image_height;
-    std::map<int, int> id_of;
-    for (const worlds::GraphNode& n : truth.graph_nodes) {
-      id_of[n.id] = static_cast<int>(tp.nodes.size());
-      tp.nodes.push_back({static_cast<int>(tp.nodes.size()), navstack::NodeKind::kHallway, "", n.px});
-    }
-    for (const worlds::GraphEdge& e : truth.graph_edges) {
-      if (id_of.count(e.a) && id_of.count(e.b)) tp.edges.push_back({id_of[e.a], id_of[e.b], e.length_px});
-    }
-    for (const worlds::Room* r : with_door) {
-      const worlds::Door* d = truth.FindDoor(r->door_id);
-      const int room = static_cast<int>(tp.nodes.size());
-      tp.nodes.push_back({room, navstack::NodeKind::kRoom, r->label, r->label_px});
-      const Vec door_px = 0.5 * (d->hinge_px + d->latch_px);
-      tp.nodes.push_back({room + 1, navstack::NodeKind::kDoor, r->label, door_px});
-      tp.edges.push_back({room, room + 1, (r->label_px - door_px).norm()});
-      // Join the door to the truth graph at its anchor node (by label), else the nearest node.
-      int best = -1;
-      double best_d = 1e18;
-      for (const worlds::GraphNode& n : truth.graph_nodes) {
-        const double dd = n.label == r->label ? -1.0 : (n.px - d->anchor_px).norm();
-        if (dd < best_d) best_d = dd, best = id_of[n.id];
-      }
-      if (best >= 0) tp.edges.push_back({room + 1, best, (door_px - tp.nodes[best].px).norm()});
-    }
-    if (with_door.size() >= 2 && !tp.nodes.empty()) {
-      const navstack::Schema ts = navstack::Schema::Build(std::move(tp), "truth graph");
-      std::uniform_int_distribution<size_t> pick(0, with_door.size() - 1);
-      for (int k = 0; k < o.route_pairs; ++k) {
-        const size_t a = pick(rng), b = pick(rng);
-        if (a == b) continue;
-        ++score.routes;
-        const navstack::Route rt = navstack::PlanRoute(ts, with_door[a]->label, with_door[b]->label);
-        const navstack::Route rp = navstack::PlanRoute(parse.schema, with_door[a]->label, with_door[b]->label);
-        if (!rt.ok() || !rp.ok()) continue;
-        std::vector<std::string> pt, pp;
-        for (const auto& l : rt.landmarks) if (l.kind == "door") pt.push_back(l.label);
-        for (const auto& l : rp.landmarks) if (l.kind == "door") pp.push_back(l.label);
-        if (pt == pp && std::abs(rp.length_px - rt.length_px) <= 0.05 * rt.length_px) ++score.routes_agree;
-      }
-    }
-    out.push_back(score);
+    std::string name = std::filesystem::relative(f, dir).string();
+    if (name == ".") name = f.filename().string();
+    out.push_back(ScoreAgainstTruth(name, truth, parse, o, rng));
   }
   if (out.empty()) throw wf::InputError(dir.string() + ": no folder with plan.png and plan_truth.json");
   return out;
@@ -280,7 +345,28 @@ nlohmann::json ScoresToJson(const std::vector<PlanScore>& scores) {
                    {"routes", s.routes}, {"routes_agree", s.routes_agree}, {"parse_ms", s.parse_ms},
                    {"missed", s.missed}, {"not_in_truth", s.wrong}});
   }
-  return {{"plans", arr}};
+  PlanScore t;
+  double ms = 0;
+  std::vector<double> anchor_all;
+  for (const PlanScore& s : scores) {
+    t.truth_rooms += s.truth_rooms, t.found_rooms += s.found_rooms, t.detected_rooms += s.detected_rooms;
+    t.truth_doors += s.truth_doors, t.associated_doors += s.associated_doors;
+    t.routes += s.routes, t.routes_agree += s.routes_agree, ms += s.parse_ms;
+    for (double e : s.anchor_error_m) anchor_all.push_back(e);
+    t.wrong.insert(t.wrong.end(), s.wrong.begin(), s.wrong.end());
+  }
+  auto ratio = [](int a, int b) { return b > 0 ? nlohmann::json(static_cast<double>(a) / b) : nlohmann::json(nullptr); };
+  double anchor_sum = 0;
+  for (double e : anchor_all) anchor_sum += e;
+  const nlohmann::json summary = {
+      {"plans", scores.size()},
+      {"recall", ratio(t.found_rooms, t.truth_rooms)},
+      {"precision", ratio(t.detected_rooms - static_cast<int>(t.wrong.size()), t.detected_rooms)},
+      {"door_association", ratio(t.associated_doors, t.truth_doors)},
+      {"mean_anchor_error_m", anchor_all.empty() ? nlohmann::json(nullptr) : nlohmann::json(anchor_sum / anchor_all.size())},
+      {"route_agreement", ratio(t.routes_agree, t.routes)},
+      {"mean_parse_ms", scores.empty() ? 0.0 : ms / scores.size()}};
+  return {{"summary", summary}, {"plans", arr}};
 }
 
 }  // namespace scenarios

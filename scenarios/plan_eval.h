@@ -4,12 +4,14 @@
 
 #include <filesystem>
 #include <optional>
+#include <random>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "navstack/plan_parser.h"
+#include "worlds/plan_truth.h"
 
 namespace scenarios {
 
@@ -41,6 +43,34 @@ struct PlanEvalOptions {
 // door nodes (ROOM_door, ROOM_door_2) by position. Throws wf::InputError for a missing or malformed dir.
 std::vector<PlanScore> EvaluateCmuq(const std::filesystem::path& dir, navstack::PlanParser& parser,
                                     const PlanEvalOptions& options = {});
+
+// Plans made in memory by worlds::GeneratePlan with seeds first_seed .. first_seed + count - 1; layouts
+// cycle double, L, T, loop and wall styles solid, double (every 4 plans) unless fixed here.
+struct GeneratedEvalOptions {
+  int count = 10;
+  unsigned first_seed = 1;
+  bool snapshot = false;
+  std::string layout;      // empty = cycle
+  std::string wall_style;  // empty = cycle
+  int rooms = 20;
+  void Validate() const;   // throws wf::InputError naming the option
+};
+
+// Parse each generated image and score it against its exact truth (snapshots: truth mapped through
+// H_snapshot_plan; anchor errors and route lengths measured back in clean-plan pixels). Nothing is
+// written to disk. Throws wf::InputError for bad options.
+std::vector<PlanScore> EvaluateGenerated(const GeneratedEvalOptions& generated, navstack::PlanParser& parser,
+                                         const PlanEvalOptions& options = {});
+
+// The truth's corridor graph as a schema (clean-plan pixels): hallway nodes and edges as given, and per
+// room with a door a room node and a door node joined to the room's anchor node. Routes on it are the
+// reference the parser's routes are compared with.
+navstack::Schema TruthSchema(const worlds::PlanTruth& truth);
+
+// One parse scored against one truth (the shared core of EvaluateGenerated and EvaluateTruthDir).
+// `rng` picks the route pairs.
+PlanScore ScoreAgainstTruth(const std::string& name, const worlds::PlanTruth& truth,
+                            const navstack::PlanParse& parse, const PlanEvalOptions& options, std::mt19937& rng);
 
 // Every folder under `dir` (itself included) holding plan.png and plan_truth.json.
 std::vector<PlanScore> EvaluateTruthDir(const std::filesystem::path& dir, navstack::PlanParser& parser,

@@ -6,3 +6,6 @@ wayfinder_test(NAME plan_cli_test
   SOURCES plan_cli_test.cc
   LIBS opencv_imgcodecs opencv_core)
 add_dependencies(plan_cli_test wayfinder)
+wayfinder_test(NAME plan_generated_test
+  SOURCES plan_generated_test.cc
+  LIBS wayfinder::scenarios wayfinder::worlds wayfinder::navstack)
