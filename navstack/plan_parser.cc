@@ -146,8 +146,8 @@ std::vector<Group> GroupCharacters(std::vector<Box>& boxes, bool vertical, int m
   auto size = [&](const cv::Rect& r) { return vertical ? r.width : r.height; };  // character height
   std::vector<int> order;
   for (int i = 0; i < static_cast<int>(boxes.size()); ++i) {
-    // Up to 2.6 heights long: two characters that touch (resampling, tight kerning) make one box.
-    if (!boxes[i].used && len(boxes[i].r) <= 2.6 * size(boxes[i].r)) order.push_back(i);
+    // Up to 1.9 heights long: two characters that touch (resampling, tight kerning) make one box.
+    if (!boxes[i].used && len(boxes[i].r) <= 1.9 * size(boxes[i].r)) order.push_back(i);
   }
   std::sort(order.begin(), order.end(), [&](int a, int b) { return along(boxes[a].r) < along(boxes[b].r); });
   std::vector<int> parent(boxes.size());
@@ -178,7 +178,7 @@ std::vector<Group> GroupCharacters(std::vector<Box>& boxes, bool vertical, int m
   std::vector<Group> groups;
   for (auto& [root, members] : chains) {
     int chars = 0;
-    for (int m : members) chars += len(boxes[m].r) > 1.35 * size(boxes[m].r) ? 2 : 1;
+    for (int m : members) chars += len(boxes[m].r) > 1.15 * size(boxes[m].r) ? 2 : 1;
     if (chars < min_count || chars > 14) continue;
     Group g;
     g.vertical = vertical;
@@ -431,6 +431,25 @@ PlanParse PlanParser::Parse(const cv::Mat& image) {
     }
     rd.t.centre_px = ToE(to_input({r.x + r.width / 2.0, r.y + r.height / 2.0}));
     reads.push_back(rd);
+  }
+  // A room label trusted despite low confidence must follow the plan's own numbering: the length
+  // most of the confident room labels have (stray 3-digit reads among 4-digit room numbers are noise).
+  {
+    std::map<size_t, int> lengths;
+    for (const Read& rd : reads) {
+      if (rd.t.kind == TextRead::Kind::kRoom && rd.t.confidence >= options_.min_ocr_confidence) ++lengths[rd.t.text.size()];
+    }
+    size_t usual = 0;
+    int most = 0;
+    for (auto [len, n] : lengths) {
+      if (n > most) most = n, usual = len;
+    }
+    for (Read& rd : reads) {
+      if (rd.t.kind == TextRead::Kind::kRoom && rd.t.confidence < options_.min_ocr_confidence && most >= 3 &&
+          rd.t.text.size() != usual) {
+        rd.t.kind = TextRead::Kind::kOther;
+      }
+    }
   }
   // One room per label: the most confident reading wins.
   std::map<std::string, int> by_label;
