@@ -445,6 +445,12 @@ PlanParse PlanParser::Parse(const cv::Mat& image) {
       if (n > most) most = n, usual = len;
     }
     for (Read& rd : reads) {
+      // One character too many, a '1' at an end: a wall line beside the number read as a digit.
+      if (rd.t.kind == TextRead::Kind::kRoom && most >= 3 && rd.t.text.size() == usual + 1) {
+        const std::string& t = rd.t.text;
+        const std::string cut = t.front() == '1' ? t.substr(1) : t.back() == '1' ? t.substr(0, t.size() - 1) : "";
+        if (!cut.empty() && RoomLabel(cut) == cut) rd.t.text = cut;
+      }
       if (rd.t.kind == TextRead::Kind::kRoom && rd.t.confidence < options_.min_ocr_confidence && most >= 3 &&
           rd.t.text.size() != usual) {
         rd.t.kind = TextRead::Kind::kOther;
