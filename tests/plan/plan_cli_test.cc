@@ -35,6 +35,20 @@ TEST(PlanCli, BadInputGivesOneLineErrors) {
                         " \"px\": [1, 1]}], \"edges\": []}}";
   ExpectError(RunWayfinder({"plan", "route", out, "--from", "1031", "--to", "1013"}), 2, "closest known: 1013");
   ExpectError(RunWayfinder({"plan", "eval", "--cmuq", (dir / "nowhere").string()}), 2, "must be a folder");
+  ExpectError(RunWayfinder({"plan", "eval", "--generated", "1", "--layout", "Z"}), 2, "--layout = \"Z\"");
+  ExpectError(RunWayfinder({"plan", "eval", "--generated", "1", "--rooms", "3"}), 2, "--rooms = 3");
+}
+
+TEST(PlanCli, EvalOnAGeneratedPlanWritesScores) {
+  const auto dir = wftest::FreshTempDir("plan_eval_gen");
+  const std::string out = (dir / "scores.json").string();
+  const auto r = RunWayfinder({"plan", "eval", "--generated", "1", "--seed", "3", "--rooms", "10", "--out", out});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("seed 3 double solid"), std::string::npos) << r.out;
+  std::ifstream in(out);
+  const std::string json((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(json.find("\"summary\""), std::string::npos);
+  EXPECT_NE(json.find("\"truth_rooms\": 10"), std::string::npos) << json;
 }
 
 TEST(PlanCli, ParsesAndRoutesTheRealPlan) {
