@@ -1,7 +1,8 @@
 # The composition root: scenario runner, metrics, reports, and the `wayfinder` command line.
 wayfinder_module(NAME scenarios
   PUBLIC_DEPS wayfinder::common wayfinder::sensors wayfinder::belt_model wayfinder::navstack
-              wayfinder::worlds wayfinder::sim nlohmann_json::nlohmann_json yaml-cpp)
+              wayfinder::worlds wayfinder::sim nlohmann_json::nlohmann_json yaml-cpp
+  PRIVATE_DEPS PkgConfig::ESPEAK_NG opencv_imgproc opencv_imgcodecs)
 
 # Each subcommand is one file in cli/ that registers itself (see cli/command.h); they are compiled into
 # the executable itself, not a library, so that the linker keeps every registration.

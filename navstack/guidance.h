@@ -1,0 +1,118 @@
+// Guidance: from the route, the pose estimate and the perceived obstacles to the belt's cue and the
+// spoken messages.
+//
+// Typed outcomes (route started, instant goal reached, landmark passed, obstacle met, arrived, no
+// route, cannot continue) are mapped in ONE place, `Announce`, to a belt pattern and a message. The
+// heading to cue comes from the Fajen-Warren prediction (fajen_warren.h, PredictPath) of the walker's
+// path to the current instant goal among the perceived obstacles that lie near the straight line to
+// that goal (walls beside the corridor are not in the way and are left out). At sharp turns the walker
+// is stopped first, then cued onto the new leg.
+//
+// Frames: world plane, metres, headings counter-clockwise from +x. Not thread-safe.
+#pragma once
+
+#include <chrono>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "belt_model/cue_policy.h"
+#include "navstack/fajen_warren.h"
+#include "navstack/localization.h"
+#include "navstack/obstacle_perception.h"
+
+namespace navstack {
+
+enum class Outcome {
+  kRouteStarted,
+  kInstantGoalReached,
+  kLandmarkPassed,
+  kObstacleMet,
+  kArrived,
+  kNoRoute,
+  kCannotContinue,
+};
+const char* OutcomeName(Outcome outcome);  // "route_started", "instant_goal_reached", ...
+
+struct GuidanceEvent {
+  Outcome outcome = Outcome::kRouteStarted;
+  std::string detail;   // for the log: goal, landmark, reason
+  std::string message;  // what is spoken (never empty)
+  bool stop_belt = false;  // the belt shows the stop pattern for this outcome
+};
+
+// The one mapping from outcomes to messages and belt patterns. `detail` names what the outcome is
+// about: the destination, the goal's description, "room 605 on your left", "left", a reason.
+GuidanceEvent Announce(Outcome outcome, const std::string& detail);
+
+struct GuidanceGoal {
+  Eigen::Vector2d position_m = Eigen::Vector2d::Zero();
+  std::string what;   // "turn left", "door of 605", "arrive at 605"
+  double along_m = 0.0;
+};
+
+struct GuidanceLandmark {
+  std::string kind;   // "door" (another room's door) or "landmark"
+  std::string label;
+  double along_m = 0.0;
+  std::optional<Eigen::Vector2d> position_m;
+};
+
+struct GuidanceOptions {
+  double reach_m = 0.7;           // (0, 5]: an instant goal counts as reached this close
+  double arrive_m = 0.6;          // (0, 5]: the destination counts as reached this close
+  double sharp_turn_deg = 60.0;   // (0, 180]: stop the walker before turning more than this
+  double halt_s = 0.8;            // [0, 10]: minimum stop at a sharp turn
+  double body_radius_m = 0.25;    // >= 0
+  double corridor_gate_m = 0.35;  // >= 0: obstacles this far beyond body + own radius from the line
+                                  // to the goal are not in the way
+  double obstacle_met_m = 2.0;    // (0, 10]: announce an obstacle in the way this close
+  double stuck_s = 20.0;          // (0, 600]: no progress to the goal this long -> cannot continue
+  FajenWarrenOptions model;       // the walker as the stack predicts them
+  PredictionOptions prediction;
+  void Validate() const;          // throws wf::InputError naming the field (guidance.*)
+};
+
+struct GuidanceStep {
+  belt_model::CueRequest request;
+  std::vector<GuidanceEvent> events;
+  int goal_index = 0;
+  Eigen::Vector2d goal_m = Eigen::Vector2d::Zero();
+  double cue_heading_rad = 0.0;   // world heading the belt points the walker to
+  int obstacles_in_way = 0;
+  bool predicted = false;
+  std::chrono::duration<double, std::milli> prediction_ms{0};
+};
+
+class Guidance {
+ public:
+  Guidance(std::vector<GuidanceGoal> goals, std::vector<GuidanceLandmark> landmarks,
+           const GuidanceOptions& options = {});
+  // One frame. `obstacles` as perceived now.
+  GuidanceStep Update(const PoseEstimate& pose, const std::vector<PerceivedObstacle>& obstacles,
+                      std::chrono::nanoseconds now);
+  bool arrived() const { return arrived_; }
+  bool failed() const { return failed_; }
+  bool finished() const { return arrived_ || failed_; }
+  const std::vector<GuidanceGoal>& goals() const { return goals_; }
+
+ private:
+  std::vector<GuidanceGoal> goals_;
+  std::vector<GuidanceLandmark> landmarks_;
+  GuidanceOptions options_;
+  FajenWarrenModel model_;
+  size_t goal_ = 0;
+  bool started_ = false;
+  size_t next_landmark_ = 0;
+  bool arrived_ = false, failed_ = false;
+  bool halting_ = false;
+  std::chrono::nanoseconds halt_since_{0};
+  std::optional<PoseEstimate> last_pose_;
+  double best_goal_distance_m_ = 1e18;
+  std::chrono::nanoseconds best_since_{0};
+  std::optional<std::chrono::nanoseconds> last_obstacle_message_;
+};
+
+}  // namespace navstack

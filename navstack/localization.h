@@ -1,0 +1,46 @@
+// Where the stack believes the walker is. One interface for every localisation mode: this issue ships
+// "oracle" (the pose read from a declared pose sensor, i.e. the simulator's truth); visual odometry and
+// floor-plan matching come later behind the same interface. Every output names the mode.
+#pragma once
+
+#include <chrono>
+#include <memory>
+#include <string>
+
+#include <Eigen/Geometry>
+
+#include "navstack/pose_sensor.h"
+#include "sensors/rgbd_frame.h"
+
+namespace navstack {
+
+struct PoseEstimate {
+  std::chrono::nanoseconds time{0};
+  Eigen::Vector2d position_m = Eigen::Vector2d::Zero();  // world plane
+  double heading_rad = 0.0;                               // counter-clockwise from +x
+  Eigen::Isometry3d T_world_camera = Eigen::Isometry3d::Identity();  // the frame's camera (waist)
+  bool valid = false;
+};
+
+class Localizer {
+ public:
+  virtual ~Localizer() = default;
+  // The estimate at the time of `frame`. Not thread-safe.
+  virtual PoseEstimate Update(const sensors::RgbdFrame& frame) = 0;
+  // "oracle", later "vo", "plan_match".
+  virtual std::string mode() const = 0;
+};
+
+// Reads the pose sensor and returns it as the estimate (zero error by construction). `sensor` must
+// outlive the localizer.
+class OracleLocalizer : public Localizer {
+ public:
+  explicit OracleLocalizer(const PoseSensor& sensor) : sensor_(sensor) {}
+  PoseEstimate Update(const sensors::RgbdFrame& frame) override;
+  std::string mode() const override { return "oracle"; }
+
+ private:
+  const PoseSensor& sensor_;
+};
+
+}  // namespace navstack

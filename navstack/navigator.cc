@@ -1,0 +1,138 @@
+#include "navstack/navigator.h"
+
+#include <chrono>
+
+#include "common/error.h"
+
+namespace navstack {
+
+void NavigatorOptions::Validate() const {
+  perception.Validate();
+  guidance.Validate();
+  route.Validate();
+}
+
+Navigator::Navigator(const Schema& schema, const PlanRegistration& registration, sensors::RgbdSource& source,
+                     Localizer& localizer, belt_model::Belt& belt, belt_model::CuePolicy& policy,
+                     SpeechSink& speech, const NavigatorOptions& options)
+    : schema_(schema), registration_(registration), source_(source), localizer_(localizer), belt_(belt),
+      policy_(policy), speech_(speech), options_(options), perception_(options.perception) {
+  options_.Validate();
+}
+
+void Navigator::Emit(const GuidanceEvent& e, std::chrono::nanoseconds now) {
+  events_.push_back({now, e});
+  speech_.Say(e.message, now);
+}
+
+namespace {
+
+// The schema with every node labelled `label` except the one nearest `near_px` renamed "<label>#n", so
+// that routing by label starts where the walker is.
+Schema KeepNearestLabel(const Schema& s, const std::string& label, const Eigen::Vector2d& near_px) {
+  std::vector<int> same;
+  for (const SchemaNode& n : s.nodes()) {
+    if (n.kind == NodeKind::kLandmark && EditDistance(n.label, label) == 0) same.push_back(n.id);
+  }
+  if (same.size() < 2) return s;
+  int keep = same.front();
+  for (int id : same) {
+    if ((s.nodes()[id].px - near_px).norm() < (s.nodes()[keep].px - near_px).norm()) keep = id;
+  }
+  Schema::Parts parts{s.image_width(), s.image_height(), s.scale_m_per_px().value_or(0.0), s.rooms(), s.landmarks(),
+                      s.nodes(), s.edges()};
+  int k = 2;
+  for (int id : same) {
+    if (id != keep) parts.nodes[id].label += "#" + std::to_string(k++);
+  }
+  return Schema::Build(std::move(parts), "schema (start label disambiguated)");
+}
+
+}  // namespace
+
+const Route& Navigator::Start(const std::string& from, const std::string& to, std::chrono::nanoseconds now,
+                              std::optional<Eigen::Vector2d> near_m) {
+  if (near_m) schema_ = KeepNearestLabel(schema_, from, registration_.T_world_plan.inverse() * *near_m);
+  route_ = PlanRoute(schema_, from, to, options_.route);
+  guidance_.reset();
+  if (!route_.ok()) {
+    Emit(Announce(Outcome::kNoRoute, route_.message), now);
+    belt_model::CueRequest stop;
+    stop.stop = true;
+    policy_.Drive(belt_, stop, now);
+    return route_;
+  }
+  // Plan pixels to metres through the registration (not the schema's own scale, which may be unknown).
+  std::vector<GuidanceGoal> goals;
+  const double m_per_px = registration_.T_world_plan.linear().col(0).norm();
+  for (const InstantGoal& g : route_.goals) {
+    goals.push_back({registration_.ToWorld(g.px), g.what, g.along_px * m_per_px});
+  }
+  // Kinks of the parsed hallway skeleton give clusters of goals a few decimetres apart: a walker cannot
+  // follow sub-metre zig-zags, and each would stop them at a "turn". Of each cluster (goals closer than
+  // min_goal_spacing_m to the last kept one) the first is kept; doors and the destination always are.
+  std::vector<GuidanceGoal> merged;
+  for (size_t i = 0; i < goals.size(); ++i) {
+    const bool keep = i == 0 || i + 1 == goals.size() || goals[i].what.rfind("door of", 0) == 0 ||
+                      (goals[i].position_m - merged.back().position_m).norm() >= options_.min_goal_spacing_m;
+    if (keep) merged.push_back(goals[i]);
+  }
+  goals = std::move(merged);
+  std::vector<GuidanceLandmark> landmarks;
+  for (const PassedLandmark& l : route_.landmarks) {
+    GuidanceLandmark gl{l.kind, l.label, l.along_px * m_per_px, std::nullopt};
+    const int node = schema_.FindNode(l.label);
+    if (const SchemaRoom* room = schema_.FindRoom(l.label); room && room->door_px) {
+      gl.position_m = registration_.ToWorld(*room->door_px);
+    } else if (node >= 0) {
+      gl.position_m = registration_.ToWorld(schema_.nodes()[node].px);
+    }
+    landmarks.push_back(gl);
+  }
+  guidance_.emplace(std::move(goals), std::move(landmarks), options_.guidance);
+  char detail[256];
+  std::snprintf(detail, sizeof(detail), "To %s, about %.0f metres, %zu instant goals. First: %s.", to.c_str(),
+                route_.length_px * m_per_px, route_.goals.size(), route_.goals.front().what.c_str());
+  Emit(Announce(Outcome::kRouteStarted, detail), now);
+  return route_;
+}
+
+const std::vector<GuidanceGoal>& Navigator::goals_m() const {
+  static const std::vector<GuidanceGoal> kNone;
+  return guidance_ ? guidance_->goals() : kNone;
+}
+
+std::vector<TimedEvent> Navigator::TakeEvents() { return std::exchange(events_, {}); }
+
+std::optional<NavigatorStep> Navigator::Step() {
+  using Clock = std::chrono::steady_clock;
+  if (!guidance_) return std::nullopt;
+  NavigatorStep s;
+  auto t = Clock::now();
+  auto lap = [&t]() {
+    const auto n = Clock::now();
+    const NavigatorStep::Ms d = n - t;
+    t = n;
+    return d;
+  };
+  std::optional<sensors::RgbdFrame> frame = source_.Next();
+  if (!frame) return std::nullopt;
+  s.source_ms = lap();
+  s.time = frame->timestamp;
+  s.estimate = localizer_.Update(*frame);
+  s.localization_ms = lap();
+  if (s.estimate.valid) {
+    s.obstacles = perception_.Perceive(*frame, s.estimate.T_world_camera, s.estimate.position_m,
+                                       s.estimate.heading_rad);
+  }
+  s.perception_ms = lap();
+  s.guidance = guidance_->Update(s.estimate, s.obstacles, s.time);
+  for (const GuidanceEvent& e : s.guidance.events) Emit(e, s.time);
+  policy_.Drive(belt_, s.guidance.request, s.time);
+  s.command = policy_.current();
+  s.guidance_ms = lap() - s.guidance.prediction_ms;
+  s.prediction_ms = s.guidance.prediction_ms;
+  return s;
+}
+
+}  // namespace navstack

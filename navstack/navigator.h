@@ -1,0 +1,100 @@
+// The navigation stack's loop body, the same on the rig and in the simulator: each Step() takes one
+// RGB-D frame, localises, perceives obstacles, predicts and guides, drives the belt through the cue
+// policy and speaks through the speech sink. It sees only interfaces (sensors::RgbdSource,
+// belt_model::Belt, SpeechSink, Localizer) and the parsed schema, never the plan's truth.
+//
+// Registration: the schema is in plan pixels; localisation is in world metres. `PlanRegistration`
+// maps one to the other. With oracle localisation it is given by the scenario (the plan's scale and
+// frame); a later issue estimates it.
+#pragma once
+
+#include <chrono>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "belt_model/belt.h"
+#include "belt_model/cue_policy.h"
+#include "navstack/guidance.h"
+#include "navstack/localization.h"
+#include "navstack/obstacle_perception.h"
+#include "navstack/route.h"
+#include "navstack/schema.h"
+#include "navstack/speech.h"
+#include "sensors/rgbd_source.h"
+
+namespace navstack {
+
+struct PlanRegistration {
+  Eigen::Affine2d T_world_plan = Eigen::Affine2d::Identity();  // plan pixels -> world metres
+  std::string description;  // how it was obtained, for every output
+  Eigen::Vector2d ToWorld(const Eigen::Vector2d& px) const { return T_world_plan * px; }
+};
+
+struct NavigatorOptions {
+  ObstaclePerceptionOptions perception;
+  GuidanceOptions guidance;
+  RouteOptions route;
+  double min_goal_spacing_m = 1.0;  // [0, 5]: instant goals closer than this to the next are merged
+  void Validate() const;
+};
+
+struct TimedEvent {
+  std::chrono::nanoseconds time{0};
+  GuidanceEvent event;
+};
+
+struct NavigatorStep {
+  std::chrono::nanoseconds time{0};
+  PoseEstimate estimate;
+  GuidanceStep guidance;
+  std::vector<PerceivedObstacle> obstacles;
+  belt_model::BeltCommand command;  // the belt's command after this step
+  using Ms = std::chrono::duration<double, std::milli>;
+  Ms source_ms{0}, localization_ms{0}, perception_ms{0}, prediction_ms{0}, guidance_ms{0};
+};
+
+class Navigator {
+ public:
+  // Every reference must outlive the navigator.
+  Navigator(const Schema& schema, const PlanRegistration& registration, sensors::RgbdSource& source,
+            Localizer& localizer, belt_model::Belt& belt, belt_model::CuePolicy& policy, SpeechSink& speech,
+            const NavigatorOptions& options = {});
+
+  // Plans the route between two labels of the schema and announces it (route started, or no route:
+  // a typed outcome, spoken, the belt stopped). Returns the route. When several nodes carry the label
+  // `from` (two EXITs), `near_m` (where localisation puts the walker now) picks the nearest one.
+  const Route& Start(const std::string& from, const std::string& to, std::chrono::nanoseconds now,
+                     std::optional<Eigen::Vector2d> near_m = std::nullopt);
+  // One frame: nullopt at the end of the stream or when no route was started.
+  std::optional<NavigatorStep> Step();
+
+  bool finished() const { return !guidance_ || guidance_->finished(); }
+  bool arrived() const { return guidance_ && guidance_->arrived(); }
+  const Route& route() const { return route_; }
+  const std::vector<GuidanceGoal>& goals_m() const;
+  // Events since the last call (they are also spoken).
+  std::vector<TimedEvent> TakeEvents();
+  const PlanRegistration& registration() const { return registration_; }
+  std::string localization_mode() const { return localizer_.mode(); }
+
+ private:
+  void Emit(const GuidanceEvent& e, std::chrono::nanoseconds now);
+
+  Schema schema_;  // a copy: Start() may rename duplicate start labels
+  PlanRegistration registration_;
+  sensors::RgbdSource& source_;
+  Localizer& localizer_;
+  belt_model::Belt& belt_;
+  belt_model::CuePolicy& policy_;
+  SpeechSink& speech_;
+  NavigatorOptions options_;
+  ObstaclePerception perception_;
+  Route route_;
+  std::optional<Guidance> guidance_;
+  std::vector<TimedEvent> events_;
+};
+
+}  // namespace navstack

@@ -1,0 +1,18 @@
+# The main job: a generated floor; from the EXIT to room 615, about 29 m down the corridor, with two
+# obstacles placed on the way.
+description: generated double-loaded floor, EXIT to room 615 (~29 m) with two obstacles
+world:
+  generate: {seed: 2, layout: double, rooms: 20, style: solid}
+# At the east EXIT door (the parser does not read the EXIT label yet; a label start would be an
+# honest "label not parsed" failure).
+start: {x: 64.2, y: 8.95, heading_deg: 180}
+goal: "615"
+obstacles:
+  random: {count: 2, seed: 5, radius_m: 0.3}
+walker: {speed_mps: 1.2, perception_sigma_deg: 10, latency_s: 0.4}
+belt: {policy: nearest}
+sensors: {width: 320, height: 240, rate_hz: 30}
+localization: oracle
+time_limit_s: 90
+seed: 1
+pass: {goal_radius_m: 1.0, max_collisions: 0, max_time_s: 80}

@@ -1,0 +1,10 @@
+description: loop floor, from the EXIT round two corners to room 606 (5+ instant goals)
+world:
+  generate: {seed: 2, layout: loop, rooms: 20}
+# At the EXIT door (see default.yaml).
+start: {x: 26.35, y: 4.2, heading_deg: 90}
+goal: "606"
+sensors: {width: 320, height: 240, rate_hz: 30}
+time_limit_s: 90
+seed: 7
+pass: {goal_radius_m: 1.0, max_collisions: 0}

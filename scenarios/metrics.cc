@@ -1,0 +1,66 @@
+#include "scenarios/metrics.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <nlohmann/json.hpp>
+
+#include "common/atomic_file.h"
+
+namespace scenarios {
+
+MeanStdMax Summarise(const std::vector<double>& v) {
+  MeanStdMax r;
+  if (v.empty()) return r;
+  double sum = 0;
+  for (double x : v) sum += x;
+  r.mean = sum / v.size();
+  double sq = 0;
+  for (double x : v) sq += (x - r.mean) * (x - r.mean);
+  r.std = std::sqrt(sq / v.size());
+  r.max = *std::max_element(v.begin(), v.end());
+  return r;
+}
+
+std::string MetricsToJson(const Metrics& m) {
+  nlohmann::ordered_json j;
+  j["scenario"] = m.scenario;
+  j["outcome"] = m.outcome;
+  j["success"] = m.success;
+  j["passed"] = m.passed;
+  j["completed"] = m.completed;
+  j["failed_criteria"] = m.failed_criteria;
+  j["time_to_goal_s"] = m.time_to_goal_s < 0 ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(m.time_to_goal_s);
+  j["sim_time_s"] = m.sim_time_s;
+  j["path_length_m"] = m.path_length_m;
+  j["optimal_length_m"] = m.optimal_length_m;
+  j["spl"] = m.spl;
+  j["collisions"] = m.collisions;
+  j["min_clearance_m"] = m.min_clearance_m;
+  j["route_distance_m"] = {{"mean", m.route_distance_mean_m}, {"max", m.route_distance_max_m}};
+  j["final_goal_distance_m"] = m.final_goal_distance_m;
+  j["localization"] = {{"mode", m.localization_mode},
+                       {"registration", m.registration},
+                       {"position_error_m", {{"mean", m.loc_error_mean_m}, {"std", m.loc_error_std_m}, {"max", m.loc_error_max_m}}},
+                       {"heading_error_deg",
+                        {{"mean", m.loc_heading_error_mean_deg}, {"std", m.loc_heading_error_std_deg}, {"max", m.loc_heading_error_max_deg}}}};
+  j["belt_cue_changes"] = m.belt_cue_changes;
+  j["voice_messages"] = m.voice_messages;
+  j["instant_goals"] = m.instant_goals;
+  j["frames"] = m.frames;
+  j["wall_time_s"] = m.wall_time_s;
+  j["real_time_factor"] = m.real_time_factor;
+  j["stage_wall_s"] = {{"render", m.stages.render_s},         {"localization", m.stages.localization_s},
+                       {"perception", m.stages.perception_s}, {"prediction", m.stages.prediction_s},
+                       {"guidance", m.stages.guidance_s},     {"physics", m.stages.physics_s},
+                       {"other", m.stages.other_s}};
+  j["sensors"] = {{"width", m.width}, {"height", m.height}, {"rate_hz", m.rate_hz}};
+  j["seed"] = m.seed;
+  return j.dump(2) + "\n";
+}
+
+void WriteMetrics(const std::filesystem::path& path, const Metrics& m) {
+  wf::WriteFileAtomically(path, MetricsToJson(m));
+}
+
+}  // namespace scenarios

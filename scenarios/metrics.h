@@ -1,0 +1,67 @@
+// What a run measured, written as metrics.json. Definitions:
+//  - success: the walker ended within pass.goal_radius_m of the goal (inside the goal room);
+//  - passed: the scenario's pass criteria hold (success, or the expected "no route" outcome; collisions,
+//    time, clearance within their limits; the run completed);
+//  - spl: success weighted by optimal over actual path length, S * l / max(p, l) (Anderson et al. 2018,
+//    as Habitat computes it), l the shortest collision-free path (occupancy grid, 8-connected, body
+//    radius inflated) from the start to the goal point;
+//  - min_clearance_m: smallest distance from the body's surface to any wall or obstacle cell;
+//  - route distance: distance of the body centre from the planned route polyline (in the world through
+//    the registration), per frame;
+//  - localisation error: per frame |estimated - true| position and |heading error|, mean / std
+//    (population) / max over frames, as in the paper's Table I (zero for oracle).
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace scenarios {
+
+struct StageTimes {
+  double render_s = 0, localization_s = 0, perception_s = 0, prediction_s = 0, guidance_s = 0, physics_s = 0,
+         other_s = 0;
+};
+
+struct Metrics {
+  std::string scenario;
+  std::string outcome;  // arrived, no_route, label_not_parsed, cannot_continue, time_limit, interrupted
+  bool success = false;
+  bool passed = false;
+  bool completed = false;
+  std::vector<std::string> failed_criteria;
+  double time_to_goal_s = -1;  // -1 when not reached
+  double sim_time_s = 0;
+  double path_length_m = 0;
+  double optimal_length_m = 0;
+  double spl = 0;
+  int collisions = 0;
+  double min_clearance_m = 0;
+  double route_distance_mean_m = 0, route_distance_max_m = 0;
+  double final_goal_distance_m = 0;
+  double loc_error_mean_m = 0, loc_error_std_m = 0, loc_error_max_m = 0;
+  double loc_heading_error_mean_deg = 0, loc_heading_error_std_deg = 0, loc_heading_error_max_deg = 0;
+  std::string localization_mode = "oracle";
+  std::string registration;
+  long belt_cue_changes = 0;
+  int voice_messages = 0;
+  int instant_goals = 0;
+  int frames = 0;
+  double wall_time_s = 0;
+  double real_time_factor = 0;
+  StageTimes stages;
+  int width = 0, height = 0;
+  double rate_hz = 0;
+  unsigned seed = 0;
+};
+
+struct MeanStdMax {
+  double mean = 0, std = 0, max = 0;
+};
+MeanStdMax Summarise(const std::vector<double>& values);
+
+std::string MetricsToJson(const Metrics& m);
+// Atomic.
+void WriteMetrics(const std::filesystem::path& path, const Metrics& m);
+
+}  // namespace scenarios

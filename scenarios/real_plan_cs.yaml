@@ -1,0 +1,11 @@
+description: the real CMU-Q CS corridor plan with its annotations (skipped when ../shared/data is absent)
+world:
+  plan: ${shared}/data/floorplans_cmuq/CS-corridor-labelled.png
+  annotations: ${shared}/data/floorplans_cmuq/CS-Corridor.json
+  scale_m_per_px: 0.02
+start: {label: "1013"}
+goal: "1007"
+sensors: {width: 320, height: 240, rate_hz: 30}
+time_limit_s: 80
+seed: 10
+pass: {goal_radius_m: 1.2, max_collisions: 1}

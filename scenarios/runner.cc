@@ -1,0 +1,817 @@
+#include "scenarios/runner.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <queue>
+#include <random>
+#include <sstream>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "belt_model/belt_geometry.h"
+#include "belt_model/cue_policy.h"
+#include "common/atomic_file.h"
+#include "common/error.h"
+#include "navstack/localization.h"
+#include "navstack/navigator.h"
+#include "navstack/plan_parser.h"
+#include "scenarios/espeak_speech.h"
+#include "scenarios/report.h"
+#include "scenarios/world_output.h"
+#include "sensors/depth_io.h"
+#include "sim/avatar.h"
+#include "sim/rgbd_renderer.h"
+#include "sim/sim_belt.h"
+#include "sim/sim_pose_sensor.h"
+#include "worlds/building.h"
+#include "worlds/occupancy_grid.h"
+#include "worlds/plan_generator.h"
+
+namespace scenarios {
+namespace {
+
+using std::chrono::duration;
+using std::chrono::nanoseconds;
+using Clock = std::chrono::steady_clock;
+constexpr double kDeg = M_PI / 180.0;
+constexpr double kBodyRadiusM = 0.25;
+
+double Seconds(nanoseconds t) { return duration<double>(t).count(); }
+
+// ---- Occupancy-grid geometry (truth side: placement and scoring) ----
+
+struct GridTools {
+  worlds::OccupancyGrid grid;
+  cv::Mat clearance_m;  // CV_32F: distance from each cell centre to the nearest occupied cell
+
+  explicit GridTools(worlds::OccupancyGrid g) : grid(std::move(g)) {
+    cv::distanceTransform(grid.cells, clearance_m, cv::DIST_L2, 5, CV_32F);
+    clearance_m *= grid.resolution_m;
+  }
+  bool Inside(const Eigen::Vector2i& c) const {
+    return c.x() >= 0 && c.y() >= 0 && c.x() < grid.cells.cols && c.y() < grid.cells.rows;
+  }
+  Eigen::Vector2d World(int col, int row) const {
+    return {grid.origin_m.x() + (col + 0.5) * grid.resolution_m,
+            grid.origin_m.y() + (grid.cells.rows - 1 - row + 0.5) * grid.resolution_m};
+  }
+  double Clearance(const Eigen::Vector2d& xy) const {
+    const Eigen::Vector2i c = grid.CellOf(xy);
+    return Inside(c) ? clearance_m.at<float>(c.y(), c.x()) : 10.0;
+  }
+  // Nearest cell with at least `min_clear` clearance within `radius_m` of xy.
+  std::optional<Eigen::Vector2i> NearestFree(const Eigen::Vector2d& xy, double min_clear, double radius_m) const {
+    const Eigen::Vector2i c0 = grid.CellOf(xy);
+    const int r = static_cast<int>(radius_m / grid.resolution_m);
+    std::optional<Eigen::Vector2i> best;
+    int best_d2 = 1 << 30;
+    for (int dy = -r; dy <= r; ++dy) {
+      for (int dx = -r; dx <= r; ++dx) {
+        const Eigen::Vector2i c(c0.x() + dx, c0.y() + dy);
+        if (!Inside(c) || clearance_m.at<float>(c.y(), c.x()) < min_clear) continue;
+        if (dx * dx + dy * dy < best_d2) { best_d2 = dx * dx + dy * dy; best = c; }
+      }
+    }
+    return best;
+  }
+  // Dijkstra over cells with clearance >= min_clear, 8-connected. `centring` > 0 makes cells near walls
+  // dearer (a path along corridor centres, for placing obstacles); 0 gives the geodesic length.
+  std::optional<std::vector<Eigen::Vector2d>> Path(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                                                   double min_clear, double centring, double* length_m) const {
+    const auto ca = NearestFree(a, min_clear, 1.0), cb = NearestFree(b, min_clear, 1.0);
+    if (!ca || !cb) return std::nullopt;
+    const int W = grid.cells.cols, H = grid.cells.rows;
+    std::vector<double> dist(static_cast<size_t>(W) * H, 1e300);
+    std::vector<int> prev(dist.size(), -1);
+    using Item = std::pair<double, int>;
+    std::priority_queue<Item, std::vector<Item>, std::greater<>> q;
+    const int start = ca->y() * W + ca->x(), goal = cb->y() * W + cb->x();
+    dist[start] = 0;
+    q.push({0, start});
+    const int dx[8] = {1, -1, 0, 0, 1, 1, -1, -1}, dy[8] = {0, 0, 1, -1, 1, -1, 1, -1};
+    while (!q.empty()) {
+      const auto [d, i] = q.top();
+      q.pop();
+      if (d > dist[i]) continue;
+      if (i == goal) break;
+      const int x = i % W, y = i / W;
+      for (int k = 0; k < 8; ++k) {
+        const int nx = x + dx[k], ny = y + dy[k];
+        if (nx < 0 || ny < 0 || nx >= W || ny >= H) continue;
+        const float cl = clearance_m.at<float>(ny, nx);
+        if (cl < min_clear) continue;
+        double step = (k < 4 ? 1.0 : M_SQRT2) * grid.resolution_m;
+        if (centring > 0) step *= 1.0 + centring * std::max(0.0, 1.2 - cl);
+        const int j = ny * W + nx;
+        if (d + step < dist[j]) { dist[j] = d + step; prev[j] = i; q.push({dist[j], j}); }
+      }
+    }
+    if (dist[goal] >= 1e300) return std::nullopt;
+    std::vector<Eigen::Vector2d> path;
+    for (int i = goal; i >= 0; i = prev[i]) path.push_back(World(i % W, i / W));
+    std::reverse(path.begin(), path.end());
+    double len = 0;
+    for (size_t i = 1; i < path.size(); ++i) len += (path[i] - path[i - 1]).norm();
+    if (length_m) *length_m = len;
+    return path;
+  }
+};
+
+double PolylineLength(const std::vector<Eigen::Vector2d>& p) {
+  double l = 0;
+  for (size_t i = 1; i < p.size(); ++i) l += (p[i] - p[i - 1]).norm();
+  return l;
+}
+
+// Point at fraction f of a polyline and the unit direction there.
+std::pair<Eigen::Vector2d, Eigen::Vector2d> AtFraction(const std::vector<Eigen::Vector2d>& p, double f) {
+  const double target = f * PolylineLength(p);
+  double acc = 0;
+  for (size_t i = 1; i < p.size(); ++i) {
+    const double seg = (p[i] - p[i - 1]).norm();
+    if (acc + seg >= target && seg > 0) {
+      // Direction over a longer stretch, so that grid staircase steps do not tilt it.
+      const size_t a = i >= 10 ? i - 10 : 0, b = std::min(p.size() - 1, i + 10);
+      Eigen::Vector2d dir = p[b] - p[a];
+      dir = dir.norm() > 0 ? dir.normalized() : Eigen::Vector2d(1, 0);
+      return {p[i - 1] + (p[i] - p[i - 1]) * ((target - acc) / seg), dir};
+    }
+    acc += seg;
+  }
+  return {p.back(), Eigen::Vector2d(1, 0)};
+}
+
+double DistanceToPolyline(const std::vector<Eigen::Vector2d>& p, const Eigen::Vector2d& x) {
+  if (p.empty()) return 0;
+  double best = (p.front() - x).norm();
+  for (size_t i = 1; i < p.size(); ++i) {
+    const Eigen::Vector2d ab = p[i] - p[i - 1];
+    const double t = ab.squaredNorm() > 0 ? std::clamp((x - p[i - 1]).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
+    best = std::min(best, (p[i - 1] + t * ab - x).norm());
+  }
+  return best;
+}
+
+std::string Hex64(const std::string& s) {
+  uint64_t h = 1469598103934665603ull;  // FNV-1a
+  for (unsigned char c : s) { h ^= c; h *= 1099511628211ull; }
+  char buf[17];
+  std::snprintf(buf, sizeof(buf), "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+std::vector<Eigen::Vector2d> ObstacleOutline(const worlds::ObstacleSpec& o) {
+  std::vector<Eigen::Vector2d> out;
+  if (o.shape == worlds::ObstacleSpec::Shape::kCylinder) {
+    for (int i = 0; i < 24; ++i) {
+      const double a = 2 * M_PI * i / 24;
+      out.push_back(o.xy_m + o.half_size_m.x() * Eigen::Vector2d(std::cos(a), std::sin(a)));
+    }
+  } else {
+    const double c = std::cos(o.yaw_rad), s = std::sin(o.yaw_rad);
+    for (auto [sx, sy] : {std::pair{1, 1}, {-1, 1}, {-1, -1}, {1, -1}}) {
+      const Eigen::Vector2d l(sx * o.half_size_m.x(), sy * o.half_size_m.y());
+      out.push_back(o.xy_m + Eigen::Vector2d(c * l.x() - s * l.y(), s * l.x() + c * l.y()));
+    }
+  }
+  return out;
+}
+
+std::string CueName(const belt_model::BeltCommand& c) {
+  using K = belt_model::BeltCommand::Kind;
+  switch (c.kind) {
+    case K::kOff: return "off";
+    case K::kStop: return "stop";
+    case K::kTurnAround: return "turn_around";
+    case K::kCue: {
+      std::string s = "cue";
+      for (size_t i = 0; i < c.motors.size(); ++i) {
+        if (c.motors[i].intensity > 0) s += ":" + std::to_string(i);
+      }
+      return s;
+    }
+  }
+  return "?";
+}
+
+// The waist camera of the avatar as the stack's RGB-D source: renders the current sim state.
+class AvatarWaistSource : public sensors::RgbdSource {
+ public:
+  AvatarWaistSource(sim::RgbdRenderer& renderer, mjData& data, const sim::Avatar& avatar,
+                    std::optional<std::filesystem::path> frames_dir)
+      : renderer_(renderer), data_(data), avatar_(avatar), frames_dir_(std::move(frames_dir)) {
+    intrinsics_ = renderer_.RenderCamera(data_, avatar_.waist_camera_id()).intrinsics;
+  }
+  std::string name() const override { return "sim:" + avatar_.options().name + "_waist"; }
+  sensors::CameraIntrinsics intrinsics() const override { return intrinsics_; }
+
+ private:
+  std::optional<sensors::RgbdFrame> DoNext() override {
+    sensors::RgbdFrame f = renderer_.RenderCamera(data_, avatar_.waist_camera_id());
+    f.timestamp = avatar_.time();
+    if (frames_dir_) {
+      char name[32];
+      std::snprintf(name, sizeof(name), "%06ld", frame_++);
+      sensors::WriteRgbPng(*frames_dir_ / (std::string(name) + "_rgb.png"), f.rgb);
+      sensors::WriteDepthPng(*frames_dir_ / (std::string(name) + "_depth.png"), f.depth_m,
+                             sensors::DepthScale::kMillimetres);
+    }
+    return f;
+  }
+  sim::RgbdRenderer& renderer_;
+  mjData& data_;
+  const sim::Avatar& avatar_;
+  std::optional<std::filesystem::path> frames_dir_;
+  sensors::CameraIntrinsics intrinsics_;
+  long frame_ = 0;
+};
+
+// Everything the truth side prepares before the loop.
+struct Prepared {
+  cv::Mat plan_image;            // what the stack parses (BGR)
+  std::optional<worlds::PlanTruth> truth;  // generated plans
+  double scale_m_per_px = 0;
+  int image_height = 0;
+  std::filesystem::path world_xml;
+  std::vector<worlds::ObstacleSpec> obstacles;
+  std::unique_ptr<GridTools> grid;  // with obstacles
+  Eigen::Vector2d start_m, goal_m;
+  double start_heading_rad = 0;
+  std::string goal_label;
+  std::vector<std::string> known_labels;  // rooms and landmarks the plan shows
+  std::string world_source;
+  bool cached = false;
+};
+
+std::string Closest(const std::vector<std::string>& labels, const std::string& l) {
+  std::vector<std::pair<int, std::string>> v;
+  for (const std::string& c : labels) v.push_back({navstack::EditDistance(c, l), c});
+  std::sort(v.begin(), v.end());
+  std::string out;
+  for (size_t i = 0; i < v.size() && i < 3; ++i) out += (i ? ", " : "") + v[i].second;
+  return out.empty() ? "none" : out;
+}
+
+Prepared Prepare(const Scenario& sc, const std::filesystem::path& cache_dir) {
+  Prepared p;
+  worlds::BuildingOptions bopts;
+  std::optional<worlds::BuildingModel> bare;
+  std::string key = "v1|";
+  if (sc.generate) {
+    worlds::PlanGeneratorOptions g;
+    g.seed = sc.world_seed;
+    g.layout = sc.layout;
+    g.rooms = sc.rooms;
+    g.wall_style = sc.style;
+    g.snapshot = false;  // the registration below is that of the clean plan
+    g.scale_m_per_px = sc.scale_m_per_px;
+    g.Validate();
+    worlds::GeneratedPlan plan = worlds::GeneratePlan(g);
+    p.plan_image = plan.image;
+    worlds::PlanTruth& t = plan.truth;
+    double thickness = 6;
+    if (!t.walls.empty()) thickness = t.walls.front().thickness_px;
+    for (const std::string& label : sc.seal_doors) {
+      const worlds::Room* room = t.FindRoom(label);
+      if (!room) throw wf::InputError(sc.file.string() + ": world.generate.seal_doors: room \"" + label + "\" is not on the plan");
+      const worlds::Door* door = t.FindDoor(room->door_id);
+      if (!door) continue;
+      t.walls.push_back({door->hinge_px, door->latch_px, thickness});
+      cv::line(p.plan_image, cv::Point2d(door->hinge_px.x(), door->hinge_px.y()),
+               cv::Point2d(door->latch_px.x(), door->latch_px.y()), cv::Scalar(20, 20, 20),
+               std::max(1, static_cast<int>(std::lround(thickness))));
+      // Cover the door leaf and arc as well: a sealed door is drawn as plain wall.
+      const Eigen::Vector2d mid = 0.5 * (door->hinge_px + door->latch_px);
+      const double r = door->width_px;
+      const cv::Point2d c(mid.x(), mid.y());
+      cv::Mat mask = cv::Mat::zeros(p.plan_image.size(), CV_8U);
+      cv::circle(mask, c, static_cast<int>(r * 1.1), 255, -1);
+      cv::line(mask, cv::Point2d(door->hinge_px.x(), door->hinge_px.y()),
+               cv::Point2d(door->latch_px.x(), door->latch_px.y()), 0, std::max(1, static_cast<int>(thickness)) + 2);
+      cv::Mat light;
+      cv::inRange(p.plan_image, cv::Scalar(0, 0, 0), cv::Scalar(200, 200, 200), light);
+      // Only thin ink (leaf and arc) is erased; walls are kept: erase pixels near the door not on walls.
+      cv::Mat walls_mask = cv::Mat::zeros(p.plan_image.size(), CV_8U);
+      for (const worlds::WallSegment& w : t.walls) {
+        cv::line(walls_mask, cv::Point2d(w.p0_px.x(), w.p0_px.y()), cv::Point2d(w.p1_px.x(), w.p1_px.y()), 255,
+                 static_cast<int>(std::ceil(w.thickness_px)) + 2);
+      }
+      mask.setTo(0, walls_mask);
+      p.plan_image.setTo(cv::Scalar(255, 255, 255), mask & light);
+    }
+    p.scale_m_per_px = t.scale_m_per_px;
+    p.image_height = t.image_height;
+    for (const worlds::Room& r : t.rooms) p.known_labels.push_back(r.label);
+    for (const worlds::Landmark& l : t.landmarks) p.known_labels.push_back(l.label);
+    bare = worlds::BuildingModel::FromTruth(t, bopts);
+    p.truth = t;
+    key += "gen|" + std::to_string(sc.world_seed) + "|" + sc.layout + "|" + std::to_string(sc.rooms) + "|" + sc.style +
+           "|" + std::to_string(sc.scale_m_per_px);
+    for (const std::string& s : sc.seal_doors) key += "|seal:" + s;
+    p.world_source = "generated plan (seed " + std::to_string(sc.world_seed) + ", " + sc.layout + ", " +
+                     std::to_string(sc.rooms) + " rooms)";
+  } else {
+    p.plan_image = cv::imread(sc.plan_image.string(), cv::IMREAD_COLOR);
+    if (p.plan_image.empty()) throw wf::InputError(sc.plan_image.string() + ": not an image OpenCV can read");
+    p.scale_m_per_px = sc.scale_m_per_px;
+    p.image_height = p.plan_image.rows;
+    bare = worlds::BuildingModel::FromPlanImage(sc.plan_image, sc.annotations, sc.scale_m_per_px, bopts);
+    for (const worlds::RoomInfo& r : bare->rooms()) p.known_labels.push_back(r.label);
+    std::ifstream a(sc.annotations, std::ios::binary);
+    std::ostringstream ss;
+    ss << a.rdbuf();
+    std::ifstream im(sc.plan_image, std::ios::binary);
+    std::ostringstream si;
+    si << im.rdbuf();
+    key += "real|" + Hex64(si.str()) + "|" + Hex64(ss.str()) + "|" + std::to_string(sc.scale_m_per_px);
+    p.world_source = "real plan " + sc.plan_image.filename().string();
+  }
+  worlds::OccupancyGridOptions gopts;
+  const GridTools bare_grid(worlds::MakeOccupancyGrid(*bare, gopts));
+
+  // Start and goal points (truth).
+  auto door_front = [&](const std::string& label) -> std::optional<Eigen::Vector2d> {
+    if (p.truth) {
+      const worlds::Door* door = nullptr;
+      if (const worlds::Room* r = p.truth->FindRoom(label)) door = p.truth->FindDoor(r->door_id);
+      for (const worlds::Landmark& l : p.truth->landmarks) {
+        if (!door && (l.label == label || l.kind == label)) door = p.truth->FindDoor(l.door_id);
+      }
+      if (door) return p.truth->PixelToWorld(door->anchor_px);
+    }
+    for (const worlds::DoorPassage& d : bare->doors()) {
+      if (d.room == label) return d.centre_m + 0.9 * d.to_corridor;
+    }
+    return std::nullopt;
+  };
+  if (std::find(p.known_labels.begin(), p.known_labels.end(), sc.goal) == p.known_labels.end()) {
+    throw wf::InputError(sc.file.string() + ": goal: \"" + sc.goal + "\" is not a room on this plan (closest: " +
+                         Closest(p.known_labels, sc.goal) + ")");
+  }
+  p.goal_label = sc.goal;
+  std::optional<Eigen::Vector2d> goal_point;
+  for (const worlds::RoomInfo& r : bare->rooms()) {
+    if (r.label == sc.goal) goal_point = r.label_m;
+  }
+  if (!goal_point) throw wf::InputError(sc.file.string() + ": goal: room \"" + sc.goal + "\" has no position");
+  p.goal_m = *goal_point;
+  if (sc.start_xy_m) {
+    p.start_m = *sc.start_xy_m;
+    if (bare_grid.Clearance(p.start_m) < kBodyRadiusM) {
+      char b[160];
+      std::snprintf(b, sizeof(b), ": start: (%.2f, %.2f) is inside a wall (or within %.2f m of one)", p.start_m.x(),
+                    p.start_m.y(), kBodyRadiusM);
+      throw wf::InputError(sc.file.string() + b);
+    }
+  } else {
+    const auto s = door_front(sc.start_label);
+    if (!s) {
+      throw wf::InputError(sc.file.string() + ": start.label: \"" + sc.start_label +
+                           "\" is not a room or landmark with a door on this plan (closest: " +
+                           Closest(p.known_labels, sc.start_label) + ")");
+    }
+    p.start_m = *s;
+  }
+  // The corridor path start -> goal (centred), for obstacles on the route and the start heading.
+  const auto centre_path = bare_grid.Path(p.start_m, p.goal_m, kBodyRadiusM + 0.02, 4.0, nullptr);
+  if (centre_path && centre_path->size() > 1) {
+    const Eigen::Vector2d ahead = AtFraction(*centre_path, std::min(1.0, 1.5 / PolylineLength(*centre_path))).first - p.start_m;
+    p.start_heading_rad = sc.start_xy_m ? sc.start_heading_deg * kDeg : std::atan2(ahead.y(), ahead.x());
+  } else {
+    p.start_heading_rad = sc.start_heading_deg * kDeg;
+  }
+  // Obstacles.
+  auto place = [&](const ScenarioObstacle& o, const Eigen::Vector2d& xy, double yaw) {
+    worlds::ObstacleSpec spec;
+    spec.xy_m = xy;
+    spec.yaw_rad = yaw;
+    if (o.shape == "box") {
+      spec.shape = worlds::ObstacleSpec::Shape::kBox;
+      spec.half_size_m = 0.5 * o.size_m;
+    } else {
+      spec.shape = worlds::ObstacleSpec::Shape::kCylinder;
+      spec.half_size_m = {o.radius_m, o.radius_m, 0.5 * o.height_m};
+    }
+    p.obstacles.push_back(spec);
+  };
+  for (const ScenarioObstacle& o : sc.obstacles) {
+    if (o.xy_m) {
+      place(o, *o.xy_m, o.yaw_deg * kDeg);
+    } else {
+      if (!centre_path) throw wf::InputError(sc.file.string() + ": obstacles: no corridor path from start to goal to place them on");
+      const auto [xy, dir] = AtFraction(*centre_path, o.route_fraction);
+      place(o, xy + o.offset_m * Eigen::Vector2d(-dir.y(), dir.x()), std::atan2(dir.y(), dir.x()) + o.yaw_deg * kDeg);
+    }
+  }
+  if (sc.random_obstacles > 0) {
+    if (!centre_path) throw wf::InputError(sc.file.string() + ": obstacles.random: no corridor path from start to goal");
+    std::mt19937 rng(sc.random_obstacle_seed);
+    std::uniform_real_distribution<double> frac(0.15, 0.85), off(0.25, 0.45);
+    std::bernoulli_distribution left(0.5);
+    const double length = PolylineLength(*centre_path);
+    int placed = 0;
+    for (int tries = 0; tries < 500 && placed < sc.random_obstacles; ++tries) {
+      const auto [xy0, dir] = AtFraction(*centre_path, frac(rng));
+      // Off the centre line to one side, so that the walker can pass on the other.
+      const Eigen::Vector2d normal = (left(rng) ? 1.0 : -1.0) * Eigen::Vector2d(-dir.y(), dir.x());
+      const Eigen::Vector2d xy = xy0 + off(rng) * normal;
+      const double r = sc.random_obstacle_radius_m;
+      const Eigen::Vector2d pass = xy - normal * (r + kBodyRadiusM + 0.1);
+      // Room to pass on one side, away from start and goal, apart from other obstacles.
+      if (bare_grid.Clearance(xy) < r + 0.05 || bare_grid.Clearance(pass) < kBodyRadiusM + 0.1 ||
+          (xy - p.start_m).norm() < 3.0 || (xy - p.goal_m).norm() < 3.0 || length < 8.0) {
+        continue;
+      }
+      bool near = false;
+      for (const worlds::ObstacleSpec& o : p.obstacles) near |= (o.xy_m - xy).norm() < 4.0;
+      if (near) continue;
+      ScenarioObstacle o;
+      o.shape = "cylinder";
+      o.radius_m = r;
+      place(o, xy, 0.0);
+      ++placed;
+    }
+  }
+  for (const worlds::ObstacleSpec& o : p.obstacles) {
+    char b[160];
+    std::snprintf(b, sizeof(b), "|ob:%d,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f", static_cast<int>(o.shape), o.xy_m.x(), o.xy_m.y(),
+                  o.yaw_rad, o.half_size_m.x(), o.half_size_m.y(), o.half_size_m.z());
+    key += b;
+  }
+  bopts.obstacles = p.obstacles;
+  const worlds::BuildingModel building = p.truth ? worlds::BuildingModel::FromTruth(*p.truth, bopts)
+                                                 : worlds::BuildingModel::FromPlanImage(sc.plan_image, sc.annotations,
+                                                                                        sc.scale_m_per_px, bopts);
+  p.grid = std::make_unique<GridTools>(worlds::MakeOccupancyGrid(building, gopts));
+  // World folder from the cache, or built into it (a temp folder renamed into place: concurrent runs
+  // building the same world do not see half-written folders).
+  const std::filesystem::path dir = cache_dir / Hex64(key);
+  p.world_xml = dir / "world" / "world.xml";
+  if (std::filesystem::exists(p.world_xml)) {
+    p.cached = true;
+  } else {
+    wf::EnsureWritableDirectory(cache_dir);
+    const std::filesystem::path tmp = cache_dir / (Hex64(key) + ".tmp." + std::to_string(::getpid()));
+    std::filesystem::remove_all(tmp);
+    WorldOutputOptions wopts;
+    wopts.building = bopts;
+    WriteWorldFolder(building, tmp / "world", wopts);
+    wf::WriteFileAtomically(tmp / "key.txt", key + "\n");
+    std::error_code ec;
+    std::filesystem::rename(tmp, dir, ec);
+    if (ec) std::filesystem::remove_all(tmp);  // another process won the race
+  }
+  return p;
+}
+
+}  // namespace
+
+std::filesystem::path DefaultCacheDir() {
+  if (const char* d = std::getenv("WAYFINDER_CACHE_DIR"); d && *d) return d;
+  if (const char* x = std::getenv("XDG_CACHE_HOME"); x && *x) return std::filesystem::path(x) / "wayfinder" / "worlds";
+  if (const char* h = std::getenv("HOME"); h && *h) return std::filesystem::path(h) / ".cache" / "wayfinder" / "worlds";
+  return std::filesystem::temp_directory_path() / "wayfinder_worlds";
+}
+
+Metrics RunScenario(const Scenario& sc, const RunOptions& ro) {
+  const auto wall_start = Clock::now();
+  WF_DEMAND(!ro.out_dir.empty());
+  wf::EnsureWritableDirectory(ro.out_dir);
+  auto say = [&](const std::string& s) { if (ro.progress) ro.progress(s); };
+  say("preparing world");
+  Prepared p = Prepare(sc, ro.cache_dir.empty() ? DefaultCacheDir() : ro.cache_dir);
+  sensors::WriteImageAtomically(ro.out_dir / "plan.png", p.plan_image);
+
+  Metrics m;
+  m.scenario = sc.name;
+  m.seed = sc.seed;
+  m.width = ro.width.value_or(sc.width);
+  m.height = ro.height.value_or(sc.height);
+  m.rate_hz = sc.rate_hz;
+  m.localization_mode = "oracle";
+  char reg[200];
+  std::snprintf(reg, sizeof(reg),
+                "given by the scenario: plan pixels -> world as PlanTruth::PixelToWorld, %.4f m/px, image height %d px",
+                p.scale_m_per_px, p.image_height);
+  m.registration = reg;
+
+  std::ofstream events(ro.out_dir / "events.log");
+  auto log = [&](double t_s, const std::string& what, const std::string& text) {
+    char b[64];
+    std::snprintf(b, sizeof(b), "%9.3f s  %-22s ", t_s, what.c_str());
+    events << b << text << "\n";
+    events.flush();
+  };
+  log(0, "world", p.world_source + (p.cached ? " (cached: " : " (built: ") + p.world_xml.string() + ")");
+  log(0, "localization", "mode oracle: the stack reads the walker's true pose from the sim pose sensor");
+  log(0, "registration", m.registration);
+
+  // The stack parses the plan image into its own schema.
+  say("parsing the plan");
+  navstack::PlanParseOptions popts;
+  popts.scale_m_per_px = p.scale_m_per_px;
+  navstack::PlanParser parser(popts);
+  const navstack::PlanParse parse = parser.Parse(p.plan_image);
+  const navstack::Schema& schema = parse.schema;
+  navstack::WriteSchema(ro.out_dir / "schema.json", schema);
+  log(0, "plan_parsed", std::to_string(schema.rooms().size()) + " rooms, " + std::to_string(schema.landmarks().size()) +
+                             " landmarks, " + std::to_string(schema.nodes().size()) + " graph nodes in " +
+                             std::to_string(static_cast<int>(parse.timings.total.count())) + " ms");
+
+  navstack::PlanRegistration registration;
+  {
+    const double s = p.scale_m_per_px;
+    registration.T_world_plan.linear() << s, 0, 0, -s;
+    registration.T_world_plan.translation() << 0, (p.image_height - 1) * s;
+    registration.description = m.registration;
+  }
+  if (p.truth) {  // the registration is PlanTruth::PixelToWorld
+    WF_DEMAND((registration.ToWorld({10, 20}) - p.truth->PixelToWorld({10, 20})).norm() < 1e-9);
+  }
+  // The stack's start label: the scenario's, or the nearest labelled node of its own schema.
+  std::string from = sc.start_label;
+  if (from.empty()) {
+    double best = 1e18;
+    for (const navstack::SchemaNode& n : schema.nodes()) {
+      if (n.label.empty() || (n.kind != navstack::NodeKind::kRoom && n.kind != navstack::NodeKind::kLandmark)) continue;
+      const double d = (registration.ToWorld(n.px) - p.start_m).norm();
+      if (d < best) { best = d; from = n.label; }
+    }
+  }
+
+  // The world and the walker.
+  say("loading world");
+  sim::AvatarOptions aopts;
+  aopts.camera_width = m.width;
+  aopts.camera_height = m.height;
+  sim::MjModelPtr model = sim::LoadWorldWithAvatar(p.world_xml, aopts);
+  model->opt.timestep = std::min<double>(model->opt.timestep, 0.005);
+  sim::MjDataPtr data = sim::MakeData(*model);
+  belt_model::BeltGeometry geometry;
+  belt_model::UserProfile profile;
+  profile.single_motor_sigma_deg = sc.perception_sigma_deg;
+  profile.funnelled_sigma_deg = 1.5 * sc.perception_sigma_deg;
+  profile.reaction_latency_s = sc.latency_s;
+  profile.latency_jitter_s = sc.latency_jitter_s;
+  profile.miss_probability = sc.miss_probability;
+  profile.walking_speed_mps = sc.speed_mps;
+  profile.cane = sc.cane;
+  profile.starts_walking = false;
+  profile.Validate();
+  sim::Avatar avatar(*model, *data, aopts, geometry, profile, sc.seed, {p.start_m, p.start_heading_rad});
+  mj_forward(model.get(), data.get());
+  sim::SimBelt belt(avatar);
+  sim::SimPoseSensor pose_sensor(avatar);
+  navstack::OracleLocalizer localizer(pose_sensor);
+  belt_model::CuePolicyOptions copts;
+  copts.encoding = sc.belt_policy == "funnelled" ? belt_model::CueEncoding::kFunnelled : belt_model::CueEncoding::kNearestMotor;
+  copts.deadband_deg = sc.deadband_deg;
+  copts.min_on_time_s = sc.min_on_time_s;
+  copts.update_rate_hz = sc.update_rate_hz;
+  copts.hysteresis_deg = sc.hysteresis_deg;
+  copts.smoothing_s = sc.smoothing_s;
+  copts.proportional_intensity = sc.proportional_intensity;
+  belt_model::CuePolicy policy(geometry, copts);
+  sim::RenderOptions render;
+  render.width = m.width;
+  render.height = m.height;
+  sim::EglOptions egl;
+  egl.log_choice = false;
+  auto renderer = sim::RgbdRenderer::Create(*model, render, egl);
+  std::optional<std::filesystem::path> frames_dir;
+  if (sc.save_frames) {
+    frames_dir = ro.out_dir / "frames";
+    wf::EnsureWritableDirectory(*frames_dir);
+  }
+  AvatarWaistSource source(*renderer, *data, avatar, frames_dir);
+  EspeakSpeech speech(ro.out_dir / "voice", ro.voice);
+  if (!speech.error().empty()) log(0, "voice", speech.error() + ": messages are logged without audio");
+  navstack::NavigatorOptions nopts;
+  nopts.guidance.body_radius_m = kBodyRadiusM;
+  navstack::Navigator nav(schema, registration, source, localizer, belt, policy, speech, nopts);
+
+  auto flush_events = [&]() {
+    for (const navstack::TimedEvent& e : nav.TakeEvents()) {
+      log(Seconds(e.time), navstack::OutcomeName(e.event.outcome), e.event.message);
+    }
+  };
+
+  std::ofstream csv(ro.out_dir / "trajectory.csv");
+  csv << "t_s,true_x_m,true_y_m,true_heading_deg,est_x_m,est_y_m,est_heading_deg,cue,cue_heading_deg,"
+         "perceived_heading_deg,walking,goal_index,obstacles_in_way,clearance_m,route_distance_m\n";
+
+  std::vector<std::string> schema_labels;
+  for (const navstack::SchemaRoom& r : schema.rooms()) schema_labels.push_back(r.label);
+  for (const navstack::SchemaLandmark& l : schema.landmarks()) schema_labels.push_back(l.label);
+  const bool start_parsed = schema.FindNode(from) >= 0, goal_parsed = schema.FindNode(sc.goal) >= 0;
+  std::vector<ReportSample> samples;
+  std::vector<Eigen::Vector2d> walked;
+  std::vector<double> loc_err, loc_head_err, route_dist;
+  std::vector<Eigen::Vector2d> route_m;
+  std::vector<std::string> goal_names;
+  double min_clear = 1e9;
+  bool arrived_at = false;
+  double arrival_s = -1;
+  nanoseconds stop_at{-1};
+  bool interrupted = false, time_limit = false;
+
+  if (!start_parsed || !goal_parsed) {
+    // An honest failure: the stack did not read the label from the plan. It says so.
+    const std::string& missing = !start_parsed ? from : sc.goal;
+    const std::string msg = "the plan parser did not read \"" + missing + "\" (closest it read: " +
+                            Closest(schema_labels, missing) + ")";
+    m.outcome = "label_not_parsed";
+    speech.Say(navstack::Announce(navstack::Outcome::kNoRoute, "I could not find " + missing + " on the plan.").message,
+               nanoseconds{0});
+    log(0, "label_not_parsed", msg);
+    log(0, "voice", speech.messages().back().text);
+    m.completed = true;
+  } else {
+    // Oracle localisation: where the pose sensor puts the walker picks among same-named start nodes.
+    const navstack::Route& route = nav.Start(from, sc.goal, avatar.time(), pose_sensor.Read().position_m);
+    flush_events();
+    for (const navstack::GuidanceGoal& g : nav.goals_m()) {
+      route_m.push_back(g.position_m);
+      goal_names.push_back(g.what);
+      log(0, "instant_goal", g.what + " at (" + std::to_string(g.position_m.x()).substr(0, 6) + ", " +
+                                 std::to_string(g.position_m.y()).substr(0, 6) + ")");
+    }
+    for (const navstack::PassedLandmark& l : route.landmarks) log(0, "route_landmark", l.kind + " " + l.label);
+    m.instant_goals = static_cast<int>(route.goals.size());
+    if (!route.ok()) {
+      m.outcome = "no_route";
+      m.completed = true;
+    } else {
+      // The loop.
+      say("running");
+      const nanoseconds period = std::chrono::duration_cast<nanoseconds>(duration<double>(1.0 / sc.rate_hz));
+      const nanoseconds limit = std::chrono::duration_cast<nanoseconds>(
+          duration<double>(std::min(sc.time_limit_s, ro.max_sim_s.value_or(1e9))));
+      size_t seen_collisions = 0;
+      int last_progress_s = -1;
+      while (true) {
+        const nanoseconds now = avatar.time();
+        if (ro.interrupt && ro.interrupt->load()) { interrupted = true; break; }
+        if (now >= limit) { time_limit = true; break; }
+        if (stop_at.count() >= 0 && now >= stop_at) break;
+        std::optional<navstack::NavigatorStep> step = nav.Step();
+        if (!step) break;
+        flush_events();
+        belt.Poll(now);
+        const sim::AvatarPose truth = avatar.pose();
+        // Per-frame truth-side measures.
+        const double le = (step->estimate.position_m - truth.position_m).norm();
+        loc_err.push_back(le);
+        loc_head_err.push_back(std::abs(navstack::WrapAngle(step->estimate.heading_rad - truth.heading_rad)) / kDeg);
+        const double clear = p.grid->Clearance(truth.position_m) - kBodyRadiusM;
+        min_clear = std::min(min_clear, clear);
+        const double rd = DistanceToPolyline(route_m, truth.position_m);
+        route_dist.push_back(rd);
+        walked.push_back(truth.position_m);
+        const double t_s = Seconds(now);
+        samples.push_back({t_s, truth.position_m, rd, navstack::WrapAngle(step->guidance.cue_heading_rad - truth.heading_rad) / kDeg});
+        char line[512];
+        std::snprintf(line, sizeof(line), "%.4f,%.4f,%.4f,%.2f,%.4f,%.4f,%.2f,%s,%.2f,%.2f,%d,%d,%d,%.3f,%.3f\n", t_s,
+                      truth.position_m.x(), truth.position_m.y(), truth.heading_rad / kDeg, step->estimate.position_m.x(),
+                      step->estimate.position_m.y(), step->estimate.heading_rad / kDeg, CueName(step->command).c_str(),
+                      step->guidance.cue_heading_rad / kDeg, avatar.perception().believed_heading_rad() / kDeg,
+                      avatar.perception().walking() ? 1 : 0, step->guidance.goal_index, step->guidance.obstacles_in_way,
+                      clear, rd);
+        csv << line;
+        m.stages.render_s += step->source_ms.count() / 1000;
+        m.stages.localization_s += step->localization_ms.count() / 1000;
+        m.stages.perception_s += step->perception_ms.count() / 1000;
+        m.stages.prediction_s += step->prediction_ms.count() / 1000;
+        m.stages.guidance_s += step->guidance_ms.count() / 1000;
+        ++m.frames;
+        if (nav.finished() && stop_at.count() < 0) {
+          arrived_at = nav.arrived();
+          if (arrived_at) arrival_s = t_s;
+          stop_at = now + std::chrono::seconds(3);  // let the walker come to a halt
+        }
+        const auto t_phys = Clock::now();
+        avatar.Advance(period);
+        m.stages.physics_s += duration<double>(Clock::now() - t_phys).count();
+        for (; seen_collisions < avatar.collisions().size(); ++seen_collisions) {
+          const sim::Collision& c = avatar.collisions()[seen_collisions];
+          char b[160];
+          std::snprintf(b, sizeof(b), "hit %s at (%.2f, %.2f)", c.geom.c_str(), c.position_m.x(), c.position_m.y());
+          log(Seconds(c.time), "collision", b);
+        }
+        if (static_cast<int>(t_s) / 5 != last_progress_s) {
+          last_progress_s = static_cast<int>(t_s) / 5;
+          char b[128];
+          std::snprintf(b, sizeof(b), "t = %.0f s, %.1f m to goal", t_s, (truth.position_m - p.goal_m).norm());
+          say(b);
+        }
+      }
+      if (interrupted) { m.outcome = "interrupted"; log(Seconds(avatar.time()), "interrupted", "stopped by SIGINT"); }
+      else if (time_limit) { m.outcome = "time_limit"; log(Seconds(avatar.time()), "time_limit", "the time limit was reached"); }
+      else if (arrived_at) m.outcome = "arrived";
+      else m.outcome = "cannot_continue";
+      m.completed = !interrupted && !time_limit;
+    }
+  }
+  flush_events();
+
+  // Metrics.
+  m.sim_time_s = Seconds(avatar.time());
+  m.path_length_m = PolylineLength(walked);
+  double optimal = 0;
+  if (p.grid->Path(p.start_m, p.goal_m, kBodyRadiusM, 0.0, &optimal)) m.optimal_length_m = optimal;
+  const Eigen::Vector2d final_xy = walked.empty() ? p.start_m : walked.back();
+  m.final_goal_distance_m = (final_xy - p.goal_m).norm();
+  m.success = m.outcome == "arrived" && m.final_goal_distance_m <= sc.goal_radius_m;
+  m.time_to_goal_s = m.success ? arrival_s : -1;
+  m.spl = m.success && m.optimal_length_m > 0 ? m.optimal_length_m / std::max(m.path_length_m, m.optimal_length_m) : 0;
+  m.collisions = static_cast<int>(avatar.collisions().size());
+  m.min_clearance_m = walked.empty() ? 0 : min_clear;
+  const MeanStdMax rd = Summarise(route_dist), le = Summarise(loc_err), he = Summarise(loc_head_err);
+  m.route_distance_mean_m = rd.mean;
+  m.route_distance_max_m = rd.max;
+  m.loc_error_mean_m = le.mean; m.loc_error_std_m = le.std; m.loc_error_max_m = le.max;
+  m.loc_heading_error_mean_deg = he.mean; m.loc_heading_error_std_deg = he.std; m.loc_heading_error_max_deg = he.max;
+  m.belt_cue_changes = policy.changes();
+  m.voice_messages = static_cast<int>(speech.messages().size());
+  // Pass criteria.
+  if (!m.completed) m.failed_criteria.push_back("run incomplete (" + m.outcome + ")");
+  if (sc.expect == "no_route") {
+    if (m.outcome != "no_route") m.failed_criteria.push_back("expected no route, got " + m.outcome);
+    if (m.voice_messages == 0) m.failed_criteria.push_back("no spoken message");
+  } else {
+    if (!m.success) {
+      char b[160];
+      std::snprintf(b, sizeof(b), "goal not reached (%s, %.2f m from the goal, radius %.2f m)", m.outcome.c_str(),
+                    m.final_goal_distance_m, sc.goal_radius_m);
+      m.failed_criteria.push_back(b);
+    }
+    if (m.collisions > sc.max_collisions)
+      m.failed_criteria.push_back(std::to_string(m.collisions) + " collisions > " + std::to_string(sc.max_collisions));
+    if (m.success && m.time_to_goal_s > sc.max_time_s) m.failed_criteria.push_back("time to goal above max_time_s");
+    if (!walked.empty() && m.min_clearance_m < sc.min_clearance_m) m.failed_criteria.push_back("clearance below min_clearance_m");
+  }
+  m.passed = m.failed_criteria.empty();
+  m.wall_time_s = duration<double>(Clock::now() - wall_start).count();
+  const double loop_s = m.stages.render_s + m.stages.localization_s + m.stages.perception_s + m.stages.prediction_s +
+                        m.stages.guidance_s + m.stages.physics_s;
+  m.real_time_factor = loop_s > 0 ? m.sim_time_s / loop_s : 0;
+  m.stages.other_s = m.wall_time_s - loop_s;
+  log(m.sim_time_s, "end", m.outcome + (m.passed ? ", pass" : ", FAIL"));
+  events.close();
+  csv.close();
+
+  if (ro.report) {
+    ReportInput in;
+    in.plan_bgr = p.plan_image;
+    in.scale_m_per_px = p.scale_m_per_px;
+    in.image_height = p.image_height;
+    in.route_m = route_m;
+    in.goal_names = goal_names;
+    for (const worlds::ObstacleSpec& o : p.obstacles) in.obstacles.push_back({ObstacleOutline(o)});
+    in.start_m = p.start_m;
+    in.goal_m = p.goal_m;
+    in.goal_radius_m = sc.goal_radius_m;
+    in.samples = samples;
+    for (const sim::Collision& c : avatar.collisions()) in.collisions_m.push_back(c.position_m);
+    in.metrics = m;
+    in.messages = speech.messages();
+    std::ifstream ev(ro.out_dir / "events.log");
+    std::ostringstream es;
+    es << ev.rdbuf();
+    in.events_log = es.str();
+    in.title = sc.name + ": " + (sc.start_label.empty() ? "start" : sc.start_label) + " to " + sc.goal;
+    WriteTrajectoryPng(ro.out_dir / "trajectory.png", in);
+    WriteReportHtml(ro.out_dir / "report.html", in, ro.out_dir / "trajectory.png");
+  }
+  WriteMetrics(ro.out_dir / "metrics.json", m);
+  return m;
+}
+
+std::string FormatSummary(const Metrics& m, const std::filesystem::path& out) {
+  std::ostringstream s;
+  char b[256];
+  s << m.scenario << ": " << (m.passed ? "PASS" : "FAIL") << " (" << m.outcome << (m.completed ? "" : ", incomplete")
+    << ")\n";
+  for (const std::string& f : m.failed_criteria) s << "  failed: " << f << "\n";
+  std::snprintf(b, sizeof(b), "  time to goal %s, sim %.1f s, path %.1f m (optimal %.1f m), SPL %.2f\n",
+                m.time_to_goal_s < 0 ? "-" : (std::to_string(m.time_to_goal_s).substr(0, 5) + " s").c_str(), m.sim_time_s,
+                m.path_length_m, m.optimal_length_m, m.spl);
+  s << b;
+  std::snprintf(b, sizeof(b), "  collisions %d, min clearance %.2f m, route distance mean %.2f / max %.2f m\n", m.collisions,
+                m.min_clearance_m, m.route_distance_mean_m, m.route_distance_max_m);
+  s << b;
+  std::snprintf(b, sizeof(b), "  localisation: %s (error %.2f m mean), belt cue changes %ld, voice messages %d\n",
+                m.localization_mode.c_str(), m.loc_error_mean_m, m.belt_cue_changes, m.voice_messages);
+  s << b;
+  std::snprintf(b, sizeof(b), "  %d frames at %dx%d, %.0f Hz; wall %.1f s, real-time factor %.2fx\n", m.frames, m.width,
+                m.height, m.rate_hz, m.wall_time_s, m.real_time_factor);
+  s << b;
+  s << "  report: " << (out / "report.html").string() << "\n";
+  return s.str();
+}
+
+}  // namespace scenarios

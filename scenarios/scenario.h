@@ -1,0 +1,97 @@
+// A scenario: one closed-loop run described in a YAML file (scenarios/*.yaml), loaded strictly:
+// unknown keys, wrong types and out-of-range values are wf::InputError naming the file and the key.
+// Immutable after load.
+//
+// world:        generate: {seed, layout, rooms, style, snapshot, scale_m_per_px, seal_doors: [label]}
+//               or plan: PNG, annotations: JSON, scale_m_per_px (paths relative to the YAML file;
+//               "${shared}" expands to the repository's ../shared)
+// start:        label: EXIT | room label   or   x, y (metres), heading_deg
+// goal:         a room label
+// obstacles:    items: [{shape: box|cylinder, x, y | route_fraction, offset_m, yaw_deg, size_m: [x,y,z] |
+//               radius_m, height_m}], random: {count, seed, radius_m}
+// walker:       speed_mps, perception_sigma_deg, latency_s, latency_jitter_s, miss_probability, cane
+// belt:         policy: nearest|funnelled, deadband_deg, min_on_time_s, update_rate_hz, hysteresis_deg,
+//               smoothing_s, proportional_intensity
+// sensors:      width, height, rate_hz
+// localization: oracle
+// time_limit_s, seed, save_frames, expect: arrive | no_route
+// pass:         goal_radius_m, max_collisions, max_time_s, min_clearance_m
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace scenarios {
+
+struct ScenarioObstacle {
+  std::string shape = "cylinder";        // box | cylinder
+  std::optional<Eigen::Vector2d> xy_m;   // explicit world position, or
+  double route_fraction = 0.5;           // [0, 1]: along the true shortest corridor path start->goal
+  double offset_m = 0.0;                 // to the left of that path
+  double yaw_deg = 0.0;
+  Eigen::Vector3d size_m{0.5, 0.5, 0.9};  // box: full sizes
+  double radius_m = 0.3;                  // cylinder
+  double height_m = 1.0;
+};
+
+struct Scenario {
+  std::filesystem::path file;
+  std::string name;  // the file's stem
+  // World.
+  bool generate = true;
+  unsigned world_seed = 1;
+  std::string layout = "double";
+  int rooms = 20;
+  std::string style = "solid";
+  bool snapshot = false;
+  double scale_m_per_px = 0.05;
+  std::vector<std::string> seal_doors;
+  std::filesystem::path plan_image, annotations;
+  // Route.
+  std::string start_label;                 // empty with start_xy
+  std::optional<Eigen::Vector2d> start_xy_m;
+  double start_heading_deg = 0.0;
+  std::string goal;
+  // Obstacles.
+  std::vector<ScenarioObstacle> obstacles;
+  int random_obstacles = 0;
+  unsigned random_obstacle_seed = 1;
+  double random_obstacle_radius_m = 0.3;
+  // Walker.
+  double speed_mps = 1.2;
+  double perception_sigma_deg = 10.0;
+  double latency_s = 0.4;
+  double latency_jitter_s = 0.05;
+  double miss_probability = 0.1;
+  bool cane = false;
+  // Belt.
+  std::string belt_policy = "nearest";
+  double deadband_deg = 10.0, min_on_time_s = 0.3, update_rate_hz = 5.0, hysteresis_deg = 5.0,
+         smoothing_s = 0.15;
+  bool proportional_intensity = false;
+  // Sensors.
+  int width = 320, height = 240;
+  double rate_hz = 30.0;
+  std::string localization = "oracle";
+  double time_limit_s = 120.0;
+  unsigned seed = 1;
+  bool save_frames = false;
+  std::string expect = "arrive";  // arrive | no_route
+  // Pass criteria.
+  double goal_radius_m = 1.0;
+  int max_collisions = 0;
+  double max_time_s = 120.0;
+  double min_clearance_m = 0.0;
+  bool needs_shared_data = false;  // the world names ${shared}
+};
+
+// Throws wf::InputError: missing file, invalid YAML (with line), unknown key, wrong type or value.
+Scenario LoadScenario(const std::filesystem::path& file);
+// The repository's shared data folder (../shared next to the source tree), for ${shared}.
+std::filesystem::path SharedDir();
+
+}  // namespace scenarios

@@ -1,0 +1,11 @@
+description: straight corridor, EXIT to room 604 (~17 m)
+world:
+  generate: {seed: 2, layout: double, rooms: 20}
+# At the east EXIT door (the parser does not read the EXIT label yet; a label start would be an
+# honest "label not parsed" failure).
+start: {x: 64.2, y: 8.95, heading_deg: 180}
+goal: "604"
+sensors: {width: 320, height: 240, rate_hz: 30}
+time_limit_s: 60
+seed: 2
+pass: {goal_radius_m: 1.0, max_collisions: 0}

@@ -1,0 +1,18 @@
+# Every scenarios/*.yaml is a ctest (label `scenario`, plus `egl`: it renders) that runs
+# `wayfinder run` and passes when the scenario's pass criteria hold (exit 0); exit 77 (the scenario
+# needs ../shared/data and it is absent) is a skip. Worlds are cached under the build tree.
+file(GLOB scenario_files CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/scenarios/*.yaml")
+foreach(file ${scenario_files})
+  get_filename_component(name "${file}" NAME_WE)
+  add_test(NAME scenario_${name}
+    COMMAND wayfinder run "${file}" --out "${CMAKE_CURRENT_BINARY_DIR}/runs/${name}"
+            --cache "${PROJECT_BINARY_DIR}/world_cache" --quiet)
+  set_tests_properties(scenario_${name} PROPERTIES
+    LABELS "scenario;egl" SKIP_RETURN_CODE 77 TIMEOUT 300 ENVIRONMENT "OMP_THREAD_LIMIT=1")
+endforeach()
+
+wayfinder_test(NAME scenarios_test
+  SOURCES scenario_test.cc
+  LIBS wayfinder::scenarios
+  LABELS egl)
+add_dependencies(scenarios_test wayfinder)
