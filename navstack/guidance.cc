@@ -1,6 +1,7 @@
 #include "navstack/guidance.h"
 
 #include <chrono>
+#include <algorithm>
 #include <cmath>
 
 #include "common/error.h"
@@ -79,26 +80,34 @@ GuidanceStep Guidance::Update(const PoseEstimate& pose, const std::vector<Percei
     step.goal_m = goals_[goal_].position_m;
     return step;
   }
-  // The first frame: begin at the goal that leaves the least way to go from where the walker stands
-  // (the route starts at the start label's node, which may be behind the walker or inside a room).
+  // The first frame: begin at the end of the route leg nearest the walker (the route starts at the
+  // start label's node, which may be behind the walker or inside a room); near-ties go to the later leg.
   if (!started_) {
     started_ = true;
-    const double total = goals_.back().along_m;
     double best = 1e18;
-    for (size_t i = 0; i < goals_.size(); ++i) {
-      const double rest = (goals_[i].position_m - p).norm() + (total - goals_[i].along_m);
-      if (rest <= best + 1e-6) { best = rest; goal_ = i; }
+    for (size_t i = 0; i + 1 < goals_.size(); ++i) {
+      const Eigen::Vector2d a = goals_[i].position_m, ab = goals_[i + 1].position_m - a;
+      const double t = ab.squaredNorm() > 0 ? std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
+      const double d = (a + t * ab - p).norm();
+      if (d <= best + 0.3) { best = std::min(best, d); goal_ = i + 1; }
     }
     best_since_ = now;
   }
   // Advance through reached instant goals.
-  while (goal_ + 1 < goals_.size() && (goals_[goal_].position_m - p).norm() < options_.reach_m) {
-    const Eigen::Vector2d in = goals_[goal_].position_m - (goal_ > 0 ? goals_[goal_ - 1].position_m : p);
-    const Eigen::Vector2d out = goals_[goal_ + 1].position_m - goals_[goal_].position_m;
+  auto turn_at = [&](size_t i) {
+    const Eigen::Vector2d in = goals_[i].position_m - (i > 0 ? goals_[i - 1].position_m : p);
+    const Eigen::Vector2d out = goals_[i + 1].position_m - goals_[i].position_m;
+    return in.norm() > 1e-6 ? std::abs(WrapAngle(Heading(out) - Heading(in))) : 0.0;
+  };
+  // A sharp turn is "reached" earlier, by the distance the walker covers while reacting to the stop.
+  auto reach = [&](size_t i) {
+    return options_.reach_m + (turn_at(i) > options_.sharp_turn_deg * M_PI / 180.0 ? options_.halt_lead_m : 0.0);
+  };
+  while (goal_ + 1 < goals_.size() && (goals_[goal_].position_m - p).norm() < reach(goal_)) {
+    const double turn = turn_at(goal_);
     ++goal_;
     step.events.push_back(Announce(Outcome::kInstantGoalReached, goals_[goal_].what));
-    const double turn = std::abs(WrapAngle(Heading(out) - Heading(in)));
-    if (in.norm() > 1e-6 && turn > options_.sharp_turn_deg * M_PI / 180.0) {
+    if (turn > options_.sharp_turn_deg * M_PI / 180.0) {
       halting_ = true;
       halt_since_ = now;
     }
@@ -137,6 +146,18 @@ GuidanceStep Guidance::Update(const PoseEstimate& pose, const std::vector<Percei
     step.request.stop = true;
     return step;
   }
+  // Pure pursuit: the walker is steered to a carrot `carrot_m` ahead of its projection on the current
+  // leg (previous goal -> goal), so that sideways drift is corrected, not only the bearing to the goal.
+  Eigen::Vector2d target = goal.position_m;
+  if (goal_ > 0) {
+    const Eigen::Vector2d a = goals_[goal_ - 1].position_m, ab = goal.position_m - a;
+    const double len = ab.norm();
+    if (len > 1e-6) {
+      const double t = std::clamp((p - a).dot(ab) / len, 0.0, len);
+      target = t + options_.carrot_m >= len ? goal.position_m : Eigen::Vector2d(a + (t + options_.carrot_m) / len * ab);
+    }
+  }
+  const double d_target = (target - p).norm();
   // Obstacles in the way: near the segment from the walker to the goal.
   const Eigen::Vector2d dir = (goal.position_m - p) / std::max(d_goal, 1e-9);
   std::vector<Obstacle> in_way;
@@ -145,6 +166,8 @@ GuidanceStep Guidance::Update(const PoseEstimate& pose, const std::vector<Percei
     const Eigen::Vector2d r = o.circle.position_m - p;
     const double along = r.dot(dir), lateral = dir.x() * r.y() - dir.y() * r.x();
     if (along <= 0 || along > d_goal) continue;
+    // Walls are long components; the route keeps to the corridor, so only objects are steered round.
+    if (o.component_extent_m > options_.max_object_extent_m) continue;
     if (std::abs(lateral) > o.circle.radius_m + options_.body_radius_m + options_.corridor_gate_m) continue;
     in_way.push_back(o.circle);
     if (o.distance_m < nearest_m) { nearest_m = o.distance_m; nearest_lateral = lateral; }
@@ -155,7 +178,8 @@ GuidanceStep Guidance::Update(const PoseEstimate& pose, const std::vector<Percei
   start.position_m = p;
   start.heading_rad = pose.heading_rad;
   start.speed_mps = speed_mps;
-  double cue_heading = Heading(goal.position_m - p);
+  double cue_heading = Heading(target - p);
+  (void)d_target;
   if (!in_way.empty()) {
     const PathPrediction pred = PredictPath(model_, start, goal.position_m, in_way, options_.prediction);
     cue_heading = pred.cue_heading_rad;
@@ -172,8 +196,22 @@ GuidanceStep Guidance::Update(const PoseEstimate& pose, const std::vector<Percei
   step.request.heading_error_rad = WrapAngle(cue_heading - pose.heading_rad);
   if (halting_) {
     const bool still = speed_mps < 0.05;
-    if (duration<double>(now - halt_since_).count() >= options_.halt_s && still) halting_ = false;
-    else step.request.stop = true;
+    if (duration<double>(now - halt_since_).count() >= options_.halt_s && still) {
+      halting_ = false;
+      turning_ = true;
+    } else {
+      step.request.stop = true;
+    }
+  }
+  // After a halt, a large turn is cued on the outermost side so that the walker turns on the spot
+  // instead of walking a wide arc (people turn in place for cues far to the side).
+  if (turning_ && !step.request.stop) {
+    const double e = step.request.heading_error_rad;
+    if (std::abs(e) < options_.turn_done_deg * M_PI / 180.0) {
+      turning_ = false;
+    } else {
+      step.request.heading_error_rad = std::copysign(std::max(std::abs(e), options_.turn_cue_deg * M_PI / 180.0), e);
+    }
   }
   return step;
 }

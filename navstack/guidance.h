@@ -65,9 +65,14 @@ struct GuidanceOptions {
   double arrive_m = 0.6;          // (0, 5]: the destination counts as reached this close
   double sharp_turn_deg = 60.0;   // (0, 180]: stop the walker before turning more than this
   double halt_s = 0.8;            // [0, 10]: minimum stop at a sharp turn
+  double carrot_m = 2.0;          // (0, 20]: pure-pursuit look-ahead along the current leg
+  double turn_cue_deg = 80.0;     // (0, 180]: after a halt, turns are cued at least this far to the side
+  double turn_done_deg = 25.0;    // (0, 90]: ... until the heading error is below this
+  double halt_lead_m = 0.15;      // [0, 3]: a sharp turn counts as reached this much earlier
   double body_radius_m = 0.25;    // >= 0
   double corridor_gate_m = 0.35;  // >= 0: obstacles this far beyond body + own radius from the line
                                   // to the goal are not in the way
+  double max_object_extent_m = 1.2;  // > 0: perceived components longer than this are walls
   double obstacle_met_m = 2.0;    // (0, 10]: announce an obstacle in the way this close
   double stuck_s = 20.0;          // (0, 600]: no progress to the goal this long -> cannot continue
   FajenWarrenOptions model;       // the walker as the stack predicts them
@@ -108,6 +113,7 @@ class Guidance {
   size_t next_landmark_ = 0;
   bool arrived_ = false, failed_ = false;
   bool halting_ = false;
+  bool turning_ = false;
   std::chrono::nanoseconds halt_since_{0};
   std::optional<PoseEstimate> last_pose_;
   double best_goal_distance_m_ = 1e18;

@@ -1,6 +1,7 @@
 #include "navstack/navigator.h"
 
 #include <chrono>
+#include <cmath>
 
 #include "common/error.h"
 
@@ -78,6 +79,21 @@ const Route& Navigator::Start(const std::string& from, const std::string& to, st
     if (keep) merged.push_back(goals[i]);
   }
   goals = std::move(merged);
+  // A door is entered square: an approach goal is put `door_approach_m` in front of it on the line from
+  // the goal after it through the door, replacing a goal that lay within a metre of that point.
+  merged.clear();
+  for (size_t i = 0; i < goals.size(); ++i) {
+    if (i + 1 < goals.size() && goals[i].what.rfind("door of", 0) == 0) {
+      const Eigen::Vector2d axis = goals[i + 1].position_m - goals[i].position_m;
+      if (axis.norm() > 0.2) {
+        const Eigen::Vector2d approach = goals[i].position_m - options_.door_approach_m * axis.normalized();
+        if (!merged.empty() && merged.size() > 1 && (merged.back().position_m - approach).norm() < 1.0) merged.pop_back();
+        merged.push_back({approach, "in front of the " + goals[i].what, goals[i].along_m - options_.door_approach_m});
+      }
+    }
+    merged.push_back(goals[i]);
+  }
+  goals = std::move(merged);
   std::vector<GuidanceLandmark> landmarks;
   for (const PassedLandmark& l : route_.landmarks) {
     GuidanceLandmark gl{l.kind, l.label, l.along_px * m_per_px, std::nullopt};
@@ -128,7 +144,20 @@ std::optional<NavigatorStep> Navigator::Step() {
   s.perception_ms = lap();
   s.guidance = guidance_->Update(s.estimate, s.obstacles, s.time);
   for (const GuidanceEvent& e : s.guidance.events) Emit(e, s.time);
-  policy_.Drive(belt_, s.guidance.request, s.time);
+  // Re-cue: a side cue held for recue_s while the walker still heads well off it is interrupted by one
+  // "on course" frame, so that the person feels it afresh (a person who misjudged a steady motor gets
+  // no other correction from a belt that does not change).
+  belt_model::CueRequest request = s.guidance.request;
+  const bool side_cue = policy_.current().kind == belt_model::BeltCommand::Kind::kCue;
+  if (policy_.changes() != last_changes_) {
+    last_changes_ = policy_.changes();
+    cue_since_ = s.time;
+  }
+  if (side_cue && !request.stop && std::chrono::duration<double>(s.time - cue_since_).count() > options_.recue_s &&
+      std::abs(request.heading_error_rad) > options_.recue_error_deg * M_PI / 180.0) {
+    request.heading_error_rad = 0.0;
+  }
+  policy_.Drive(belt_, request, s.time);
   s.command = policy_.current();
   s.guidance_ms = lap() - s.guidance.prediction_ms;
   s.prediction_ms = s.guidance.prediction_ms;

@@ -37,7 +37,10 @@ struct NavigatorOptions {
   ObstaclePerceptionOptions perception;
   GuidanceOptions guidance;
   RouteOptions route;
-  double min_goal_spacing_m = 1.0;  // [0, 5]: instant goals closer than this to the next are merged
+  double min_goal_spacing_m = 1.0;  // [0, 5]: goals closer than this to the last kept one are merged
+  double recue_s = 1.2;             // (0, 10]: a side cue held this long while still off course ...
+  double recue_error_deg = 25.0;    // ... by more than this is interrupted once and sent again
+  double door_approach_m = 1.3;     // (0, 3]: approach goal this far in front of a door
   void Validate() const;
 };
 
@@ -95,6 +98,8 @@ class Navigator {
   Route route_;
   std::optional<Guidance> guidance_;
   std::vector<TimedEvent> events_;
+  long last_changes_ = -1;
+  std::chrono::nanoseconds cue_since_{0};
 };
 
 }  // namespace navstack

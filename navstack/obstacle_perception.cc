@@ -1,7 +1,9 @@
 #include "navstack/obstacle_perception.h"
 
 #include <cmath>
+#include <algorithm>
 #include <map>
+#include <tuple>
 
 #include <opencv2/imgproc.hpp>
 
@@ -73,7 +75,16 @@ std::vector<PerceivedObstacle> ObstaclePerception::Perceive(const sensors::RgbdF
       a.sx += b.x(); a.sy += b.y(); ++a.cells; a.points += counts.at<int>(iy, ix); a.pts.push_back(b);
     }
   }
-  (void)n;
+  // Extent of each component (cells), to tell walls from objects.
+  std::vector<int> x0(n, 1 << 30), x1(n, -1), y0(n, 1 << 30), y1(n, -1);
+  for (int iy = 0; iy < ny; ++iy) {
+    for (int ix = 0; ix < nx; ++ix) {
+      const int l = labels.at<int>(iy, ix);
+      if (l == 0) continue;
+      x0[l] = std::min(x0[l], ix); x1[l] = std::max(x1[l], ix);
+      y0[l] = std::min(y0[l], iy); y1[l] = std::max(y1[l], iy);
+    }
+  }
   std::vector<PerceivedObstacle> out;
   out.reserve(pieces.size());
   for (const auto& [key, a] : pieces) {
@@ -88,6 +99,8 @@ std::vector<PerceivedObstacle> ObstaclePerception::Perceive(const sensors::RgbdF
     ob.bearing_rad = std::atan2(centre_b.y(), centre_b.x());
     ob.distance_m = std::max(0.0, centre_b.norm() - r);
     ob.points = a.points;
+    const int l = std::get<0>(key);
+    ob.component_extent_m = (std::max(x1[l] - x0[l], y1[l] - y0[l]) + 1) * o.cell_m;
     out.push_back(ob);
   }
   return out;

@@ -34,6 +34,7 @@ struct PerceivedObstacle {
   double bearing_rad = 0.0;   // body frame, positive left
   double distance_m = 0.0;    // body centre to the circle's edge, >= 0
   int points = 0;
+  double component_extent_m = 0.0;  // largest side of its connected component's box (walls: long)
 };
 
 class ObstaclePerception {

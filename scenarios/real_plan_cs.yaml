@@ -3,7 +3,7 @@ world:
   plan: ${shared}/data/floorplans_cmuq/CS-corridor-labelled.png
   annotations: ${shared}/data/floorplans_cmuq/CS-Corridor.json
   scale_m_per_px: 0.02
-start: {label: "1013"}
+start: {label: "1014"}
 goal: "1007"
 sensors: {width: 320, height: 240, rate_hz: 30}
 time_limit_s: 80

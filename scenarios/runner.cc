@@ -284,24 +284,6 @@ Prepared Prepare(const Scenario& sc, const std::filesystem::path& cache_dir) {
       cv::line(p.plan_image, cv::Point2d(door->hinge_px.x(), door->hinge_px.y()),
                cv::Point2d(door->latch_px.x(), door->latch_px.y()), cv::Scalar(20, 20, 20),
                std::max(1, static_cast<int>(std::lround(thickness))));
-      // Cover the door leaf and arc as well: a sealed door is drawn as plain wall.
-      const Eigen::Vector2d mid = 0.5 * (door->hinge_px + door->latch_px);
-      const double r = door->width_px;
-      const cv::Point2d c(mid.x(), mid.y());
-      cv::Mat mask = cv::Mat::zeros(p.plan_image.size(), CV_8U);
-      cv::circle(mask, c, static_cast<int>(r * 1.1), 255, -1);
-      cv::line(mask, cv::Point2d(door->hinge_px.x(), door->hinge_px.y()),
-               cv::Point2d(door->latch_px.x(), door->latch_px.y()), 0, std::max(1, static_cast<int>(thickness)) + 2);
-      cv::Mat light;
-      cv::inRange(p.plan_image, cv::Scalar(0, 0, 0), cv::Scalar(200, 200, 200), light);
-      // Only thin ink (leaf and arc) is erased; walls are kept: erase pixels near the door not on walls.
-      cv::Mat walls_mask = cv::Mat::zeros(p.plan_image.size(), CV_8U);
-      for (const worlds::WallSegment& w : t.walls) {
-        cv::line(walls_mask, cv::Point2d(w.p0_px.x(), w.p0_px.y()), cv::Point2d(w.p1_px.x(), w.p1_px.y()), 255,
-                 static_cast<int>(std::ceil(w.thickness_px)) + 2);
-      }
-      mask.setTo(0, walls_mask);
-      p.plan_image.setTo(cv::Scalar(255, 255, 255), mask & light);
     }
     p.scale_m_per_px = t.scale_m_per_px;
     p.image_height = t.image_height;
@@ -560,7 +542,7 @@ Metrics RunScenario(const Scenario& sc, const RunOptions& ro) {
   profile.miss_probability = sc.miss_probability;
   profile.walking_speed_mps = sc.speed_mps;
   profile.cane = sc.cane;
-  profile.starts_walking = false;
+  profile.starts_walking = true;  // a silent belt means "on course": the person sets off ahead
   profile.Validate();
   sim::Avatar avatar(*model, *data, aopts, geometry, profile, sc.seed, {p.start_m, p.start_heading_rad});
   mj_forward(model.get(), data.get());
