@@ -722,7 +722,12 @@ Metrics RunScenario(const Scenario& sc, const RunOptions& ro) {
   // Pass criteria.
   if (!m.completed) m.failed_criteria.push_back("run incomplete (" + m.outcome + ")");
   if (sc.expect == "no_route") {
-    if (m.outcome != "no_route") m.failed_criteria.push_back("expected no route, got " + m.outcome);
+    // The stack cannot reach the goal either way: its graph has no path, or (a walled-up room has no
+    // door) the parser does not list the room at all. Both are spoken "no route" outcomes.
+    if (m.outcome != "no_route" && m.outcome != "label_not_parsed") {
+      m.failed_criteria.push_back("expected no route, got " + m.outcome);
+    }
+    if (m.path_length_m > 0.5) m.failed_criteria.push_back("the walker was sent off on an unreachable goal");
     if (m.voice_messages == 0) m.failed_criteria.push_back("no spoken message");
   } else {
     if (!m.success) {

@@ -85,7 +85,7 @@ struct Scenario {
   double goal_radius_m = 1.0;
   int max_collisions = 0;
   double max_time_s = 120.0;
-  double min_clearance_m = 0.0;
+  double min_clearance_m = -1e9;  // not checked unless given
   bool needs_shared_data = false;  // the world names ${shared}
 };
 

@@ -34,8 +34,8 @@ std::filesystem::path Write(const std::string& name, const std::string& text) {
 }
 
 constexpr char kSmall[] = R"(world:
-  generate: {seed: 3, layout: double, rooms: 10}
-start: {label: EXIT}
+  generate: {seed: 2, layout: double, rooms: 20}
+start: {x: 64.2, y: 8.95, heading_deg: 180}
 goal: "603"
 sensors: {width: 160, height: 120, rate_hz: 15}
 )";
@@ -55,9 +55,10 @@ TEST(Scenario, EveryShippedScenarioLoadsStrictly) {
 
 TEST(Scenario, ReadsTheFieldsItIsGiven) {
   const Scenario s = LoadScenario(Write("a.yaml", std::string(kSmall) + "walker: {latency_s: 0.7}\npass: {max_collisions: 2}\n"));
-  EXPECT_EQ(s.world_seed, 3u);
-  EXPECT_EQ(s.rooms, 10);
-  EXPECT_EQ(s.start_label, "EXIT");
+  EXPECT_EQ(s.world_seed, 2u);
+  EXPECT_EQ(s.rooms, 20);
+  ASSERT_TRUE(s.start_xy_m.has_value());
+  EXPECT_DOUBLE_EQ(s.start_xy_m->x(), 64.2);
   EXPECT_EQ(s.goal, "603");
   EXPECT_EQ(s.width, 160);
   EXPECT_DOUBLE_EQ(s.latency_s, 0.7);
@@ -109,13 +110,13 @@ TEST(RunCli, GoalNotOnThePlanListsClosestLabels) {
 
 TEST(RunCli, StartInsideAWallExitsTwo) {
   worlds::PlanGeneratorOptions g;
-  g.seed = 3;
-  g.rooms = 10;
+  g.seed = 2;
+  g.rooms = 20;
   const worlds::GeneratedPlan plan = worlds::GeneratePlan(g);
   const worlds::WallSegment& w = plan.truth.walls.front();
   const Eigen::Vector2d xy = plan.truth.PixelToWorld(0.5 * (w.p0_px + w.p1_px));
   std::string text = kSmall;
-  text.replace(text.find("{label: EXIT}"), 13, "{x: " + std::to_string(xy.x()) + ", y: " + std::to_string(xy.y()) + "}");
+  text.replace(text.find("{x: 64.2, y: 8.95, heading_deg: 180}"), 36, "{x: " + std::to_string(xy.x()) + ", y: " + std::to_string(xy.y()) + "}");
   const auto out = wftest::FreshTempDir("start_wall");
   const auto r = wftest::RunWayfinder({"run", Write("w.yaml", text).string(), "--out", out.string(), "--no-voice",
                                        "--cache", (out / "cache").string()});
