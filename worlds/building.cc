@@ -43,6 +43,26 @@ int NearestWall(const std::vector<WallBox>& walls, const Eigen::Vector2d& p, dou
   return best;
 }
 
+// Thickness of the wall a door gap sits in: the nearest wall collinear with the gap (its jambs), so
+// that a perpendicular partition ending near the door does not lend its thickness.
+double JambThickness(const std::vector<WallBox>& walls, const Eigen::Vector2d& centre,
+                     const Eigen::Vector2d& along, double fallback) {
+  double best = 1e300, thickness = fallback;
+  for (const WallBox& w : walls) {
+    const Eigen::Vector2d d = w.p1_m - w.p0_m;
+    if (d.norm() < 1e-9 || std::abs(Cross(d.normalized(), along)) > 0.01) continue;
+    if (std::abs((centre - w.p0_m).dot(Perp(d.normalized()))) > 1e-3) continue;
+    const double dist = DistanceToWall(w, centre);
+    if (dist < best) best = dist, thickness = w.thickness_m;
+  }
+  if (best > 1e299) {
+    double dist = 0;
+    const int wi = NearestWall(walls, centre, &dist);
+    if (wi >= 0) thickness = walls[wi].thickness_m;
+  }
+  return thickness;
+}
+
 // Merge with explicit tolerances (truth: exact; extracted walls: a couple of pixels).
 std::vector<WallBox> Merge(std::vector<WallBox> walls, double offset_tol_m, double thickness_tol_m,
                            double gap_tol_m) {
@@ -424,14 +444,32 @@ BuildingModel BuildingModel::FromTruth(const PlanTruth& truth, const BuildingOpt
   const double s = truth.scale_m_per_px;
   std::vector<WallBox> walls;
   for (const WallSegment& seg : truth.walls) {
-    Eigen::Vector2d a = truth.PixelToWorld(seg.p0_px), c = truth.PixelToWorld(seg.p1_px);
+    const Eigen::Vector2d a = truth.PixelToWorld(seg.p0_px), c = truth.PixelToWorld(seg.p1_px);
     const double t = seg.thickness_px * s;
     if ((c - a).norm() < 1e-9 || t <= 0) continue;
-    // Extend by half the thickness so that walls meeting at a corner overlap instead of notching.
-    const Eigen::Vector2d u = (c - a).normalized();
-    walls.push_back({a - u * t / 2, c + u * t / 2, t});
+    walls.push_back({a, c, t});
   }
-  walls = MergeCollinearWalls(std::move(walls));
+  // plan_truth.h's segments already reach through the walls they meet (generated plans), so they are
+  // taken as they are. A truth written with bare centre lines instead (an end lying on another wall's
+  // centre line) would notch at its corners: such an end is extended by half its thickness.
+  {
+    std::vector<WallBox> extended = walls;
+    for (size_t i = 0; i < walls.size(); ++i) {
+      const Eigen::Vector2d u = (walls[i].p1_m - walls[i].p0_m).normalized();
+      const auto on_centre_line = [&](const Eigen::Vector2d& e) {
+        for (size_t j = 0; j < walls.size(); ++j) {
+          if (j == i) continue;
+          const Eigen::Vector2d v = (walls[j].p1_m - walls[j].p0_m).normalized();
+          if (std::abs(Cross(u, v)) > 0.5 && DistanceToWall(walls[j], e) < 1e-3) return true;
+        }
+        return false;
+      };
+      const double h = walls[i].thickness_m / 2;
+      if (on_centre_line(walls[i].p0_m)) extended[i].p0_m -= u * h;
+      if (on_centre_line(walls[i].p1_m)) extended[i].p1_m += u * h;
+    }
+    walls = MergeCollinearWalls(std::move(extended));
+  }
   for (const Door& door : truth.doors) {
     const Eigen::Vector2d h = truth.PixelToWorld(door.hinge_px), l = truth.PixelToWorld(door.latch_px);
     if ((l - h).norm() < 1e-6) continue;
@@ -440,9 +478,7 @@ BuildingModel BuildingModel::FromTruth(const PlanTruth& truth, const BuildingOpt
     o.centre_m = (h + l) / 2;
     o.along = (l - h).normalized();
     o.width_m = (l - h).norm();
-    double dist = 0;
-    const int wi = NearestWall(walls, o.centre_m, &dist);
-    o.wall_thickness_m = wi >= 0 ? walls[wi].thickness_m : options.default_wall_thickness_m;
+    o.wall_thickness_m = JambThickness(walls, o.centre_m, o.along, options.default_wall_thickness_m);
     const Eigen::Vector2d n = Perp(o.along);
     Eigen::Vector2d side = truth.PixelToWorld(door.anchor_px) - o.centre_m;
     if (side.norm() < 1e-6) {
@@ -462,7 +498,18 @@ BuildingModel BuildingModel::FromTruth(const PlanTruth& truth, const BuildingOpt
   }
   for (const GraphNode& n : truth.graph_nodes) b.corridor_points_m_.push_back(truth.PixelToWorld(n.px));
   for (const Landmark& l : truth.landmarks) {
-    b.landmarks_m_.push_back({l.label.empty() ? l.kind : l.label, truth.PixelToWorld(l.px)});
+    int door = -1;
+    for (size_t i = 0; i < truth.doors.size() && l.door_id >= 0; ++i) {
+      if (truth.doors[i].id == l.door_id) door = static_cast<int>(i);
+    }
+    // Door indices of the truth and of doors_ agree unless a zero-width door was dropped.
+    if (door >= 0 && (door >= static_cast<int>(b.doors_.size()) ||
+                      (b.doors_[door].centre_m - truth.PixelToWorld((truth.doors[door].hinge_px +
+                                                                     truth.doors[door].latch_px) / 2))
+                              .norm() > 1e-6)) {
+      door = -1;
+    }
+    b.landmarks_m_.push_back({l.label.empty() ? l.kind : l.label, truth.PixelToWorld(l.px), door});
   }
   b.Finish();
   return b;
@@ -573,11 +620,9 @@ void BuildingModel::Finish() {
     }
     return false;
   };
-  for (const DoorPassage& d : doors_) {
-    if (d.room.empty()) continue;
-    SignPlate plate;
-    plate.text = d.room;
-    plate.kind = "door";
+  // Beside the latch side of the door if that is wall, else beside the hinge side, on the corridor
+  // face, facing the corridor.
+  const auto beside_door = [&](const DoorPassage& d, SignPlate plate) {
     const double offset = d.width_m / 2 + 0.12 + plate.width_m / 2;
     double t = d.wall_thickness_m;
     Eigen::Vector2d p = d.centre_m + d.along * offset;
@@ -586,27 +631,43 @@ void BuildingModel::Finish() {
       if (on_wall(q, plate.width_m / 2, &t)) p = q;
     }
     const Eigen::Vector2d face = p + d.to_corridor * (t / 2 + kPlateHalfThickness + kGap);
-    plate.centre_m = {face.x(), face.y(), options_.sign_height_m};
+    plate.centre_m.x() = face.x();
+    plate.centre_m.y() = face.y();
     plate.facing = d.to_corridor;
-    signs_.push_back(plate);
+    return plate;
+  };
+  for (const DoorPassage& d : doors_) {
+    if (d.room.empty()) continue;
+    SignPlate plate;
+    plate.text = d.room;
+    plate.kind = "door";
+    plate.centre_m.z() = options_.sign_height_m;
+    signs_.push_back(beside_door(d, plate));
   }
-  for (const auto& [text, xy] : landmarks_m_) {
+  for (const LandmarkAt& l : landmarks_m_) {
+    SignPlate plate;
+    plate.text = l.text;
+    plate.kind = "landmark";
+    plate.width_m = 0.45;
+    plate.centre_m.z() = options_.sign_height_m + 0.5;
+    if (l.door >= 0) {
+      signs_.push_back(beside_door(doors_[l.door], plate));
+      continue;
+    }
+    // No door known: on the wall nearest the label, facing the label's side.
     double dist = 0;
-    const int wi = NearestWall(walls_, xy, &dist);
+    const int wi = NearestWall(walls_, l.xy_m, &dist);
     if (wi < 0) continue;
     const WallBox& w = walls_[wi];
     double s = 0;
-    DistanceToWall(w, xy, &s);
+    DistanceToWall(w, l.xy_m, &s);
     const Eigen::Vector2d u = (w.p1_m - w.p0_m).normalized();
     const Eigen::Vector2d foot = w.p0_m + u * s;
     Eigen::Vector2d n = Perp(u);
-    if ((xy - foot).dot(n) < 0) n = -n;
-    SignPlate plate;
-    plate.text = text;
-    plate.kind = "landmark";
-    plate.width_m = 0.45;
+    if ((l.xy_m - foot).dot(n) < 0) n = -n;
     const Eigen::Vector2d face = foot + n * (w.thickness_m / 2 + kPlateHalfThickness + kGap);
-    plate.centre_m = {face.x(), face.y(), options_.sign_height_m + 0.5};
+    plate.centre_m.x() = face.x();
+    plate.centre_m.y() = face.y();
     plate.facing = n;
     signs_.push_back(plate);
   }

@@ -139,7 +139,12 @@ class BuildingModel {
   std::vector<RoomInfo> rooms_;
   std::vector<SignPlate> signs_;
   std::vector<Eigen::Vector2d> corridor_points_m_;
-  std::vector<std::pair<std::string, Eigen::Vector2d>> landmarks_m_;
+  struct LandmarkAt {
+    std::string text;
+    Eigen::Vector2d xy_m;
+    int door = -1;  // index into doors_: the sign goes beside that door, on its corridor side
+  };
+  std::vector<LandmarkAt> landmarks_m_;
   BuildingOptions options_;
   Eigen::Vector2d min_m_ = Eigen::Vector2d::Zero();
   Eigen::Vector2d max_m_ = Eigen::Vector2d::Zero();

@@ -14,6 +14,7 @@
 #include "sim/mujoco_model.h"
 #include "tests/support/test_support.h"
 #include "tests/worlds/corridor_truth.h"
+#include "tests/worlds/world_probe.h"
 #include "worlds/building.h"
 #include "worlds/mesh_export.h"
 #include "worlds/mjcf_writer.h"
@@ -24,66 +25,10 @@ namespace {
 
 using worlds::BuildingModel;
 
-std::string ReadAll(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-// Distance along the ray to the first static geom (groups 0-2), -1 if none.
-double Ray(const mjModel& m, mjData& d, const Eigen::Vector3d& from, const Eigen::Vector3d& dir) {
-  const mjtByte groups[6] = {1, 1, 1, 0, 0, 0};
-  int geom = -1;
-  const mjtNum p[3] = {from.x(), from.y(), from.z()};
-  const Eigen::Vector3d u = dir.normalized();
-  const mjtNum v[3] = {u.x(), u.y(), u.z()};
-  return mj_ray(&m, &d, p, v, groups, 1, -1, &geom);
-}
-
-bool InsideBox(const mjModel& m, const mjData& d, int g, const Eigen::Vector3d& p) {
-  Eigen::Matrix3d R;
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) R(r, c) = d.geom_xmat[9 * g + 3 * r + c];
-  const Eigen::Vector3d local = R.transpose() * (p - Eigen::Vector3d(d.geom_xpos + 3 * g));
-  for (int k = 0; k < 3; ++k) {
-    if (std::abs(local[k]) > m.geom_size[3 * g + k]) return false;
-  }
-  return true;
-}
-
-// Point inside any colliding box geom (walls, steps, obstacles).
-bool InsideAnyWall(const mjModel& m, const mjData& d, const Eigen::Vector3d& p) {
-  for (int g = 0; g < m.ngeom; ++g) {
-    if (m.geom_type[g] == mjGEOM_BOX && m.geom_contype[g] && InsideBox(m, d, g, p)) return true;
-  }
-  return false;
-}
-
-// Adds a free capsule (radius 0.25 m, centre 1.0 m above the floor) and sweeps it from a to b in
-// 2 cm steps; returns the number of poses at which it touches any geom.
-int CapsuleHits(const std::filesystem::path& world_xml, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-  std::string xml = ReadAll(world_xml);
-  const std::string probe =
-      "<body name=\"probe\" pos=\"0 0 1\"><freejoint/><geom name=\"probe\" type=\"capsule\" "
-      "size=\"0.25 0.45\" contype=\"1\" conaffinity=\"1\"/></body>\n  </worldbody>";
-  xml.replace(xml.rfind("</worldbody>"), 12, probe);
-  sim::MjModelPtr m = sim::LoadModelFromString(xml, world_xml.parent_path());
-  sim::MjDataPtr d = sim::MakeData(*m);
-  const int steps = std::max(1, static_cast<int>((b - a).norm() / 0.02));
-  int hits = 0;
-  for (int i = 0; i <= steps; ++i) {
-    const Eigen::Vector2d p = a + (b - a) * (static_cast<double>(i) / steps);
-    d->qpos[0] = p.x();
-    d->qpos[1] = p.y();
-    d->qpos[2] = 1.0;
-    d->qpos[3] = 1;
-    d->qpos[4] = d->qpos[5] = d->qpos[6] = 0;
-    mj_forward(m.get(), d.get());
-    if (d->ncon > 0) ++hits;
-  }
-  return hits;
-}
+using wftest::CapsuleHits;
+using wftest::InsideAnyWall;
+using wftest::ReadAll;
+using wftest::Ray;
 
 struct Built {
   std::filesystem::path dir;
@@ -395,9 +340,10 @@ TEST(RealPlan, CsCorridorNodesAreFreeAndDoorsPassable) {
   }
   EXPECT_GT(free_nodes, 30);
   ASSERT_EQ(b.doors().size(), 25u);
+  wftest::CapsuleProbe probe(s.world_xml);
   for (const auto& door : b.doors()) {
     const Eigen::Vector2d a = door.centre_m + door.to_corridor * 0.8, c = door.centre_m - door.to_corridor * 0.8;
-    EXPECT_EQ(CapsuleHits(s.world_xml, a, c), 0) << door.room << " door at " << door.centre_m.transpose();
+    EXPECT_EQ(probe.Hits(a, c), 0) << door.room << " door at " << door.centre_m.transpose();
   }
 }
 
