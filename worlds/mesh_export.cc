@@ -1,5 +1,8 @@
 #include "worlds/mesh_export.h"
 
+#include <unistd.h>
+
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -215,15 +218,42 @@ void ExportMeshes(const std::vector<TriangleMesh>& parts, MeshFormat format,
     node->mMeshes = new unsigned[1]{static_cast<unsigned>(i)};
     scene.mRootNode->mChildren[i] = node;
   }
-  // glTF goes with a .bin beside it whose name assimp derives from the target, so both formats are
-  // written in place; a failed export removes what it left.
+  // Atomic: assimp writes into a fresh folder beside the target (glTF's .bin takes its name from the
+  // target's stem, so the .gltf's reference stays valid), then the files are renamed into place, the
+  // .bin before the .gltf. A failed export leaves nothing at `path`.
+  const std::filesystem::path& target = path;
+  const std::filesystem::path parent = target.has_parent_path() ? target.parent_path() : ".";
+  const std::filesystem::path staging =
+      parent / (".wayfinder_export_" + target.filename().string() + "_" + std::to_string(::getpid()));
+  std::error_code ec;
+  std::filesystem::remove_all(staging, ec);
+  if (!std::filesystem::is_directory(parent)) {
+    throw wf::InputError(path.string() + ": cannot write mesh: folder " + parent.string() + " does not exist");
+  }
+  if (!std::filesystem::create_directory(staging, ec) || ec) {
+    throw wf::InputError(path.string() + ": cannot write mesh: folder " + parent.string() + " is not writable");
+  }
+  const std::filesystem::path staged = staging / target.filename();
   const char* id = format == MeshFormat::kGltf ? "gltf2" : "objnomtl";
   Assimp::Exporter exporter;
-  if (exporter.Export(&scene, id, path.string(), aiProcess_GenNormals) != aiReturn_SUCCESS) {
-    std::error_code ec;
-    std::filesystem::remove(path, ec);
+  if (exporter.Export(&scene, id, staged.string(), aiProcess_GenNormals) != aiReturn_SUCCESS) {
+    std::filesystem::remove_all(staging, ec);
     throw wf::InputError(path.string() + ": cannot write mesh: " + exporter.GetErrorString());
   }
+  std::vector<std::filesystem::path> files;
+  for (const auto& entry : std::filesystem::directory_iterator(staging)) files.push_back(entry.path());
+  std::sort(files.begin(), files.end(), [&](const auto& a, const auto& b) {
+    return (a.filename() == target.filename()) < (b.filename() == target.filename());  // target last
+  });
+  for (const auto& f : files) {
+    std::filesystem::rename(f, parent / f.filename(), ec);
+    if (ec) {
+      std::filesystem::remove_all(staging, ec);
+      throw wf::InputError(path.string() + ": cannot write mesh: cannot move " + f.filename().string() + " into " +
+                           parent.string());
+    }
+  }
+  std::filesystem::remove_all(staging, ec);
 }
 
 }  // namespace worlds

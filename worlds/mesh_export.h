@@ -42,7 +42,9 @@ enum class MeshFormat { kGltf, kObj };
 // Parses "gltf" or "obj"; throws wf::InputError naming `field` otherwise.
 MeshFormat ParseMeshFormat(const std::string& text, const std::string& field);
 // Writes the parts as one scene (one node and material per part) to `path`; glTF 2.0 writes `path`
-// plus a .bin beside it. On failure nothing is left at `path` and wf::InputError names it.
+// plus a .bin beside it. Atomic: the files are written in a staging folder beside `path` and renamed
+// into place (the .bin first), so a `path` present is complete. On failure nothing is left at `path`
+// and wf::InputError names it.
 void ExportMeshes(const std::vector<TriangleMesh>& parts, MeshFormat format,
                   const std::filesystem::path& path);
 

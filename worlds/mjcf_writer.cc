@@ -6,6 +6,8 @@
 #include <map>
 #include <sstream>
 
+#include <Eigen/Geometry>
+
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -78,6 +80,66 @@ f 5/5/6 6/5/6 2/5/6
 f 5/5/6 2/5/6 1/5/6
 )";
 
+// Visual meshes: the faces of many static boxes in one OBJ, in world coordinates, each face with its
+// own four vertices, its normal and UVs in metres / repeat_m along the face (vertical faces: u along
+// the face's horizontal direction in world coordinates, v = z; horizontal faces: u = x, v = y), so
+// the 2D texture repeats every repeat_m on every wall whatever its length, and lines up across boxes
+// that continue each other. Boxes stay closed: MuJoCo computes a mesh's volume.
+constexpr double kWallRepeatM = 1.0, kFloorRepeatM = 2.0;
+
+struct VisualMesh {
+  std::string obj;
+  int vertices = 0;
+  int boxes = 0;
+};
+
+void AppendBoxFaces(VisualMesh& mesh, const Solid& s, double repeat_m) {
+  const double c = std::cos(s.yaw_rad), sn = std::sin(s.yaw_rad);
+  const Eigen::Vector3d ax(c, sn, 0), ay(-sn, c, 0), az(0, 0, 1);
+  const Eigen::Vector3d h = s.half_size_m;
+  const Eigen::Vector3d axes[3] = {ax, ay, az};
+  char line[256];
+  for (int k = 0; k < 3; ++k) {
+    for (int sign : {1, -1}) {
+      // Face normal n = sign * axes[k]; (t1, t2) spans the face with t1 x t2 = n (counter-clockwise).
+      const Eigen::Vector3d n = sign * axes[k];
+      const Eigen::Vector3d t1 = sign * axes[(k + 1) % 3], t2 = axes[(k + 2) % 3];
+      const double h1 = h[(k + 1) % 3], h2 = h[(k + 2) % 3];
+      const Eigen::Vector3d centre = s.centre_m + n * h[k];
+      // The texture's axes: horizontal faces use world x, y; vertical faces a horizontal world
+      // direction along the face and z up.
+      Eigen::Vector3d tu, tv;
+      if (std::abs(n.z()) > 0.5) {
+        tu = {1, 0, 0};
+        tv = {0, 1, 0};
+      } else {
+        tu = Eigen::Vector3d(0, 0, 1).cross(n);  // horizontal, along the face
+        tv = {0, 0, 1};
+      }
+      const std::pair<double, double> corners[4] = {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}};
+      for (const auto& [a, b] : corners) {
+        const Eigen::Vector3d p = centre + t1 * (a * h1) + t2 * (b * h2);
+        std::snprintf(line, sizeof line, "v %s %s %s\nvt %s %s\n", F(p.x()).c_str(), F(p.y()).c_str(),
+                      F(p.z()).c_str(), F(p.dot(tu) / repeat_m).c_str(),
+                      F(p.dot(tv) / repeat_m).c_str());
+        mesh.obj += line;
+      }
+      std::snprintf(line, sizeof line, "vn %s %s %s\n", F(n.x()).c_str(), F(n.y()).c_str(), F(n.z()).c_str());
+      mesh.obj += line;
+      const int v = mesh.vertices + 1, vn = mesh.vertices / 4 + 1;
+      std::snprintf(line, sizeof line, "f %d/%d/%d %d/%d/%d %d/%d/%d\nf %d/%d/%d %d/%d/%d %d/%d/%d\n", v, v, vn,
+                    v + 1, v + 1, vn, v + 2, v + 2, vn, v, v, vn, v + 2, v + 2, vn, v + 3, v + 3, vn);
+      mesh.obj += line;
+      mesh.vertices += 4;
+    }
+  }
+  ++mesh.boxes;
+}
+
+// Wall boxes are grouped by the square cell (kChunkM a side) their centre falls in: a few meshes per
+// floor, each small enough that mj_ray's bounding-sphere test skips most of them.
+constexpr double kChunkM = 16.0;
+
 }  // namespace
 
 void MjcfOptions::Validate() const {
@@ -87,32 +149,59 @@ void MjcfOptions::Validate() const {
   if (model_name.empty()) throw wf::InputError("mjcf.model_name is empty");
 }
 
-// Painted plaster: low-frequency blotches, speckles and scuffs, so that every patch of wall has
-// corners and texture for a feature tracker.
+// Draws `paint(offset)` at the offsets that make it wrap around the edges of a size x size image
+// (the primitive must fit in a box of `reach` pixels around its anchor `p`).
+template <typename Paint>
+void DrawWrapped(int size, const cv::Point& p, int reach, Paint&& paint) {
+  for (int dy : {-size, 0, size}) {
+    for (int dx : {-size, 0, size}) {
+      const cv::Point q = p + cv::Point(dx, dy);
+      if (q.x + reach < 0 || q.y + reach < 0 || q.x - reach >= size || q.y - reach >= size) continue;
+      paint(cv::Point(dx, dy));
+    }
+  }
+}
+
+// Painted plaster covering 1 m of wall, tiling seamlessly (periodic blotches, and speckles and scuffs
+// that wrap around the edges): blotches of ~10-20 cm, speckles of 0.5-1.5 cm and scuffs of 5-25 cm,
+// so that every patch of wall has corners and texture for a feature tracker at 0.5-5 m.
 cv::Mat MakeWallTexture(int size, unsigned seed) {
   cv::RNG rng(seed * 7919u + 17u);
-  cv::Mat low(16, 16, CV_32F);
+  constexpr int kCells = 8, kPad = 3;
+  const int cell = std::max(1, size / kCells);
+  cv::Mat low(kCells, kCells, CV_32F), padded, smooth;
   rng.fill(low, cv::RNG::UNIFORM, -1.0, 1.0);
-  cv::resize(low, low, {size, size}, 0, 0, cv::INTER_CUBIC);
+  cv::copyMakeBorder(low, padded, kPad, kPad, kPad, kPad, cv::BORDER_WRAP);
+  cv::resize(padded, smooth, {(kCells + 2 * kPad) * cell, (kCells + 2 * kPad) * cell}, 0, 0, cv::INTER_CUBIC);
+  smooth = smooth(cv::Rect(kPad * cell, kPad * cell, kCells * cell, kCells * cell)).clone();
+  if (smooth.cols != size) cv::resize(smooth, smooth, {size, size}, 0, 0, cv::INTER_LINEAR);
   cv::Mat out(size, size, CV_8UC3);
   for (int y = 0; y < size; ++y) {
     for (int x = 0; x < size; ++x) {
-      const float b = 18.0f * low.at<float>(y, x);
+      const float b = 22.0f * smooth.at<float>(y, x);
       out.at<cv::Vec3b>(y, x) = cv::Vec3b(cv::saturate_cast<uchar>(178 + b), cv::saturate_cast<uchar>(196 + b),
                                           cv::saturate_cast<uchar>(208 + b));
     }
   }
-  const int speckles = size * size / 60;
-  for (int i = 0; i < speckles; ++i) {
+  const double px_per_cm = size / 100.0;
+  const auto cm = [&](double lo, double hi) {
+    return std::max(1, static_cast<int>(std::lround(rng.uniform(lo, hi) * px_per_cm)));
+  };
+  for (int i = 0; i < 900; ++i) {
     const cv::Point p(rng.uniform(0, size), rng.uniform(0, size));
-    const int shade = rng.uniform(60, 150);
-    cv::circle(out, p, rng.uniform(1, 3), cv::Scalar(shade, shade + 8, shade + 14), -1, cv::LINE_8);
+    const int r = cm(0.25, 0.75), shade = rng.uniform(60, 150);
+    DrawWrapped(size, p, r, [&](const cv::Point& o) {
+      cv::circle(out, p + o, r, cv::Scalar(shade, shade + 8, shade + 14), -1, cv::LINE_8);
+    });
   }
-  for (int i = 0; i < size / 16; ++i) {
+  for (int i = 0; i < 40; ++i) {
     const cv::Point a(rng.uniform(0, size), rng.uniform(0, size));
-    const cv::Point b = a + cv::Point(rng.uniform(-size / 8, size / 8), rng.uniform(-size / 20, size / 20));
-    const int shade = rng.uniform(90, 150);
-    cv::line(out, a, b, cv::Scalar(shade, shade, shade + 10), rng.uniform(1, 3), cv::LINE_8);
+    const auto signed_cm = [&](double hi) { return static_cast<int>(std::lround(rng.uniform(-hi, hi) * px_per_cm)); };
+    const cv::Point b = a + cv::Point(signed_cm(25), signed_cm(6));
+    const int shade = rng.uniform(90, 150), width = cm(0.2, 0.6);
+    DrawWrapped(size, a, static_cast<int>(cv::norm(b - a)) + width, [&](const cv::Point& o) {
+      cv::line(out, a + o, b + o, cv::Scalar(shade, shade, shade + 10), width, cv::LINE_8);
+    });
   }
   return out;
 }
@@ -189,6 +278,38 @@ MjcfSummary WriteMjcfWorld(const BuildingModel& building, const std::filesystem:
   constexpr double kExtent = 10.0;
   const double zfar = std::max(5.0, std::ceil(1.2 * (diagonal + 5.0) / kExtent));
 
+  // Batched visual meshes of the static textured boxes (walls by chunk, floor slabs).
+  const bool batch = options.visual_wall_meshes;
+  const auto batched = [&](const Solid& s) {
+    return batch && s.shape == Solid::Shape::kBox &&
+           (s.role == Solid::Role::kWall || (s.role == Solid::Role::kFloor && !plane_floor));
+  };
+  std::map<std::pair<long, long>, VisualMesh> wall_chunks;
+  VisualMesh floor_mesh;
+  for (const Solid& s : solids) {
+    if (!batched(s)) continue;
+    if (s.role == Solid::Role::kFloor) {
+      AppendBoxFaces(floor_mesh, s, kFloorRepeatM);
+    } else {
+      const std::pair<long, long> key(std::lround(std::floor(s.centre_m.x() / kChunkM)),
+                                      std::lround(std::floor(s.centre_m.y() / kChunkM)));
+      AppendBoxFaces(wall_chunks[key], s, kWallRepeatM);
+    }
+  }
+  std::vector<std::pair<std::string, std::string>> visual_meshes;  // (name, material)
+  for (auto& [key, mesh] : wall_chunks) {
+    const std::string name = "walls_visual_" + std::to_string(visual_meshes.size());
+    wf::WriteFileAtomically(out_dir / (name + ".obj"),
+                            "# " + std::to_string(mesh.boxes) + " wall boxes (written by wayfinder)\n" + mesh.obj);
+    visual_meshes.push_back({name, "wall_mesh"});
+  }
+  if (floor_mesh.boxes > 0) {
+    wf::WriteFileAtomically(out_dir / "floor_visual.obj",
+                            "# " + std::to_string(floor_mesh.boxes) + " floor slabs (written by wayfinder)\n" +
+                                floor_mesh.obj);
+    visual_meshes.push_back({"floor_visual", "floor_mesh"});
+  }
+
   std::ostringstream x;
   x << "<!-- Wayfinder world: " << building.source() << ". Written by worlds::WriteMjcfWorld;\n"
     << "     metres, radians, z up; extent pinned so that near/far planes are 0.1 m / " << F(zfar * kExtent)
@@ -201,12 +322,22 @@ MjcfSummary WriteMjcfWorld(const BuildingModel& building, const std::filesystem:
     << "    <quality shadowsize=\"1024\" offsamples=\"0\"/>\n"
     << "    <headlight ambient=\"0.3 0.3 0.3\" diffuse=\"0.4 0.4 0.4\" specular=\"0 0 0\"/>\n  </visual>\n";
   x << "  <asset>\n";
-  x << "    <texture name=\"wall_tex\" type=\"cube\" file=\"wall.png\"/>\n";
   x << "    <texture name=\"floor_tex\" type=\"2d\" file=\"floor.png\"/>\n";
-  x << "    <texture name=\"floor_cube_tex\" type=\"cube\" file=\"floor.png\"/>\n";
-  x << "    <material name=\"wall\" texture=\"wall_tex\"/>\n";
   x << "    <material name=\"floor\" texture=\"floor_tex\" texrepeat=\"0.5 0.5\" texuniform=\"true\"/>\n";
-  x << "    <material name=\"floor_box\" texture=\"floor_cube_tex\"/>\n";
+  if (batch) {
+    // 2D textures on UV-mapped meshes: cheaper to sample on llvmpipe than cube maps, and metric.
+    x << "    <texture name=\"wall_tex\" type=\"2d\" file=\"wall.png\"/>\n";
+    x << "    <material name=\"wall_mesh\" texture=\"wall_tex\"/>\n";
+    x << "    <material name=\"floor_mesh\" texture=\"floor_tex\"/>\n";
+    for (const auto& [name, material] : visual_meshes) {
+      x << "    <mesh name=\"" << name << "\" file=\"" << name << ".obj\"/>\n";
+    }
+  } else {
+    x << "    <texture name=\"wall_tex\" type=\"cube\" file=\"wall.png\"/>\n";
+    x << "    <texture name=\"floor_cube_tex\" type=\"cube\" file=\"floor.png\"/>\n";
+    x << "    <material name=\"wall\" texture=\"wall_tex\"/>\n";
+    x << "    <material name=\"floor_box\" texture=\"floor_cube_tex\"/>\n";
+  }
   x << "    <material name=\"ceiling\" rgba=\"0.92 0.92 0.9 1\"/>\n";
   x << "    <material name=\"stairs\" rgba=\"0.62 0.56 0.5 1\"/>\n";
   x << "    <material name=\"crosswalk\" rgba=\"0.96 0.96 0.94 1\"/>\n";
@@ -229,6 +360,15 @@ MjcfSummary WriteMjcfWorld(const BuildingModel& building, const std::filesystem:
     << " 10\" dir=\"-0.3 -0.4 -1\" diffuse=\"0.2 0.2 0.22\" specular=\"0 0 0\" castshadow=\"false\"/>\n";
 
   MjcfSummary summary;
+  // The visual meshes come first: MuJoCo draws opaque geoms in model order, and walls drawn before
+  // the floor and ceiling hide what lies behind them from llvmpipe's early depth test (about 10% of
+  // a corridor frame's time).
+  for (const auto& [name, material] : visual_meshes) {
+    x << "    <geom name=\"" << name << "\" type=\"mesh\" mesh=\"" << name << "\" material=\"" << material
+      << "\" contype=\"0\" conaffinity=\"0\"/>\n";
+    ++summary.geoms;
+    ++summary.visual_meshes;
+  }
   std::map<Solid::Role, int> counters;
   const auto role_name = [](Solid::Role r) {
     switch (r) {
@@ -269,9 +409,13 @@ MjcfSummary WriteMjcfWorld(const BuildingModel& building, const std::filesystem:
       x << " type=\"box\" size=\"" << V(s.half_size_m) << "\" pos=\"" << V(s.centre_m) << "\"";
     }
     if (s.yaw_rad != 0.0) x << " euler=\"0 0 " << F(s.yaw_rad) << "\"";
-    if (!(s.role == Solid::Role::kFloor && plane_floor)) x << " material=\"" << material(s.role) << "\"";
-    if (!s.collides) x << " contype=\"0\" conaffinity=\"0\"";
-    if (!s.visible) x << " group=\"3\"";
+    if (batched(s)) {
+      x << " group=\"3\"";  // collision only: drawn by its visual mesh
+    } else {
+      if (!(s.role == Solid::Role::kFloor && plane_floor)) x << " material=\"" << material(s.role) << "\"";
+      if (!s.collides) x << " contype=\"0\" conaffinity=\"0\"";
+      if (!s.visible) x << " group=\"3\"";
+    }
     x << "/>\n";
     ++summary.geoms;
     if (s.role == Solid::Role::kWall) ++summary.wall_boxes;

@@ -1,14 +1,17 @@
 // Writes a BuildingModel as a MuJoCo 2.2.2 world: `world.xml` plus its assets in one folder.
 //
 // What the folder holds: world.xml, wall.png and floor.png (seeded procedural textures with visual
-// detail for visual odometry), sign_plate.obj (a plate whose front face carries the label texture;
+// detail for visual odometry; wall.png tiles seamlessly and covers 1 m of wall), walls_visual_<i>.obj
+// and floor_visual.obj (batched visual meshes, see MjcfOptions::visual_wall_meshes), sign_plate.obj (a plate whose front face carries the label texture;
 // MuJoCo maps 2D textures onto box faces badly), one sign_<label>.png per label (TrueType text via
 // worlds::RenderSignTexture), and mesh_<i>.obj for mesh obstacles.
 //
 // The world: <compiler angle="radian">, <statistic extent> pinned to 10 (the renderer's near/far
 // planes are 0.01/zfar times the extent: 0.1 m near; far covers the building's diagonal), a
-// headlight plus two directional lights, walls as boxes (group 0), the floor (a plane, or boxes
-// around stairwell openings), the ceiling, stairs, crosswalk stripes (non-colliding), obstacles,
+// headlight plus two directional lights, walls as boxes "wall_<i>" (collision only, group 3, drawn
+// through the non-colliding visual meshes "walls_visual_<i>", one per 16 m cell of the floor; or
+// drawn themselves in group 0 without visual_wall_meshes), the floor (a plane, or boxes around
+// stairwell openings, drawn like the walls), the ceiling, stairs, crosswalk stripes (non-colliding), obstacles,
 // and one body "sign_<label>" (or "sign_<label>_<k>" for repeats, "landmark_<text>" for landmarks)
 // per sign. Collision proxies of mesh furniture are in group 3 (not drawn). No cameras.
 //
@@ -30,6 +33,11 @@ struct MjcfOptions {
   bool ceiling = true;
   bool shadows = false;       // a shadow-casting light costs render speed
   int texture_px = 512;       // wall and floor texture size, [64, 2048]
+  // Draw the walls as a few batched visual meshes (walls_visual.obj: per-face UVs in metres, the
+  // texture repeating every metre) and keep the wall boxes for collision only, in group 3 (not
+  // drawn; mj_ray with a null geomgroup and contacts still see them). False: one textured box per
+  // wall, drawn and colliding (slower to render on llvmpipe).
+  bool visual_wall_meshes = true;
   // Throws wf::InputError naming the field, e.g. `mjcf.texture_px = 8: must be in [64, 2048]`.
   void Validate() const;
 };
@@ -38,6 +46,7 @@ struct MjcfSummary {
   std::filesystem::path world_xml;
   int geoms = 0;       // geoms in world.xml
   int wall_boxes = 0;
+  int visual_meshes = 0;  // batched visual meshes (walls_visual_<i>, floor_visual); 0 without them
   int signs = 0;
 };
 

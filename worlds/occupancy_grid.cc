@@ -8,6 +8,7 @@
 
 #include "common/atomic_file.h"
 #include "common/error.h"
+#include "worlds/mesh_export.h"
 
 namespace worlds {
 
@@ -52,8 +53,15 @@ OccupancyGrid MakeOccupancyGrid(const BuildingModel& building, const OccupancyGr
     const double u = (p.x() - lo.x()) / g.resolution_m, v = rows - (p.y() - lo.y()) / g.resolution_m;
     return cv::Point(static_cast<int>(std::lround(u * 16)), static_cast<int>(std::lround(v * 16)));
   };
+  // Mesh furniture covers its loaded mesh's bounding box (what its collision proxy is), not the
+  // spec's half sizes, which meshes ignore.
   std::vector<MeshBounds> bounds;
-  for (const ObstacleSpec& o : building.options().obstacles) bounds.push_back({Eigen::Vector3d::Zero(), o.half_size_m});
+  for (const ObstacleSpec& o : building.options().obstacles) {
+    const Eigen::Vector3d half = o.shape == ObstacleSpec::Shape::kMesh
+                                     ? MeshHalfSize(LoadMeshFile(o.mesh_file, o.mesh_scale))
+                                     : o.half_size_m;
+    bounds.push_back({Eigen::Vector3d::Zero(), half});
+  }
   for (const Solid& s : BuildingSolids(building, false, bounds)) {
     if (!s.collides || s.role == Solid::Role::kFloor || s.centre_m.z() + s.half_size_m.z() < 0.05) continue;
     std::vector<cv::Point> poly;

@@ -31,6 +31,8 @@ struct OccupancyGrid {
   bool OccupiedAt(const Eigen::Vector2d& xy_m) const;  // outside the grid counts as free
 };
 
+// Mesh furniture is loaded (assimp) for its bounding box: throws wf::InputError for a mesh assimp
+// cannot read.
 OccupancyGrid MakeOccupancyGrid(const BuildingModel& building, const OccupancyGridOptions& options = {});
 // Writes `<stem>.png` and `<stem>.json` atomically (stem e.g. out/occupancy).
 void WriteOccupancyGrid(const OccupancyGrid& grid, const std::filesystem::path& stem);

@@ -96,6 +96,54 @@ TEST(BuildingFromTruth, RaysFromTheCorridorCentreLineHitWallsWhereTheTruthSays) 
   EXPECT_NEAR(Ray(*m, *d, {1.0, 5.5, 1.0}, {0, 0, 1}), 1.7, 0.02);
 }
 
+TEST(BuildingFromTruth, WallsAreDrawnByBatchedMeshesAndCollideAsBoxes) {
+  const Built w = BuildCorridor("batched");
+  sim::MjModelPtr m = sim::LoadModelFromFile(w.summary.world_xml);
+  sim::MjDataPtr d = sim::MakeData(*m);
+  mj_forward(m.get(), d.get());
+  int boxes = 0, meshes = 0;
+  for (int g = 0; g < m->ngeom; ++g) {
+    const std::string name = mj_id2name(m.get(), mjOBJ_GEOM, g);
+    if (name.rfind("wall_", 0) == 0) {
+      ++boxes;
+      EXPECT_EQ(m->geom_group[g], 3) << name;  // not drawn
+      EXPECT_NE(m->geom_contype[g], 0) << name;
+    } else if (name.rfind("walls_visual_", 0) == 0) {
+      ++meshes;
+      EXPECT_EQ(m->geom_group[g], 0) << name;
+      EXPECT_EQ(m->geom_contype[g] | m->geom_conaffinity[g], 0) << name;
+      EXPECT_EQ(m->tex_type[m->mat_texid[m->geom_matid[g]]], mjTEXTURE_2D) << name;
+    }
+  }
+  EXPECT_EQ(boxes, 16);
+  EXPECT_EQ(meshes, 1);
+  EXPECT_EQ(w.summary.wall_boxes, 16);
+  // UVs are metric: the 12 m walls' faces span 12 texture repeats (u = +-x on faces along x).
+  const std::string obj = ReadAll(w.dir / "walls_visual_0.obj");
+  double u_min = 1e9, u_max = -1e9;
+  std::istringstream in(obj);
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("vt ", 0) != 0) continue;
+    const double u = std::stod(line.substr(3));
+    u_min = std::min(u_min, u), u_max = std::max(u_max, u);
+  }
+  EXPECT_NEAR(u_max, 12.0 + wftest::kWallThicknessM / 2, 1e-3);
+  EXPECT_NEAR(u_min, -(12.0 + wftest::kWallThicknessM / 2), 1e-3);
+  // Cameras (groups 0-2) and collision (all groups) see the wall at the same place.
+  const Eigen::Vector3d p(3.0, 5.5, 1.0);
+  EXPECT_NEAR(Ray(*m, *d, p, {0, 1, 0}, wftest::kVisibleGroups), 1.5 - wftest::kWallThicknessM / 2, 1e-4);
+  const mjtByte collision_only[mjNGROUP] = {0, 0, 0, 1, 0, 0};
+  EXPECT_NEAR(Ray(*m, *d, p, {0, 1, 0}, collision_only), 1.5 - wftest::kWallThicknessM / 2, 1e-4);
+  // Without batching, every wall box is drawn itself.
+  const auto dir = wftest::FreshTempDir("unbatched");
+  worlds::MjcfOptions o;
+  o.visual_wall_meshes = false;
+  const worlds::MjcfSummary plain = worlds::WriteMjcfWorld(BuildingModel::FromTruth(wftest::CorridorTruth()), dir, o);
+  EXPECT_EQ(plain.visual_meshes, 0);
+  sim::MjModelPtr mp = sim::LoadModelFromFile(plain.world_xml);
+  EXPECT_EQ(mp->geom_group[sim::RequireId(*mp, mjOBJ_GEOM, "wall_0")], 0);
+}
+
 TEST(BuildingFromTruth, NoCorridorPointLiesInsideAWall) {
   const Built w = BuildCorridor("inside");
   sim::MjModelPtr m = sim::LoadModelFromFile(w.summary.world_xml);
@@ -240,14 +288,21 @@ TEST(BuildingExtras, MeshFurnitureFromAsciiStlObjAndPlyLoadsWithABoxProxy) {
   sim::MjModelPtr m = sim::LoadModelFromFile(w.summary.world_xml);
   sim::MjDataPtr d = sim::MakeData(*m);
   mj_forward(m.get(), d.get());
-  EXPECT_EQ(m->nmesh, 2 + 3);  // two sign plates + three furniture meshes
+  // Two sign plates, the corridor's one visual wall mesh and three furniture meshes.
+  EXPECT_EQ(w.summary.visual_meshes, 1);
+  EXPECT_EQ(m->nmesh, 2 + 1 + 3);
   int proxies = 0, visuals = 0;
   for (int g = 0; g < m->ngeom; ++g) {
-    if (m->geom_type[g] == mjGEOM_MESH && m->geom_dataid[g] >= 2) {
+    const std::string name = mj_id2name(m.get(), mjOBJ_GEOM, g);
+    if (name.rfind("furniture_", 0) == 0) {
       ++visuals;
+      EXPECT_EQ(m->geom_type[g], mjGEOM_MESH);
       EXPECT_EQ(m->geom_contype[g], 0);  // visual only
     }
-    if (m->geom_group[g] == 3) ++proxies;
+    if (name.rfind("proxy_", 0) == 0) {
+      ++proxies;
+      EXPECT_EQ(m->geom_group[g], 3);
+    }
   }
   EXPECT_EQ(visuals, 3);
   EXPECT_EQ(proxies, 3);
@@ -290,6 +345,26 @@ TEST(OccupancyGrid, WallsAreOccupiedAndTheCorridorIsFree) {
   EXPECT_NEAR(meta["origin_m"][0].get<double>(), -0.725, 1e-9);
 }
 
+TEST(OccupancyGrid, MeshFurnitureCoversItsMeshBounds) {
+  const auto dir = wftest::FreshTempDir("grid_mesh");
+  worlds::TriangleMesh table;
+  worlds::AppendBox(table, {0, 0, 0.4}, 0.0, {0.5, 0.3, 0.4});  // 1.0 x 0.6 m footprint
+  std::ofstream(dir / "table.obj") << worlds::MeshToObj(table);
+  worlds::BuildingOptions o;
+  worlds::ObstacleSpec s;
+  s.shape = worlds::ObstacleSpec::Shape::kMesh;
+  s.mesh_file = dir / "table.obj";
+  s.xy_m = {6.0, 5.5};
+  o.obstacles.push_back(s);
+  const worlds::OccupancyGrid g =
+      worlds::MakeOccupancyGrid(BuildingModel::FromTruth(wftest::CorridorTruth(), o), {.resolution_m = 0.02});
+  // The spec's default half sizes (0.25 m) would leave these free.
+  EXPECT_TRUE(g.OccupiedAt({6.45, 5.5}));
+  EXPECT_TRUE(g.OccupiedAt({5.55, 5.75}));
+  EXPECT_FALSE(g.OccupiedAt({6.55, 5.5}));
+  EXPECT_FALSE(g.OccupiedAt({6.0, 5.85}));
+}
+
 TEST(MeshExport, GltfAndObjOfTheBuildingReadBack) {
   const BuildingModel b = BuildingModel::FromTruth(wftest::CorridorTruth());
   const auto parts = worlds::BuildingTriangles(b, true, {});
@@ -302,6 +377,12 @@ TEST(MeshExport, GltfAndObjOfTheBuildingReadBack) {
     const worlds::TriangleMesh back = worlds::LoadMeshFile(dir / name);
     EXPECT_EQ(back.triangles.size(), triangles) << name;
   }
+  // Written atomically through a staging folder that does not stay behind.
+  std::vector<std::string> names;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  EXPECT_EQ(names, (std::vector<std::string>{"b.bin", "b.gltf", "b.obj"}));
+  EXPECT_THROW(worlds::ExportMeshes(parts, worlds::MeshFormat::kObj, dir / "no" / "such" / "b.obj"), wf::InputError);
   EXPECT_THROW(worlds::ParseMeshFormat("fbx", "--format"), wf::InputError);
 }
 
