@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <set>
 
 #include <nlohmann/json.hpp>
@@ -365,6 +366,59 @@ std::vector<WallBox> ClearRectangle(const std::vector<WallBox>& walls, const Eig
   return out;
 }
 
+// A door gap drawn in a wall line: the free interval between two collinear wall pieces.
+struct DrawnGap {
+  Eigen::Vector2d centre_m;
+  double width_m = 0.0;
+  double thickness_m = 0.0;
+};
+
+// The drawn gap nearest `p` in a wall line parallel to `along` (axis-aligned plans) whose centre line
+// passes within R = max(door_search_radius_m, 0.9 m) of p: the free interval between wall pieces on
+// that line that contains p's projection or starts within R of it, 0.6 to 3 m wide (wider is an
+// open end, not a door). Lines closer to p win, then gaps closer along the line.
+std::optional<DrawnGap> FindDrawnGap(const std::vector<WallBox>& walls, const Eigen::Vector2d& p,
+                                     const Eigen::Vector2d& along_in, const BuildingOptions& o) {
+  const Eigen::Vector2d along = along_in.normalized(), across = Perp(along);
+  constexpr double kMinGap = 0.6, kMaxGap = 3.0;
+  // Annotated door nodes sit up to a door's depth off the wall line (0.6 m in the CMU-Q graphs).
+  const double R = std::max(o.door_search_radius_m, 0.9);
+  std::optional<DrawnGap> best;
+  double best_score = 1e300;
+  for (const WallBox& line : walls) {
+    const Eigen::Vector2d d = line.p1_m - line.p0_m;
+    if (d.norm() < 1e-9 || std::abs(Cross(d.normalized(), along)) > 0.02) continue;
+    const double c = line.p0_m.dot(across);
+    if (std::abs(c - p.dot(across)) > R) continue;
+    // Every wall piece on this line (centre lines within half the thickness), as intervals along it.
+    std::vector<std::pair<double, double>> pieces;
+    for (const WallBox& w : walls) {
+      const Eigen::Vector2d e = w.p1_m - w.p0_m;
+      if (e.norm() < 1e-9 || std::abs(Cross(e.normalized(), along)) > 0.02) continue;
+      if (std::abs(w.p0_m.dot(across) - c) > line.thickness_m / 2) continue;
+      pieces.push_back(std::minmax(w.p0_m.dot(along), w.p1_m.dot(along)));
+    }
+    std::sort(pieces.begin(), pieces.end());
+    const double s = p.dot(along);
+    double reach = -1e300;  // end of the union so far
+    for (size_t i = 0; i < pieces.size(); ++i) {
+      if (i > 0 && pieces[i].first > reach) {
+        const double lo = reach, hi = pieces[i].first, width = hi - lo;
+        const double off_along = s < lo ? lo - s : (s > hi ? s - hi : 0.0);
+        if (width >= kMinGap && width <= kMaxGap && off_along <= R) {
+          const double score = std::abs(c - p.dot(across)) + off_along;
+          if (score < best_score - 1e-9) {
+            best_score = score;
+            best = DrawnGap{across * c + along * ((lo + hi) / 2), width, line.thickness_m};
+          }
+        }
+      }
+      reach = std::max(reach, pieces[i].second);
+    }
+  }
+  return best;
+}
+
 }  // namespace
 
 void BuildingOptions::Validate() const {
@@ -583,12 +637,33 @@ BuildingModel BuildingModel::FromPlanImage(const std::filesystem::path& image,
       o.to_corridor = along_x >= along_y ? Eigen::Vector2d(1, 0) : Eigen::Vector2d(0, 1);
       o.along = Perp(o.to_corridor);
     }
-    // The annotated door point is only roughly in the drawn gap: clear a door-wide passage through
-    // every wall near it (including partition ends that meet the wall there), deep enough for a
-    // walker to pass.
+    // The annotated door point is only roughly in the drawn gap: snap the door to the gap the plan
+    // draws in a wall line near it, and clear only that gap's footprint (partition ends drawn into
+    // it). Where no gap is drawn, clear a door-wide passage through every wall near the point, deep
+    // enough for a walker to pass.
     if (wi >= 0 && dist <= options.door_search_radius_m) {
-      walls = ClearRectangle(walls, o.centre_m, o.along, o.width_m / 2,
-                             options.door_search_radius_m + o.wall_thickness_m / 2 + 0.3);
+      std::optional<DrawnGap> gap = FindDrawnGap(walls, o.centre_m, o.along, options);
+      if (!gap) {
+        // The room node may sit diagonally from its door: try the wall line across the guess.
+        const Eigen::Vector2d other = Perp(o.along);
+        if ((gap = FindDrawnGap(walls, o.centre_m, other, options))) {
+          o.along = other;
+          o.to_corridor = Perp(other);
+          if (auto it = room_at.find(o.room); it != room_at.end() && (gap->centre_m - it->second).dot(o.to_corridor) < 0) {
+            o.to_corridor = -o.to_corridor;
+          }
+        }
+      }
+      if (gap) {
+        o.centre_m = gap->centre_m;
+        o.width_m = gap->width_m;
+        o.wall_thickness_m = gap->thickness_m;
+        o.snapped_to_gap = true;
+        walls = ClearRectangle(walls, o.centre_m, o.along, o.width_m / 2, o.wall_thickness_m / 2 + 0.35);
+      } else {
+        walls = ClearRectangle(walls, o.centre_m, o.along, o.width_m / 2,
+                               options.door_search_radius_m + o.wall_thickness_m / 2 + 0.3);
+      }
     }
     b.doors_.push_back(o);
   }

@@ -10,8 +10,8 @@
 //  (a) a PlanTruth (generated plans): its wall segments, doors, rooms and landmarks, taken as exact;
 //  (b) a real plan image plus a navigation-graph annotation file (../shared/data/floorplans_cmuq/
 //      format) and a scale: walls are extracted from the image's pixels (axis-aligned walls only; see
-//      building.cc), rooms and doors come from the annotation nodes, and every door node cuts an
-//      opening in the wall it sits on.
+//      building.cc), rooms and doors come from the annotation nodes, and every door node is snapped
+//      to the gap the plan draws in the wall beside it (or, where none is drawn, cuts an opening).
 //
 // Extras that no plan shows (obstacles, furniture meshes, stairs, crosswalk patches) are given in
 // BuildingOptions and placed as given. Nothing here touches MuJoCo; all functions are thread-safe.
@@ -42,6 +42,9 @@ struct DoorPassage {
   Eigen::Vector2d to_corridor;   // unit normal pointing to the corridor side
   double width_m = 0.0;          // clear width of the gap
   double wall_thickness_m = 0.0;
+  // Real plans: the door was snapped to the gap drawn in the wall (centre and width are the gap's);
+  // false where the plan draws no gap near the door node and a door-wide passage was cleared.
+  bool snapped_to_gap = false;
 };
 
 struct RoomInfo {

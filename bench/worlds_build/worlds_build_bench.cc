@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <map>
 
 #include "sim/mujoco_model.h"
 #include "sim/rgbd_renderer.h"
@@ -36,15 +37,17 @@ const worlds::PlanTruth& Truth() {
   return truth;
 }
 
-std::filesystem::path WorldDir(bool mesh_walls) {
-  static std::filesystem::path dirs[2];
-  std::filesystem::path& dir = dirs[mesh_walls];
+std::filesystem::path WorldDir(bool mesh_walls, int texture_px = worlds::MjcfOptions{}.texture_px) {
+  static std::map<std::pair<bool, int>, std::filesystem::path> dirs;
+  std::filesystem::path& dir = dirs[{mesh_walls, texture_px}];
   if (dir.empty()) {
-    dir = std::filesystem::temp_directory_path() /
-          (std::string("wayfinder_worlds_bench_") + (mesh_walls ? "mesh" : "boxes"));
+    dir = std::filesystem::temp_directory_path() / ("wayfinder_worlds_bench_" +
+                                                    std::string(mesh_walls ? "mesh_" : "boxes_") +
+                                                    std::to_string(texture_px));
     std::filesystem::create_directories(dir);
     worlds::MjcfOptions o;
     o.visual_wall_meshes = mesh_walls;
+    o.texture_px = texture_px;
     worlds::WriteMjcfWorld(worlds::BuildingModel::FromTruth(Truth()), dir, o);
   }
   return dir;
@@ -127,7 +130,7 @@ Eigen::Isometry3d CorridorView() {
 }
 
 void BM_RenderCorridor(benchmark::State& state) {
-  RenderLoop(state, WorldDir(state.range(0) != 0) / "world.xml", CorridorView());
+  RenderLoop(state, WorldDir(state.range(0) != 0, static_cast<int>(state.range(1))) / "world.xml", CorridorView());
 }
 
 // The demo world's own corridor view (its camera "corridor"), as a reference measured in the same run.
@@ -152,8 +155,9 @@ void BM_RenderWorldFile(benchmark::State& state) {
 BENCHMARK(BM_GenerateBuildWrite)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_BuildAndWriteMjcf)->Arg(1)->Arg(0)->ArgName("mesh_walls")->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_MujocoLoad)->Arg(1)->Arg(0)->ArgName("mesh_walls")->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_RenderCorridor)->Arg(1)->Arg(0)->ArgName("mesh_walls")->Unit(benchmark::kMillisecond)->MinTime(2.0)
-    ->UseRealTime();
+// Args: mesh_walls (1 batched visual meshes, 0 one drawn box per wall), texture_px of wall and floor.
+BENCHMARK(BM_RenderCorridor)->Args({1, 512})->Args({0, 512})->Args({1, 256})->ArgNames({"mesh_walls", "texture_px"})
+    ->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
 BENCHMARK(BM_RenderDemoWorld)->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
 
 // Registered only when WF_BENCH_WORLD names a world file.

@@ -3,6 +3,7 @@
 // the real CMU-Q corridor plan.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 
@@ -421,6 +422,19 @@ TEST(RealPlan, CsCorridorNodesAreFreeAndDoorsPassable) {
   }
   EXPECT_GT(free_nodes, 30);
   ASSERT_EQ(b.doors().size(), 25u);
+  // Doors sit in the gaps the plan draws: snapped doors are as wide as a drawn door, centred within
+  // the search radius of their annotated node.
+  int snapped = 0;
+  for (const auto& door : b.doors()) {
+    if (!door.snapped_to_gap) continue;
+    ++snapped;
+    EXPECT_GE(door.width_m, 0.6) << door.room;
+    EXPECT_LE(door.width_m, 3.0) << door.room;
+  }
+  // 16 of 25 today; the rest are door nodes whose drawn gap the wall extraction does not delimit
+  // (leaves drawn in line with the wall), which get a cleared passage instead.
+  std::printf("%d of %zu doors snapped to a drawn gap\n", snapped, b.doors().size());
+  EXPECT_GE(snapped, 14);
   wftest::CapsuleProbe probe(s.world_xml);
   for (const auto& door : b.doors()) {
     const Eigen::Vector2d a = door.centre_m + door.to_corridor * 0.8, c = door.centre_m - door.to_corridor * 0.8;
