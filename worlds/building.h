@@ -112,7 +112,11 @@ struct BuildingOptions {
 
 class BuildingModel {
  public:
-  // (a) From a generated plan's truth (validated here). Throws wf::InputError on bad truth/options.
+  // (a) From a generated plan's truth (validated here). Wall segments are taken as plan_truth.h
+  // defines them (already reaching through the walls they meet); an end lying on another wall's
+  // centre line (a truth written with bare centre lines) is extended by half the thickness. Landmark
+  // signs go beside the landmark's door when the truth names one. Throws wf::InputError on bad
+  // truth/options.
   static BuildingModel FromTruth(const PlanTruth& truth, const BuildingOptions& options = {});
   // (b) From a real plan image and its navigation-graph annotations (pixels of that image).
   // Throws wf::InputError: not an image, empty or all-white image, annotation nodes outside the

@@ -2,18 +2,21 @@
 //
 // What the folder holds: world.xml, wall.png and floor.png (seeded procedural textures with visual
 // detail for visual odometry; wall.png tiles seamlessly and covers 1 m of wall), walls_visual_<i>.obj
-// and floor_visual.obj (batched visual meshes, see MjcfOptions::visual_wall_meshes), sign_plate.obj (a plate whose front face carries the label texture;
-// MuJoCo maps 2D textures onto box faces badly), one sign_<label>.png per label (TrueType text via
-// worlds::RenderSignTexture), and mesh_<i>.obj for mesh obstacles.
+// and floor_visual.obj (batched visual meshes, see MjcfOptions::visual_wall_meshes), sign_plate.obj
+// (a plate whose front face carries the label texture; MuJoCo maps 2D textures onto box faces
+// badly), one sign_<label>.png per label (TrueType text via worlds::RenderSignTexture), and
+// mesh_<i>.obj for mesh obstacles.
 //
 // The world: <compiler angle="radian">, <statistic extent> pinned to 10 (the renderer's near/far
 // planes are 0.01/zfar times the extent: 0.1 m near; far covers the building's diagonal), a
-// headlight plus two directional lights, walls as boxes "wall_<i>" (collision only, group 3, drawn
-// through the non-colliding visual meshes "walls_visual_<i>", one per 16 m cell of the floor; or
-// drawn themselves in group 0 without visual_wall_meshes), the floor (a plane, or boxes around
-// stairwell openings, drawn like the walls), the ceiling, stairs, crosswalk stripes (non-colliding), obstacles,
-// and one body "sign_<label>" (or "sign_<label>_<k>" for repeats, "landmark_<text>" for landmarks)
-// per sign. Collision proxies of mesh furniture are in group 3 (not drawn). No cameras.
+// headlight plus two directional lights, the visual meshes "walls_visual_<i>" (one per 16 m cell of
+// the floor, non-colliding, group 0, first in the file) drawing the walls "wall_<i>", which are boxes
+// for collision only (group 3: not drawn, but seen by contacts and by mj_ray with a null geomgroup;
+// without visual_wall_meshes they are drawn themselves in group 0), the floor (a plane, or boxes
+// around stairwell openings, drawn like the walls), the ceiling, stairs, crosswalk stripes
+// (non-colliding), obstacles, and one body "sign_<label>" (or "sign_<label>_<k>" for repeats,
+// "landmark_<text>" for landmarks, beside their door when the truth names one) per sign. Collision
+// proxies of mesh furniture are in group 3 (not drawn). No cameras.
 //
 // Output is deterministic: the same building and options give byte-identical files.
 #pragma once
