@@ -10,8 +10,8 @@
 //  (a) a PlanTruth (generated plans): its wall segments, doors, rooms and landmarks, taken as exact;
 //  (b) a real plan image plus a navigation-graph annotation file (../shared/data/floorplans_cmuq/
 //      format) and a scale: walls are extracted from the image's pixels (axis-aligned walls only; see
-//      building.cc), rooms and doors come from the annotation nodes, and every door node cuts an
-//      opening in the wall it sits on.
+//      building.cc), rooms and doors come from the annotation nodes, and every door node is snapped
+//      to the gap the plan draws in the wall beside it (or, where none is drawn, cuts an opening).
 //
 // Extras that no plan shows (obstacles, furniture meshes, stairs, crosswalk patches) are given in
 // BuildingOptions and placed as given. Nothing here touches MuJoCo; all functions are thread-safe.
@@ -42,6 +42,9 @@ struct DoorPassage {
   Eigen::Vector2d to_corridor;   // unit normal pointing to the corridor side
   double width_m = 0.0;          // clear width of the gap
   double wall_thickness_m = 0.0;
+  // Real plans: the door was snapped to the gap drawn in the wall (centre and width are the gap's);
+  // false where the plan draws no gap near the door node and a door-wide passage was cleared.
+  bool snapped_to_gap = false;
 };
 
 struct RoomInfo {
@@ -109,7 +112,11 @@ struct BuildingOptions {
 
 class BuildingModel {
  public:
-  // (a) From a generated plan's truth (validated here). Throws wf::InputError on bad truth/options.
+  // (a) From a generated plan's truth (validated here). Wall segments are taken as plan_truth.h
+  // defines them (already reaching through the walls they meet); an end lying on another wall's
+  // centre line (a truth written with bare centre lines) is extended by half the thickness. Landmark
+  // signs go beside the landmark's door when the truth names one. Throws wf::InputError on bad
+  // truth/options.
   static BuildingModel FromTruth(const PlanTruth& truth, const BuildingOptions& options = {});
   // (b) From a real plan image and its navigation-graph annotations (pixels of that image).
   // Throws wf::InputError: not an image, empty or all-white image, annotation nodes outside the
@@ -139,7 +146,12 @@ class BuildingModel {
   std::vector<RoomInfo> rooms_;
   std::vector<SignPlate> signs_;
   std::vector<Eigen::Vector2d> corridor_points_m_;
-  std::vector<std::pair<std::string, Eigen::Vector2d>> landmarks_m_;
+  struct LandmarkAt {
+    std::string text;
+    Eigen::Vector2d xy_m;
+    int door = -1;  // index into doors_: the sign goes beside that door, on its corridor side
+  };
+  std::vector<LandmarkAt> landmarks_m_;
   BuildingOptions options_;
   Eigen::Vector2d min_m_ = Eigen::Vector2d::Zero();
   Eigen::Vector2d max_m_ = Eigen::Vector2d::Zero();

@@ -3,6 +3,7 @@
 // the real CMU-Q corridor plan.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 
@@ -14,6 +15,7 @@
 #include "sim/mujoco_model.h"
 #include "tests/support/test_support.h"
 #include "tests/worlds/corridor_truth.h"
+#include "tests/worlds/world_probe.h"
 #include "worlds/building.h"
 #include "worlds/mesh_export.h"
 #include "worlds/mjcf_writer.h"
@@ -24,66 +26,10 @@ namespace {
 
 using worlds::BuildingModel;
 
-std::string ReadAll(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-// Distance along the ray to the first static geom (groups 0-2), -1 if none.
-double Ray(const mjModel& m, mjData& d, const Eigen::Vector3d& from, const Eigen::Vector3d& dir) {
-  const mjtByte groups[6] = {1, 1, 1, 0, 0, 0};
-  int geom = -1;
-  const mjtNum p[3] = {from.x(), from.y(), from.z()};
-  const Eigen::Vector3d u = dir.normalized();
-  const mjtNum v[3] = {u.x(), u.y(), u.z()};
-  return mj_ray(&m, &d, p, v, groups, 1, -1, &geom);
-}
-
-bool InsideBox(const mjModel& m, const mjData& d, int g, const Eigen::Vector3d& p) {
-  Eigen::Matrix3d R;
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) R(r, c) = d.geom_xmat[9 * g + 3 * r + c];
-  const Eigen::Vector3d local = R.transpose() * (p - Eigen::Vector3d(d.geom_xpos + 3 * g));
-  for (int k = 0; k < 3; ++k) {
-    if (std::abs(local[k]) > m.geom_size[3 * g + k]) return false;
-  }
-  return true;
-}
-
-// Point inside any colliding box geom (walls, steps, obstacles).
-bool InsideAnyWall(const mjModel& m, const mjData& d, const Eigen::Vector3d& p) {
-  for (int g = 0; g < m.ngeom; ++g) {
-    if (m.geom_type[g] == mjGEOM_BOX && m.geom_contype[g] && InsideBox(m, d, g, p)) return true;
-  }
-  return false;
-}
-
-// Adds a free capsule (radius 0.25 m, centre 1.0 m above the floor) and sweeps it from a to b in
-// 2 cm steps; returns the number of poses at which it touches any geom.
-int CapsuleHits(const std::filesystem::path& world_xml, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-  std::string xml = ReadAll(world_xml);
-  const std::string probe =
-      "<body name=\"probe\" pos=\"0 0 1\"><freejoint/><geom name=\"probe\" type=\"capsule\" "
-      "size=\"0.25 0.45\" contype=\"1\" conaffinity=\"1\"/></body>\n  </worldbody>";
-  xml.replace(xml.rfind("</worldbody>"), 12, probe);
-  sim::MjModelPtr m = sim::LoadModelFromString(xml, world_xml.parent_path());
-  sim::MjDataPtr d = sim::MakeData(*m);
-  const int steps = std::max(1, static_cast<int>((b - a).norm() / 0.02));
-  int hits = 0;
-  for (int i = 0; i <= steps; ++i) {
-    const Eigen::Vector2d p = a + (b - a) * (static_cast<double>(i) / steps);
-    d->qpos[0] = p.x();
-    d->qpos[1] = p.y();
-    d->qpos[2] = 1.0;
-    d->qpos[3] = 1;
-    d->qpos[4] = d->qpos[5] = d->qpos[6] = 0;
-    mj_forward(m.get(), d.get());
-    if (d->ncon > 0) ++hits;
-  }
-  return hits;
-}
+using wftest::CapsuleHits;
+using wftest::InsideAnyWall;
+using wftest::ReadAll;
+using wftest::Ray;
 
 struct Built {
   std::filesystem::path dir;
@@ -149,6 +95,54 @@ TEST(BuildingFromTruth, RaysFromTheCorridorCentreLineHitWallsWhereTheTruthSays) 
   // Down to the floor, up to the ceiling.
   EXPECT_NEAR(Ray(*m, *d, {1.0, 5.5, 1.0}, {0, 0, -1}), 1.0, 0.02);
   EXPECT_NEAR(Ray(*m, *d, {1.0, 5.5, 1.0}, {0, 0, 1}), 1.7, 0.02);
+}
+
+TEST(BuildingFromTruth, WallsAreDrawnByBatchedMeshesAndCollideAsBoxes) {
+  const Built w = BuildCorridor("batched");
+  sim::MjModelPtr m = sim::LoadModelFromFile(w.summary.world_xml);
+  sim::MjDataPtr d = sim::MakeData(*m);
+  mj_forward(m.get(), d.get());
+  int boxes = 0, meshes = 0;
+  for (int g = 0; g < m->ngeom; ++g) {
+    const std::string name = mj_id2name(m.get(), mjOBJ_GEOM, g);
+    if (name.rfind("wall_", 0) == 0) {
+      ++boxes;
+      EXPECT_EQ(m->geom_group[g], 3) << name;  // not drawn
+      EXPECT_NE(m->geom_contype[g], 0) << name;
+    } else if (name.rfind("walls_visual_", 0) == 0) {
+      ++meshes;
+      EXPECT_EQ(m->geom_group[g], 0) << name;
+      EXPECT_EQ(m->geom_contype[g] | m->geom_conaffinity[g], 0) << name;
+      EXPECT_EQ(m->tex_type[m->mat_texid[m->geom_matid[g]]], mjTEXTURE_2D) << name;
+    }
+  }
+  EXPECT_EQ(boxes, 16);
+  EXPECT_EQ(meshes, 1);
+  EXPECT_EQ(w.summary.wall_boxes, 16);
+  // UVs are metric: the 12 m walls' faces span 12 texture repeats (u = +-x on faces along x).
+  const std::string obj = ReadAll(w.dir / "walls_visual_0.obj");
+  double u_min = 1e9, u_max = -1e9;
+  std::istringstream in(obj);
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("vt ", 0) != 0) continue;
+    const double u = std::stod(line.substr(3));
+    u_min = std::min(u_min, u), u_max = std::max(u_max, u);
+  }
+  EXPECT_NEAR(u_max, 12.0 + wftest::kWallThicknessM / 2, 1e-3);
+  EXPECT_NEAR(u_min, -(12.0 + wftest::kWallThicknessM / 2), 1e-3);
+  // Cameras (groups 0-2) and collision (all groups) see the wall at the same place.
+  const Eigen::Vector3d p(3.0, 5.5, 1.0);
+  EXPECT_NEAR(Ray(*m, *d, p, {0, 1, 0}, wftest::kVisibleGroups), 1.5 - wftest::kWallThicknessM / 2, 1e-4);
+  const mjtByte collision_only[mjNGROUP] = {0, 0, 0, 1, 0, 0};
+  EXPECT_NEAR(Ray(*m, *d, p, {0, 1, 0}, collision_only), 1.5 - wftest::kWallThicknessM / 2, 1e-4);
+  // Without batching, every wall box is drawn itself.
+  const auto dir = wftest::FreshTempDir("unbatched");
+  worlds::MjcfOptions o;
+  o.visual_wall_meshes = false;
+  const worlds::MjcfSummary plain = worlds::WriteMjcfWorld(BuildingModel::FromTruth(wftest::CorridorTruth()), dir, o);
+  EXPECT_EQ(plain.visual_meshes, 0);
+  sim::MjModelPtr mp = sim::LoadModelFromFile(plain.world_xml);
+  EXPECT_EQ(mp->geom_group[sim::RequireId(*mp, mjOBJ_GEOM, "wall_0")], 0);
 }
 
 TEST(BuildingFromTruth, NoCorridorPointLiesInsideAWall) {
@@ -295,14 +289,21 @@ TEST(BuildingExtras, MeshFurnitureFromAsciiStlObjAndPlyLoadsWithABoxProxy) {
   sim::MjModelPtr m = sim::LoadModelFromFile(w.summary.world_xml);
   sim::MjDataPtr d = sim::MakeData(*m);
   mj_forward(m.get(), d.get());
-  EXPECT_EQ(m->nmesh, 2 + 3);  // two sign plates + three furniture meshes
+  // Two sign plates, the corridor's one visual wall mesh and three furniture meshes.
+  EXPECT_EQ(w.summary.visual_meshes, 1);
+  EXPECT_EQ(m->nmesh, 2 + 1 + 3);
   int proxies = 0, visuals = 0;
   for (int g = 0; g < m->ngeom; ++g) {
-    if (m->geom_type[g] == mjGEOM_MESH && m->geom_dataid[g] >= 2) {
+    const std::string name = mj_id2name(m.get(), mjOBJ_GEOM, g);
+    if (name.rfind("furniture_", 0) == 0) {
       ++visuals;
+      EXPECT_EQ(m->geom_type[g], mjGEOM_MESH);
       EXPECT_EQ(m->geom_contype[g], 0);  // visual only
     }
-    if (m->geom_group[g] == 3) ++proxies;
+    if (name.rfind("proxy_", 0) == 0) {
+      ++proxies;
+      EXPECT_EQ(m->geom_group[g], 3);
+    }
   }
   EXPECT_EQ(visuals, 3);
   EXPECT_EQ(proxies, 3);
@@ -345,6 +346,26 @@ TEST(OccupancyGrid, WallsAreOccupiedAndTheCorridorIsFree) {
   EXPECT_NEAR(meta["origin_m"][0].get<double>(), -0.725, 1e-9);
 }
 
+TEST(OccupancyGrid, MeshFurnitureCoversItsMeshBounds) {
+  const auto dir = wftest::FreshTempDir("grid_mesh");
+  worlds::TriangleMesh table;
+  worlds::AppendBox(table, {0, 0, 0.4}, 0.0, {0.5, 0.3, 0.4});  // 1.0 x 0.6 m footprint
+  std::ofstream(dir / "table.obj") << worlds::MeshToObj(table);
+  worlds::BuildingOptions o;
+  worlds::ObstacleSpec s;
+  s.shape = worlds::ObstacleSpec::Shape::kMesh;
+  s.mesh_file = dir / "table.obj";
+  s.xy_m = {6.0, 5.5};
+  o.obstacles.push_back(s);
+  const worlds::OccupancyGrid g =
+      worlds::MakeOccupancyGrid(BuildingModel::FromTruth(wftest::CorridorTruth(), o), {.resolution_m = 0.02});
+  // The spec's default half sizes (0.25 m) would leave these free.
+  EXPECT_TRUE(g.OccupiedAt({6.45, 5.5}));
+  EXPECT_TRUE(g.OccupiedAt({5.55, 5.75}));
+  EXPECT_FALSE(g.OccupiedAt({6.55, 5.5}));
+  EXPECT_FALSE(g.OccupiedAt({6.0, 5.85}));
+}
+
 TEST(MeshExport, GltfAndObjOfTheBuildingReadBack) {
   const BuildingModel b = BuildingModel::FromTruth(wftest::CorridorTruth());
   const auto parts = worlds::BuildingTriangles(b, true, {});
@@ -357,6 +378,12 @@ TEST(MeshExport, GltfAndObjOfTheBuildingReadBack) {
     const worlds::TriangleMesh back = worlds::LoadMeshFile(dir / name);
     EXPECT_EQ(back.triangles.size(), triangles) << name;
   }
+  // Written atomically through a staging folder that does not stay behind.
+  std::vector<std::string> names;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  EXPECT_EQ(names, (std::vector<std::string>{"b.bin", "b.gltf", "b.obj"}));
+  EXPECT_THROW(worlds::ExportMeshes(parts, worlds::MeshFormat::kObj, dir / "no" / "such" / "b.obj"), wf::InputError);
   EXPECT_THROW(worlds::ParseMeshFormat("fbx", "--format"), wf::InputError);
 }
 
@@ -395,9 +422,23 @@ TEST(RealPlan, CsCorridorNodesAreFreeAndDoorsPassable) {
   }
   EXPECT_GT(free_nodes, 30);
   ASSERT_EQ(b.doors().size(), 25u);
+  // Doors sit in the gaps the plan draws: snapped doors are as wide as a drawn door, centred within
+  // the search radius of their annotated node.
+  int snapped = 0;
+  for (const auto& door : b.doors()) {
+    if (!door.snapped_to_gap) continue;
+    ++snapped;
+    EXPECT_GE(door.width_m, 0.6) << door.room;
+    EXPECT_LE(door.width_m, 3.0) << door.room;
+  }
+  // 16 of 25 today; the rest are door nodes whose drawn gap the wall extraction does not delimit
+  // (leaves drawn in line with the wall), which get a cleared passage instead.
+  std::printf("%d of %zu doors snapped to a drawn gap\n", snapped, b.doors().size());
+  EXPECT_GE(snapped, 14);
+  wftest::CapsuleProbe probe(s.world_xml);
   for (const auto& door : b.doors()) {
     const Eigen::Vector2d a = door.centre_m + door.to_corridor * 0.8, c = door.centre_m - door.to_corridor * 0.8;
-    EXPECT_EQ(CapsuleHits(s.world_xml, a, c), 0) << door.room << " door at " << door.centre_m.transpose();
+    EXPECT_EQ(probe.Hits(a, c), 0) << door.room << " door at " << door.centre_m.transpose();
   }
 }
 
