@@ -1,11 +1,11 @@
 #!/usr/bin/env bash
-# The README's main-job command: set up, then run the default job and say where its output is.
-# Today the default job renders the demo world's corridor camera; the closed-loop default scenario
-# replaces it once the scenario runner lands.
+# The README's main-job command: set up, then run the default scenario end to end (a generated floor;
+# the stack parses the plan image, routes from the EXIT to room 615 and guides the simulated walker by
+# belt and voice) and say where its report is. Exit status is `wayfinder run`'s: 0 when the scenario's
+# pass criteria hold, 1 when they do not, 2 on bad input.
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 "$here/scripts/setup.sh"
-out=${1:-$here/out/demo}
-"${WAYFINDER_BUILD_DIR:-$here/build}/wayfinder" render --world "$here/worlds/demo/demo.xml" \
-  --camera corridor --out "$out"
-echo "main job done: open $out/rgb.png and $out/depth_preview.png"
+out=${1:-$here/out/default}
+export OMP_THREAD_LIMIT=1
+exec "${WAYFINDER_BUILD_DIR:-$here/build}/wayfinder" run "$here/scenarios/default.yaml" --out "$out"
