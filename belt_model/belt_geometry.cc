@@ -7,15 +7,11 @@
 #include "common/error.h"
 
 namespace belt_model {
-namespace {
-
-double Wrap(double a) {
+double WrapAngle(double a) {
   constexpr double kPi = std::numbers::pi;
   a = std::remainder(a, 2.0 * kPi);  // [-pi, pi]
   return a <= -kPi ? a + 2.0 * kPi : a;
 }
-
-}  // namespace
 
 void BeltGeometryOptions::Validate() const {
   const size_t n = motor_angles_deg.size();
@@ -41,11 +37,11 @@ BeltGeometry::BeltGeometry(const BeltGeometryOptions& options) {
 }
 
 int BeltGeometry::NearestMotor(double angle_rad) const {
-  const double a = Wrap(angle_rad);
+  const double a = WrapAngle(angle_rad);
   int best = 0;
   double best_err = 1e9;
   for (int i = 0; i < motor_count(); ++i) {
-    const double err = std::abs(Wrap(a - angles_rad_[i]));
+    const double err = std::abs(WrapAngle(a - angles_rad_[i]));
     if (err < best_err - 1e-12) {
       best_err = err;
       best = i;
@@ -55,7 +51,7 @@ int BeltGeometry::NearestMotor(double angle_rad) const {
 }
 
 MotorPair BeltGeometry::Bracket(double angle_rad) const {
-  const double a = Wrap(angle_rad);
+  const double a = WrapAngle(angle_rad);
   const int n = motor_count();
   if (a <= angles_rad_.front()) return {0, 0, 0.0};
   if (a >= angles_rad_.back()) return {n - 1, n - 1, 0.0};

@@ -10,6 +10,9 @@
 
 namespace belt_model {
 
+// Wraps an angle to (-pi, pi], radians. Shared by the geometry, the cue policies and the perception model.
+double WrapAngle(double angle_rad);
+
 struct BeltGeometryOptions {
   std::vector<double> motor_angles_deg = {-75, -45, -15, 15, 45, 75};
   // Throws wf::InputError naming the field: between 1 and 16 motors, each in [-180, 180], strictly

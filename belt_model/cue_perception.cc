@@ -5,6 +5,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "belt_model/belt_geometry.h"
 #include "common/error.h"
 
 namespace belt_model {
@@ -17,11 +18,6 @@ void Require(bool ok, const char* field, double value, const char* expected) {
   std::ostringstream msg;
   msg << "user." << field << " = " << value << ": must be " << expected;
   throw wf::InputError(msg.str());
-}
-
-double Wrap(double a) {
-  a = std::remainder(a, 2.0 * std::numbers::pi);
-  return a <= -std::numbers::pi ? a + 2.0 * std::numbers::pi : a;
 }
 
 double Seconds(std::chrono::nanoseconds t) { return std::chrono::duration<double>(t).count(); }
@@ -109,7 +105,7 @@ PerceivedCue CuePerception::Decode(const BeltCommand& command) {
   const double noise = sigma > 0 ? std::normal_distribution<double>(0.0, sigma)(rng_) : 0.0;
   out.kind = PerceivedCue::Kind::kDirection;
   out.caution = caution;
-  out.angle_rad = Wrap((active == 1 ? geometry_.motor_angle_rad(last) : centre) + noise);
+  out.angle_rad = WrapAngle((active == 1 ? geometry_.motor_angle_rad(last) : centre) + noise);
   return out;
 }
 
@@ -138,7 +134,7 @@ void CuePerception::Feel(const BeltCommand& command, std::chrono::nanoseconds no
 void CuePerception::Update(std::chrono::nanoseconds now, const Eigen::Vector2d& /*position_m*/,
                            double heading_rad) {
   if (!initialised_) {
-    believed_heading_rad_ = Wrap(heading_rad);
+    believed_heading_rad_ = WrapAngle(heading_rad);
     initialised_ = true;
   }
   while (!pending_.empty() && pending_.front().act_at <= now) {
@@ -155,7 +151,7 @@ void CuePerception::Update(std::chrono::nanoseconds now, const Eigen::Vector2d& 
         break;
       case PerceivedCue::Kind::kSilent:
         // "On course": keep going the way the body faces (a stopped person stays stopped).
-        believed_heading_rad_ = Wrap(heading_rad);
+        believed_heading_rad_ = WrapAngle(heading_rad);
         turning_around_ = false;
         break;
       case PerceivedCue::Kind::kDirection:
@@ -166,14 +162,14 @@ void CuePerception::Update(std::chrono::nanoseconds now, const Eigen::Vector2d& 
         walking_ = true;
         cautious_ = cue.caution;
         turning_around_ = std::abs(cue.angle_rad) > turn_deg * kDeg;
-        believed_heading_rad_ = Wrap(reference_rad + cue.angle_rad);
+        believed_heading_rad_ = WrapAngle(reference_rad + cue.angle_rad);
         break;
       }
       case PerceivedCue::Kind::kTurnAround:
         walking_ = true;
         cautious_ = false;
         turning_around_ = true;
-        believed_heading_rad_ = Wrap(reference_rad + cue.angle_rad);
+        believed_heading_rad_ = WrapAngle(reference_rad + cue.angle_rad);
         break;
     }
   }
@@ -181,7 +177,7 @@ void CuePerception::Update(std::chrono::nanoseconds now, const Eigen::Vector2d& 
 
 bool CuePerception::turn_in_place(double heading_rad) {
   if (turning_around_ &&
-      std::abs(Wrap(believed_heading_rad_ - heading_rad)) <= profile_.turn_done_deg * kDeg) {
+      std::abs(WrapAngle(believed_heading_rad_ - heading_rad)) <= profile_.turn_done_deg * kDeg) {
     turning_around_ = false;
   }
   return turning_around_;

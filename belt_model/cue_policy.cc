@@ -5,6 +5,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "belt_model/belt_geometry.h"
 #include "common/error.h"
 
 namespace belt_model {
@@ -17,11 +18,6 @@ void Require(bool ok, const char* field, double value, const char* expected) {
   std::ostringstream msg;
   msg << "cue_policy." << field << " = " << value << ": must be " << expected;
   throw wf::InputError(msg.str());
-}
-
-double Wrap(double a) {
-  a = std::remainder(a, 2.0 * std::numbers::pi);
-  return a <= -std::numbers::pi ? a + 2.0 * std::numbers::pi : a;
 }
 
 BeltCommand AllMotors(int n, BeltCommand::Kind kind, double intensity, Pulse pulse) {
@@ -45,7 +41,7 @@ BeltCommand Encode(const BeltGeometry& g, const CuePolicyOptions& o, const CueRe
                    const BeltCommand* previous) {
   const int n = g.motor_count();
   if (r.stop) return AllMotors(n, BeltCommand::Kind::kStop, o.pattern_intensity, Pulse::kDoubleTap);
-  const double err = Wrap(r.heading_error_rad);
+  const double err = WrapAngle(r.heading_error_rad);
   const double abs_err = std::abs(err);
   const double h = previous ? o.hysteresis_deg * kDeg : 0.0;
   using Kind = BeltCommand::Kind;
@@ -75,8 +71,8 @@ BeltCommand Encode(const BeltGeometry& g, const CuePolicyOptions& o, const CueRe
       }
       // Past the midpoint between them by h means closer to the new motor by 2h.
       if (on >= 0 && on != m &&
-          std::abs(Wrap(err - g.motor_angle_rad(on))) <
-              std::abs(Wrap(err - g.motor_angle_rad(m))) + 2.0 * h) {
+          std::abs(WrapAngle(err - g.motor_angle_rad(on))) <
+              std::abs(WrapAngle(err - g.motor_angle_rad(m))) + 2.0 * h) {
         m = on;
       }
     }
@@ -153,12 +149,12 @@ std::optional<BeltCommand> CuePolicy::Update(const CueRequest& request,
   WF_DEMAND(!last_update_ || now >= *last_update_);
   // Exponential low-pass of the error along the circle, with the factor for the elapsed time.
   if (!last_update_ || options_.smoothing_s <= 0) {
-    smoothed_error_rad_ = Wrap(request.heading_error_rad);
+    smoothed_error_rad_ = WrapAngle(request.heading_error_rad);
   } else {
     const double dt = std::chrono::duration<double>(now - *last_update_).count();
     const double alpha = 1.0 - std::exp(-dt / options_.smoothing_s);
     smoothed_error_rad_ =
-        Wrap(smoothed_error_rad_ + alpha * Wrap(request.heading_error_rad - smoothed_error_rad_));
+        WrapAngle(smoothed_error_rad_ + alpha * WrapAngle(request.heading_error_rad - smoothed_error_rad_));
   }
   last_update_ = now;
   CueRequest smoothed = request;

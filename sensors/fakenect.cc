@@ -7,6 +7,7 @@
 #include <limits>
 #include <sstream>
 
+#include "sensors/record.h"
 #include "common/atomic_file.h"
 #include "common/error.h"
 #include "sensors/trajectory.h"
@@ -350,13 +351,7 @@ void FakenectWriter::Finish() {
 
 long RecordFakenect(RgbdSource& source, const std::filesystem::path& dir, long max_frames) {
   FakenectWriter writer(dir);
-  while (max_frames <= 0 || writer.frames_written() < max_frames) {
-    std::optional<RgbdFrame> f = source.Next();
-    if (!f) break;
-    writer.Write(*f);
-  }
-  writer.Finish();
-  return writer.frames_written();
+  return RecordInto(source, writer, max_frames);
 }
 
 }  // namespace sensors

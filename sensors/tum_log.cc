@@ -9,6 +9,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "sensors/record.h"
 #include "common/atomic_file.h"
 #include "common/error.h"
 #include "sensors/depth_io.h"
@@ -242,13 +243,7 @@ void TumWriter::Finish() {
 
 long RecordTum(RgbdSource& source, const std::filesystem::path& dir, long max_frames) {
   TumWriter writer(dir);
-  while (max_frames <= 0 || writer.frames_written() < max_frames) {
-    std::optional<RgbdFrame> f = source.Next();
-    if (!f) break;
-    writer.Write(*f);
-  }
-  writer.Finish();
-  return writer.frames_written();
+  return RecordInto(source, writer, max_frames);
 }
 
 }  // namespace sensors

@@ -55,7 +55,13 @@ class PlanEvalCommand : public Command {
  private:
   std::string cmuq_, truth_dir_, out_;
   scenarios::PlanEvalOptions options_;
-  scenarios::GeneratedEvalOptions generated_{.count = 0, .first_seed = 0};
+  // count 0 = "--generated not given"; first_seed 0 = "take --seed".
+  scenarios::GeneratedEvalOptions generated_ = [] {
+    scenarios::GeneratedEvalOptions g;
+    g.count = 0;
+    g.first_seed = 0;
+    return g;
+  }();
 };
 
 }  // namespace
