@@ -44,7 +44,7 @@ Schema KeepNearestLabel(const Schema& s, const std::string& label, const Eigen::
                       s.nodes(), s.edges()};
   int k = 2;
   for (int id : same) {
-    if (id != keep) parts.nodes[id].label += "#" + std::to_string(k++);
+    if (id != keep) parts.nodes[id].label.append("#").append(std::to_string(k++));
   }
   return Schema::Build(std::move(parts), "schema (start label disambiguated)");
 }

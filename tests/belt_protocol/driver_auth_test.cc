@@ -94,7 +94,7 @@ TEST(GpioMotorDriver, LineSpecsParseStrictly) {
     EXPECT_THROW(ParseGpioLines(bad, "--gpio"), wf::InputError) << bad;
   }
   std::string seventeen;
-  for (int i = 0; i < 17; ++i) seventeen += (i ? "," : "") + std::string("c:") + std::to_string(i);
+  for (int i = 0; i < 17; ++i) seventeen.append(i ? ",c:" : "c:").append(std::to_string(i));
   EXPECT_THROW(ParseGpioLines(seventeen, "--gpio"), wf::InputError);
 }
 
