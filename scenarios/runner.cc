@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <iterator>
 #include <queue>
 #include <random>
 #include <sstream>
@@ -164,6 +165,18 @@ std::string Hex64(const std::string& s) {
   return buf;
 }
 
+// Identity of the code that builds worlds: a hash of this executable (the world generator and builder
+// are linked into it statically). Part of every cache key, so that a rebuilt program never reuses a
+// world an older builder wrote into a long-lived cache such as ~/.cache/wayfinder/worlds.
+const std::string& BuilderIdentity() {
+  static const std::string id = [] {
+    std::ifstream in("/proc/self/exe", std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    return bytes.empty() ? std::string("unknown") : Hex64(bytes);
+  }();
+  return id;
+}
+
 std::vector<Eigen::Vector2d> ObstacleOutline(const worlds::ObstacleSpec& o) {
   std::vector<Eigen::Vector2d> out;
   if (o.shape == worlds::ObstacleSpec::Shape::kCylinder) {
@@ -260,7 +273,7 @@ Prepared Prepare(const Scenario& sc, const std::filesystem::path& cache_dir) {
   Prepared p;
   worlds::BuildingOptions bopts;
   std::optional<worlds::BuildingModel> bare;
-  std::string key = "v1|";
+  std::string key = "v2|builder:" + BuilderIdentity() + "|";
   if (sc.generate) {
     worlds::PlanGeneratorOptions g;
     g.seed = sc.world_seed;
