@@ -54,7 +54,8 @@ std::string MetricsToJson(const Metrics& m) {
                        {"perception", m.stages.perception_s}, {"prediction", m.stages.prediction_s},
                        {"guidance", m.stages.guidance_s},     {"physics", m.stages.physics_s},
                        {"other", m.stages.other_s}};
-  j["sensors"] = {{"width", m.width}, {"height", m.height}, {"rate_hz", m.rate_hz}};
+  j["sensors"] = {{"width", m.width},   {"height", m.height},       {"rate_hz", m.rate_hz},
+                  {"model", m.sensor_model}, {"recording", m.recording}};
   j["seed"] = m.seed;
   return j.dump(2) + "\n";
 }

@@ -6,8 +6,8 @@
 //    as Habitat computes it), l the shortest collision-free path (occupancy grid, 8-connected, body
 //    radius inflated) from the start to the goal point;
 //  - min_clearance_m: smallest distance from the body's surface to any wall or obstacle cell;
-//  - route distance: distance of the body centre from the planned route polyline (in the world through
-//    the registration), per frame;
+//  - route distance: distance of the body centre from the planned route polyline (the start point, then
+//    the instant goals, in the world through the registration), per frame;
 //  - localisation error: per frame |estimated - true| position and |heading error|, mean / std
 //    (population) / max over frames, as in the paper's Table I (zero for oracle).
 #pragma once
@@ -52,6 +52,8 @@ struct Metrics {
   StageTimes stages;
   int width = 0, height = 0;
   double rate_hz = 0;
+  std::string sensor_model = "ideal";  // ideal | kinect_v1
+  std::string recording;               // off | png | tum | fakenect: the waist stream as the stack saw it
   unsigned seed = 0;
 };
 

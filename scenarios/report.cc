@@ -96,7 +96,8 @@ cv::Mat DrawTrajectory(const ReportInput& in) {
     const cv::Point c = px(in.route_m[i]);
     cv::circle(img, c, thick * 2 + 3, orange, -1, cv::LINE_AA);
     cv::circle(img, c, thick * 2 + 3, black, 1, cv::LINE_AA);
-    const std::string label = "G" + std::to_string(i);
+    char label[24];  // snprintf, not "G" + to_string: GCC 12 warns falsely (-Wrestrict) on that
+    std::snprintf(label, sizeof(label), "G%zu", i);
     cv::putText(img, label, c + cv::Point(-thick * 2, thick * 2 + 3 + static_cast<int>(22 * font)), cv::FONT_HERSHEY_SIMPLEX, font,
                 cv::Scalar(255, 255, 255), 4, cv::LINE_AA);
     cv::putText(img, label, c + cv::Point(-thick * 2, thick * 2 + 3 + static_cast<int>(22 * font)), cv::FONT_HERSHEY_SIMPLEX, font,
@@ -163,7 +164,8 @@ void WriteReportHtml(const std::filesystem::path& path, const ReportInput& in, c
   row("belt cue changes", std::to_string(m.belt_cue_changes));
   row("voice messages", std::to_string(m.voice_messages));
   row("instant goals", std::to_string(m.instant_goals));
-  row("frames", std::to_string(m.frames) + " at " + std::to_string(m.width) + "x" + std::to_string(m.height) + ", " + f(m.rate_hz, "%.0f") + " Hz");
+  row("frames", std::to_string(m.frames) + " at " + std::to_string(m.width) + "x" + std::to_string(m.height) + ", " + f(m.rate_hz, "%.0f") + " Hz, " + m.sensor_model + " depth" +
+                    (m.recording == "off" ? std::string() : ", recorded as " + m.recording));
   row("wall time (s)", f(m.wall_time_s));
   row("real-time factor", f(m.real_time_factor) + "x");
   row("stage wall time (s)", "render " + f(m.stages.render_s) + ", perception " + f(m.stages.perception_s) + ", prediction " +

@@ -24,11 +24,15 @@
 #include "scenarios/report.h"
 #include "scenarios/world_output.h"
 #include "sensors/depth_io.h"
+#include "sensors/fakenect.h"
+#include "sensors/kinect_model.h"
+#include "sensors/tum_log.h"
 #include "sim/avatar.h"
 #include "sim/rgbd_renderer.h"
 #include "sim/sim_belt.h"
 #include "sim/sim_pose_sensor.h"
 #include "worlds/building.h"
+#include "worlds/mesh_export.h"
 #include "worlds/occupancy_grid.h"
 #include "worlds/plan_generator.h"
 
@@ -214,9 +218,8 @@ std::string CueName(const belt_model::BeltCommand& c) {
 // The waist camera of the avatar as the stack's RGB-D source: renders the current sim state.
 class AvatarWaistSource : public sensors::RgbdSource {
  public:
-  AvatarWaistSource(sim::RgbdRenderer& renderer, mjData& data, const sim::Avatar& avatar,
-                    std::optional<std::filesystem::path> frames_dir)
-      : renderer_(renderer), data_(data), avatar_(avatar), frames_dir_(std::move(frames_dir)) {
+  AvatarWaistSource(sim::RgbdRenderer& renderer, mjData& data, const sim::Avatar& avatar)
+      : renderer_(renderer), data_(data), avatar_(avatar) {
     intrinsics_ = renderer_.RenderCamera(data_, avatar_.waist_camera_id()).intrinsics;
   }
   std::string name() const override { return "sim:" + avatar_.options().name + "_waist"; }
@@ -226,20 +229,53 @@ class AvatarWaistSource : public sensors::RgbdSource {
   std::optional<sensors::RgbdFrame> DoNext() override {
     sensors::RgbdFrame f = renderer_.RenderCamera(data_, avatar_.waist_camera_id());
     f.timestamp = avatar_.time();
-    if (frames_dir_) {
-      char name[32];
-      std::snprintf(name, sizeof(name), "%06ld", frame_++);
-      sensors::WriteRgbPng(*frames_dir_ / (std::string(name) + "_rgb.png"), f.rgb);
-      sensors::WriteDepthPng(*frames_dir_ / (std::string(name) + "_depth.png"), f.depth_m,
-                             sensors::DepthScale::kMillimetres);
-    }
     return f;
   }
   sim::RgbdRenderer& renderer_;
   mjData& data_;
   const sim::Avatar& avatar_;
-  std::optional<std::filesystem::path> frames_dir_;
   sensors::CameraIntrinsics intrinsics_;
+};
+
+// Decorator: hands frames on unchanged and saves each one as the stack saw it (after the sensor model):
+// numbered PNGs, a TUM RGB-D log or a fakenect dump. Finish() indexes the log; a run stopped early
+// calls it too, so the frames written so far form a valid log.
+class RecordingSource : public sensors::RgbdSource {
+ public:
+  RecordingSource(std::unique_ptr<sensors::RgbdSource> inner, const std::string& format,
+                  const std::filesystem::path& dir)
+      : inner_(std::move(inner)), format_(format), dir_(dir) {
+    if (format_ == "png") wf::EnsureWritableDirectory(dir_);
+    if (format_ == "tum") tum_.emplace(dir_);
+    if (format_ == "fakenect") fakenect_.emplace(dir_);
+  }
+  std::string name() const override { return inner_->name(); }
+  sensors::CameraIntrinsics intrinsics() const override { return inner_->intrinsics(); }
+  void Finish() {
+    if (tum_) tum_->Finish();
+    if (fakenect_) fakenect_->Finish();
+  }
+
+ private:
+  std::optional<sensors::RgbdFrame> DoNext() override {
+    std::optional<sensors::RgbdFrame> f = inner_->Next();
+    if (!f) return f;
+    if (format_ == "png") {
+      char name[32];
+      std::snprintf(name, sizeof(name), "%06ld", frame_);
+      sensors::WriteRgbPng(dir_ / (std::string(name) + "_rgb.png"), f->rgb);
+      sensors::WriteDepthPng(dir_ / (std::string(name) + "_depth.png"), f->depth_m, sensors::DepthScale::kMillimetres);
+    }
+    if (tum_) tum_->Write(*f);
+    if (fakenect_) fakenect_->Write(*f);
+    ++frame_;
+    return f;
+  }
+  std::unique_ptr<sensors::RgbdSource> inner_;
+  std::string format_;
+  std::filesystem::path dir_;
+  std::optional<sensors::TumWriter> tum_;
+  std::optional<sensors::FakenectWriter> fakenect_;
   long frame_ = 0;
 };
 
@@ -387,6 +423,15 @@ Prepared Prepare(const Scenario& sc, const std::filesystem::path& cache_dir) {
     if (o.shape == "box") {
       spec.shape = worlds::ObstacleSpec::Shape::kBox;
       spec.half_size_m = 0.5 * o.size_m;
+    } else if (o.shape == "mesh") {
+      // The bounding box stands in for the mesh wherever the truth side needs an outline (placement,
+      // clearance, the report); the world collides with the same box (MuJoCo collides meshes by hull).
+      spec.shape = worlds::ObstacleSpec::Shape::kMesh;
+      spec.mesh_file = o.mesh;
+      spec.mesh_scale = o.mesh_scale;
+      spec.half_size_m = worlds::MeshHalfSize(worlds::LoadMeshFile(o.mesh, o.mesh_scale));
+      std::ifstream in(o.mesh, std::ios::binary);
+      key += "|mesh:" + Hex64(std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>()));
     } else {
       spec.shape = worlds::ObstacleSpec::Shape::kCylinder;
       spec.half_size_m = {o.radius_m, o.radius_m, 0.5 * o.height_m};
@@ -488,6 +533,8 @@ Metrics RunScenario(const Scenario& sc, const RunOptions& ro) {
   m.height = ro.height.value_or(sc.height);
   m.rate_hz = sc.rate_hz;
   m.localization_mode = "oracle";
+  m.sensor_model = sc.sensor_model;
+  m.recording = sc.save_frames;
   char reg[200];
   std::snprintf(reg, sizeof(reg),
                 "given by the scenario: plan pixels -> world as PlanTruth::PixelToWorld, %.4f m/px, image height %d px",
@@ -577,12 +624,26 @@ Metrics RunScenario(const Scenario& sc, const RunOptions& ro) {
   sim::EglOptions egl;
   egl.log_choice = false;
   auto renderer = sim::RgbdRenderer::Create(*model, render, egl);
-  std::optional<std::filesystem::path> frames_dir;
-  if (sc.save_frames) {
-    frames_dir = ro.out_dir / "frames";
-    wf::EnsureWritableDirectory(*frames_dir);
+  // The waist stream: the renderer, then the sensor model, then the recorder (what the stack sees is
+  // what is saved).
+  std::unique_ptr<sensors::RgbdSource> waist = std::make_unique<AvatarWaistSource>(*renderer, *data, avatar);
+  if (sc.sensor_model == "kinect_v1") {
+    sensors::KinectModelOptions kopts;
+    if (sc.near_mode) kopts.min_range_m = 0.5;
+    waist = std::make_unique<sensors::KinectModelSource>(std::move(waist), kopts, std::mt19937(sc.seed));
   }
-  AvatarWaistSource source(*renderer, *data, avatar, frames_dir);
+  RecordingSource* recorder = nullptr;
+  if (sc.save_frames != "off") {
+    if (sc.save_frames == "fakenect" && (m.width != 640 || m.height != 480)) {
+      throw wf::InputError(sc.file.string() + ": save_frames: fakenect records 640x480 only (sensors are " +
+                           std::to_string(m.width) + "x" + std::to_string(m.height) + ")");
+    }
+    const std::filesystem::path dir = ro.out_dir / (sc.save_frames == "png" ? "frames" : sc.save_frames);
+    auto r = std::make_unique<RecordingSource>(std::move(waist), sc.save_frames, dir);
+    recorder = r.get();
+    waist = std::move(r);
+  }
+  sensors::RgbdSource& source = *waist;
   EspeakSpeech speech(ro.out_dir / "voice", ro.voice);
   if (!speech.error().empty()) log(0, "voice", speech.error() + ": messages are logged without audio");
   navstack::NavigatorOptions nopts;
@@ -606,7 +667,7 @@ Metrics RunScenario(const Scenario& sc, const RunOptions& ro) {
   std::vector<ReportSample> samples;
   std::vector<Eigen::Vector2d> walked;
   std::vector<double> loc_err, loc_head_err, route_dist;
-  std::vector<Eigen::Vector2d> route_m;
+  std::vector<Eigen::Vector2d> route_m, route_line;
   std::vector<std::string> goal_names;
   double min_clear = 1e9;
   bool arrived_at = false;
@@ -635,6 +696,9 @@ Metrics RunScenario(const Scenario& sc, const RunOptions& ro) {
       log(0, "instant_goal", g.what + " at (" + std::to_string(g.position_m.x()).substr(0, 6) + ", " +
                                  std::to_string(g.position_m.y()).substr(0, 6) + ")");
     }
+    // The planned route as walked: from the start point through the instant goals.
+    route_line.push_back(p.start_m);
+    route_line.insert(route_line.end(), route_m.begin(), route_m.end());
     for (const navstack::PassedLandmark& l : route.landmarks) log(0, "route_landmark", l.kind + " " + l.label);
     m.instant_goals = static_cast<int>(route.goals.size());
     if (!route.ok()) {
@@ -664,7 +728,7 @@ Metrics RunScenario(const Scenario& sc, const RunOptions& ro) {
         loc_head_err.push_back(std::abs(navstack::WrapAngle(step->estimate.heading_rad - truth.heading_rad)) / kDeg);
         const double clear = p.grid->Clearance(truth.position_m) - kBodyRadiusM;
         min_clear = std::min(min_clear, clear);
-        const double rd = DistanceToPolyline(route_m, truth.position_m);
+        const double rd = DistanceToPolyline(route_line, truth.position_m);
         route_dist.push_back(rd);
         walked.push_back(truth.position_m);
         const double t_s = Seconds(now);
@@ -712,6 +776,7 @@ Metrics RunScenario(const Scenario& sc, const RunOptions& ro) {
     }
   }
   flush_events();
+  if (recorder) recorder->Finish();
 
   // Metrics.
   m.sim_time_s = Seconds(avatar.time());

@@ -151,10 +151,25 @@ Scenario LoadScenario(const std::filesystem::path& file) {
         const std::string where = "obstacles.items[" + std::to_string(i) + "]";
         const YAML::Node it = items[i];
         r.Keys(it, where, {"shape", "x", "y", "route_fraction", "offset_m", "yaw_deg", "size_m", "radius_m",
-                           "height_m"});
+                           "height_m", "mesh", "mesh_scale"});
         ScenarioObstacle ob;
         r.Get(it, where, "shape", ob.shape);
-        if (ob.shape != "box" && ob.shape != "cylinder") r.Fail(where + ".shape", ob.shape + ": must be box or cylinder");
+        if (ob.shape != "box" && ob.shape != "cylinder" && ob.shape != "mesh") {
+          r.Fail(where + ".shape", ob.shape + ": must be box, cylinder or mesh");
+        }
+        std::string mesh;
+        r.Get(it, where, "mesh", mesh);
+        if (ob.shape == "mesh") {
+          if (mesh.empty()) r.Fail(where + ".mesh", "missing: the mesh file of a shape: mesh obstacle");
+          ob.mesh = resolve(mesh);
+          if (!s.needs_shared_data && !std::filesystem::is_regular_file(ob.mesh)) {
+            r.Fail(where + ".mesh", ob.mesh.string() + ": no such file");
+          }
+        } else if (!mesh.empty()) {
+          r.Fail(where + ".mesh", "only for shape: mesh");
+        }
+        r.Get(it, where, "mesh_scale", ob.mesh_scale);
+        r.Range(ob.mesh_scale, 0, 1000, where + ".mesh_scale", true);
         if (it["x"] || it["y"]) {
           Eigen::Vector2d xy(0, 0);
           r.Get(it, where, "x", xy.x());
@@ -209,13 +224,19 @@ Scenario LoadScenario(const std::filesystem::path& file) {
     r.Get(b, "belt", "proportional_intensity", s.proportional_intensity);
   }
   if (const YAML::Node se = root["sensors"]) {
-    r.Keys(se, "sensors", {"width", "height", "rate_hz"});
+    r.Keys(se, "sensors", {"width", "height", "rate_hz", "model", "near_mode"});
     r.Get(se, "sensors", "width", s.width);
     r.Get(se, "sensors", "height", s.height);
     r.Get(se, "sensors", "rate_hz", s.rate_hz);
     r.Range(s.width, 16, 4096, "sensors.width");
     r.Range(s.height, 16, 4096, "sensors.height");
     r.Range(s.rate_hz, 1, 100, "sensors.rate_hz");
+    r.Get(se, "sensors", "model", s.sensor_model);
+    if (s.sensor_model != "ideal" && s.sensor_model != "kinect_v1") {
+      r.Fail("sensors.model", s.sensor_model + ": must be ideal or kinect_v1");
+    }
+    r.Get(se, "sensors", "near_mode", s.near_mode);
+    if (s.near_mode && s.sensor_model != "kinect_v1") r.Fail("sensors.near_mode", "only with model: kinect_v1");
   }
   r.Get(root, "", "localization", s.localization);
   if (s.localization != "oracle") r.Fail("localization", s.localization + ": only oracle is available");
@@ -223,6 +244,15 @@ Scenario LoadScenario(const std::filesystem::path& file) {
   r.Range(s.time_limit_s, 0, 3600, "time_limit_s", true);
   r.Get(root, "", "seed", s.seed);
   r.Get(root, "", "save_frames", s.save_frames);
+  if (s.save_frames == "true") s.save_frames = "png";
+  if (s.save_frames == "false") s.save_frames = "off";
+  if (s.save_frames != "off" && s.save_frames != "png" && s.save_frames != "tum" && s.save_frames != "fakenect") {
+    r.Fail("save_frames", s.save_frames + ": must be off, png, tum or fakenect (or true / false)");
+  }
+  if (s.save_frames == "fakenect" && (s.width != 640 || s.height != 480)) {
+    r.Fail("save_frames", "fakenect records 640x480 frames only (sensors.width/height are " + std::to_string(s.width) +
+                              "x" + std::to_string(s.height) + ")");
+  }
   r.Get(root, "", "expect", s.expect);
   if (s.expect != "arrive" && s.expect != "no_route") r.Fail("expect", s.expect + ": must be arrive or no_route");
   s.max_time_s = s.time_limit_s;

@@ -7,14 +7,18 @@
 //               "${shared}" expands to the repository's ../shared)
 // start:        label: EXIT | room label   or   x, y (metres), heading_deg
 // goal:         a room label
-// obstacles:    items: [{shape: box|cylinder, x, y | route_fraction, offset_m, yaw_deg, size_m: [x,y,z] |
-//               radius_m, height_m}], random: {count, seed, radius_m}
+// obstacles:    items: [{shape: box|cylinder|mesh, x, y | route_fraction, offset_m, yaw_deg,
+//               size_m: [x,y,z] | radius_m, height_m | mesh: FILE (any format assimp reads), mesh_scale}],
+//               random: {count, seed, radius_m}
 // walker:       speed_mps, perception_sigma_deg, latency_s, latency_jitter_s, miss_probability, cane
 // belt:         policy: nearest|funnelled, deadband_deg, min_on_time_s, update_rate_hz, hysteresis_deg,
 //               smoothing_s, proportional_intensity
-// sensors:      width, height, rate_hz
+// sensors:      width, height, rate_hz, model: ideal | kinect_v1, near_mode (kinect_v1 only)
 // localization: oracle
-// time_limit_s, seed, save_frames, expect: arrive | no_route
+// time_limit_s, seed, expect: arrive | no_route
+// save_frames:  off (false) | png (true: frames/NNNNNN_rgb.png, _depth.png in mm) | tum (a TUM RGB-D log
+//               in tum/, with the camera's true poses as groundtruth.txt) | fakenect (a fakenect dump in
+//               fakenect/, replayable through libfreenect)
 // pass:         goal_radius_m, max_collisions, max_time_s, min_clearance_m
 #pragma once
 
@@ -28,7 +32,7 @@
 namespace scenarios {
 
 struct ScenarioObstacle {
-  std::string shape = "cylinder";        // box | cylinder
+  std::string shape = "cylinder";        // box | cylinder | mesh
   std::optional<Eigen::Vector2d> xy_m;   // explicit world position, or
   double route_fraction = 0.5;           // [0, 1]: along the true shortest corridor path start->goal
   double offset_m = 0.0;                 // to the left of that path
@@ -36,6 +40,8 @@ struct ScenarioObstacle {
   Eigen::Vector3d size_m{0.5, 0.5, 0.9};  // box: full sizes
   double radius_m = 0.3;                  // cylinder
   double height_m = 1.0;
+  std::filesystem::path mesh;  // mesh: the file, resolved against the YAML's folder
+  double mesh_scale = 1.0;     // mesh units to metres
 };
 
 struct Scenario {
@@ -76,10 +82,12 @@ struct Scenario {
   // Sensors.
   int width = 320, height = 240;
   double rate_hz = 30.0;
+  std::string sensor_model = "ideal";  // ideal (the renderer's exact depth) | kinect_v1 (sensors::KinectModel)
+  bool near_mode = false;              // kinect_v1: readings from 0.5 m instead of 0.8 m
   std::string localization = "oracle";
   double time_limit_s = 120.0;
   unsigned seed = 1;
-  bool save_frames = false;
+  std::string save_frames = "off";  // off | png | tum | fakenect
   std::string expect = "arrive";  // arrive | no_route
   // Pass criteria.
   double goal_radius_m = 1.0;

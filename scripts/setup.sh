@@ -26,6 +26,8 @@ packages=(
   zlib1g-dev nettle-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
+  # the report check: headless Chromium renders report.html
+  chromium
   # the belt protocol fuzz target (libFuzzer)
   clang libclang-rt-14-dev
 )

@@ -1,0 +1,181 @@
+// What a closed-loop run leaves behind, checked from outside through `wayfinder run`: the waist stream
+// recorded as a TUM log through the Kinect v1 model, a mesh obstacle in the built world, the same
+// results whatever --jobs is, and a report that headless Chromium renders with its embedded images.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "sensors/trajectory.h"
+#include "sensors/tum_log.h"
+#include "tests/support/test_support.h"
+
+namespace {
+
+std::string ReadAll(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// A short straight-corridor run on a small generated floor (about 8 m, a few seconds of wall time).
+std::string SmallScenario(const std::string& extra) {
+  return "world:\n  generate: {seed: 2, layout: double, rooms: 20}\n"
+         "start: {x: 64.2, y: 8.95, heading_deg: 180}\ngoal: \"602\"\n"
+         "sensors: {width: 160, height: 120, rate_hz: 15" + extra + "}\n"
+         "time_limit_s: 40\npass: {goal_radius_m: 1.0, max_collisions: 6}\n";
+}
+
+std::filesystem::path WriteScenario(const std::filesystem::path& dir, const std::string& name, const std::string& text) {
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / name) << text;
+  return dir / name;
+}
+
+nlohmann::json Metrics(const std::filesystem::path& run) {
+  return nlohmann::json::parse(ReadAll(run / "metrics.json"));
+}
+
+TEST(RunOutputs, KinectStreamIsRecordedAsATumLogWithTruePoses) {
+  const auto dir = wftest::FreshTempDir("run_tum");
+  const std::string table = (wftest::SourceDir() / "scenarios" / "assets" / "table.obj").string();
+  const auto yaml = WriteScenario(dir, "k.yaml",
+                                  SmallScenario(", model: kinect_v1") + "save_frames: tum\nobstacles:\n  items:\n"
+                                  "    - {shape: mesh, mesh: " + table + ", x: 61.0, y: 7.9}\n");
+  const auto r = wftest::RunWayfinder({"run", yaml.string(), "--out", (dir / "run").string(), "--no-voice", "--quiet",
+                                       "--cache", (dir / "cache").string()});
+  ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 1) << r.err;
+  const nlohmann::json m = Metrics(dir / "run");
+  EXPECT_EQ(m["sensors"]["model"], "kinect_v1");
+  EXPECT_EQ(m["sensors"]["recording"], "tum");
+  const int frames = m["frames"].get<int>();
+  ASSERT_GT(frames, 20);
+
+  // Every frame the stack saw is in the log, with the camera's true pose, readable by the TUM reader.
+  sensors::TumSource log(dir / "run" / "tum");
+  EXPECT_EQ(static_cast<int>(log.frame_count()), frames);
+  EXPECT_EQ(static_cast<int>(log.groundtruth().size()), frames);
+  EXPECT_EQ(log.intrinsics().width, 160);
+  long zero = 0, pixels = 0;
+  float lo = 1e9f, hi = 0.0f;
+  for (int i = 0; i < frames; ++i) {
+    const std::optional<sensors::RgbdFrame> f = log.Next();
+    ASSERT_TRUE(f.has_value()) << i;
+    ASSERT_TRUE(f->T_world_camera.has_value()) << i;
+    for (int y = 0; y < f->depth_m.rows; ++y) {
+      for (int x = 0; x < f->depth_m.cols; ++x) {
+        const float z = f->depth_m.at<float>(y, x);
+        ++pixels;
+        if (z == 0.0f) { ++zero; continue; }
+        lo = std::min(lo, z);
+        hi = std::max(hi, z);
+      }
+    }
+  }
+  EXPECT_FALSE(log.Next().has_value());
+  // The Kinect model's range (0.8-4.0 m, plus a few sigma of noise) and its missing readings: the
+  // renderer's own depth runs the corridor's length, 20 m and more.
+  EXPECT_GT(lo, 0.75f);
+  EXPECT_LT(hi, 4.2f);
+  EXPECT_GT(static_cast<double>(zero) / pixels, 0.05);
+
+  // The first ground-truth pose is the waist camera at the start, 1 m above the floor.
+  const sensors::Trajectory gt = sensors::ReadTumTrajectory(dir / "run" / "tum" / "groundtruth.txt");
+  ASSERT_FALSE(gt.empty());
+  const Eigen::Vector3d t0 = gt.front().T_world_camera.translation();
+  EXPECT_NEAR(t0.x(), 64.2, 0.4);
+  EXPECT_NEAR(t0.y(), 8.95, 0.4);
+  EXPECT_NEAR(t0.z(), 1.0, 0.2);
+
+  // The table went into the world as a visual mesh with a box proxy.
+  std::string world;
+  for (const auto& e : std::filesystem::directory_iterator(dir / "cache")) {
+    if (std::filesystem::exists(e.path() / "world" / "world.xml")) world = ReadAll(e.path() / "world" / "world.xml");
+  }
+  EXPECT_NE(world.find("<mesh"), std::string::npos);
+}
+
+TEST(RunOutputs, FakenectRecordingNeedsVgaFrames) {
+  const auto dir = wftest::FreshTempDir("run_fakenect");
+  const auto yaml = WriteScenario(dir, "f.yaml", SmallScenario("") + "save_frames: fakenect\n");
+  const auto r = wftest::RunWayfinder({"run", yaml.string(), "--out", (dir / "run").string(), "--no-voice", "--quiet",
+                                       "--cache", (dir / "cache").string()});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("save_frames: fakenect records 640x480 frames only"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "run" / "metrics.json"));
+}
+
+TEST(RunOutputs, JobsDoNotChangeResults) {
+  const auto dir = wftest::FreshTempDir("run_jobs");
+  const auto a = WriteScenario(dir, "a.yaml", SmallScenario("") + "seed: 4\n");
+  const auto b = WriteScenario(dir, "b.yaml", SmallScenario("") + "seed: 5\nwalker: {perception_sigma_deg: 20}\n");
+  for (const char* jobs : {"1", "2"}) {
+    const auto r = wftest::RunWayfinder({"run", a.string(), b.string(), "--jobs", jobs, "--out",
+                                         (dir / (std::string("j") + jobs)).string(), "--no-voice", "--no-report",
+                                         "--quiet", "--cache", (dir / "cache").string()});
+    ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 1) << r.err;
+  }
+  for (const char* name : {"a", "b"}) {
+    // Same seeds, same runs: every row of the trajectory and every metric but the clocks.
+    EXPECT_EQ(ReadAll(dir / "j1" / name / "trajectory.csv"), ReadAll(dir / "j2" / name / "trajectory.csv")) << name;
+    nlohmann::json m1 = Metrics(dir / "j1" / name), m2 = Metrics(dir / "j2" / name);
+    for (nlohmann::json* m : {&m1, &m2}) {
+      for (const char* clock : {"wall_time_s", "real_time_factor", "stage_wall_s"}) m->erase(clock);
+    }
+    EXPECT_EQ(m1.dump(), m2.dump()) << name;
+    EXPECT_GT(m1["frames"].get<int>(), 20) << name;
+  }
+  // The two walkers differ (perception error), so equal files are not a coincidence of both.
+  EXPECT_NE(ReadAll(dir / "j1" / "a" / "trajectory.csv"), ReadAll(dir / "j1" / "b" / "trajectory.csv"));
+  const nlohmann::json summary = nlohmann::json::parse(ReadAll(dir / "j2" / "summary.json"));
+  ASSERT_TRUE(summary.is_array());
+  EXPECT_EQ(summary.size(), 2u);
+}
+
+// Pixels within `tol` of a BGR colour.
+int CountColour(const cv::Mat& bgr, cv::Vec3b c, int tol) {
+  int n = 0;
+  for (int y = 0; y < bgr.rows; ++y) {
+    for (int x = 0; x < bgr.cols; ++x) {
+      const cv::Vec3b p = bgr.at<cv::Vec3b>(y, x);
+      n += std::abs(p[0] - c[0]) <= tol && std::abs(p[1] - c[1]) <= tol && std::abs(p[2] - c[2]) <= tol;
+    }
+  }
+  return n;
+}
+
+TEST(RunOutputs, ReportRendersInHeadlessChromium) {
+  if (std::system("command -v chromium >/dev/null 2>&1") != 0) {
+    FAIL() << "chromium is not installed (scripts/setup.sh installs Debian's chromium package)";
+  }
+  const auto dir = wftest::FreshTempDir("run_chromium");
+  const auto yaml = WriteScenario(dir, "c.yaml", SmallScenario(""));
+  const auto r = wftest::RunWayfinder({"run", yaml.string(), "--out", (dir / "run").string(), "--quiet", "--cache",
+                                       (dir / "cache").string()});
+  ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 1) << r.err;
+  const auto png = dir / "shot.png";
+  const std::string cmd = "chromium --headless --no-sandbox --disable-gpu --hide-scrollbars --user-data-dir=" +
+                          (dir / "profile").string() + " --window-size=1200,2400 --screenshot=" + png.string() +
+                          " file://" + std::filesystem::absolute(dir / "run" / "report.html").string() + " >" +
+                          (dir / "chromium.log").string() + " 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << ReadAll(dir / "chromium.log");
+  const cv::Mat shot = cv::imread(png.string(), cv::IMREAD_COLOR);
+  ASSERT_FALSE(shot.empty()) << ReadAll(dir / "chromium.log");
+  EXPECT_EQ(shot.cols, 1200);
+  // The title's verdict (CSS colours #080 / #c00).
+  const bool passed = Metrics(dir / "run")["passed"].get<bool>();
+  EXPECT_GT(CountColour(shot, passed ? cv::Vec3b(0, 136, 0) : cv::Vec3b(0, 0, 204), 30), 100);
+  // Colours that only the embedded trajectory.png holds (data: URI): the walked path's green and the
+  // instant goals' orange. A page whose image failed to decode shows neither.
+  EXPECT_GT(CountColour(shot, cv::Vec3b(40, 160, 40), 20), 30);
+  EXPECT_GT(CountColour(shot, cv::Vec3b(0, 140, 255), 25), 30);
+  // The inline SVG plot of the cue error (#e65100).
+  EXPECT_GT(CountColour(shot, cv::Vec3b(0, 81, 230), 25), 30);
+}
+
+}  // namespace
