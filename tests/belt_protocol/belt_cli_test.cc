@@ -21,13 +21,6 @@ namespace {
 
 using namespace std::chrono_literals;
 
-std::string ReadAll(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 std::filesystem::path WriteSecret(const std::filesystem::path& dir, const std::string& name,
                                   const std::string& secret, mode_t mode) {
   const auto p = dir / name;
@@ -65,7 +58,7 @@ class ServerProcess {
     const auto give_up = std::chrono::steady_clock::now() + 10s;
     while (std::chrono::steady_clock::now() < give_up) {
       std::smatch m;
-      const std::string err = ReadAll(err_);
+      const std::string err = wftest::ReadFile(err_);
       if (std::regex_search(err, m, listening)) return std::stoi(m[1]);
       std::this_thread::sleep_for(10ms);
     }
@@ -86,8 +79,8 @@ class ServerProcess {
     return -1;
   }
   bool started() const { return pid_ > 0; }
-  std::string out() const { return ReadAll(out_); }
-  std::string err() const { return ReadAll(err_); }
+  std::string out() const { return wftest::ReadFile(out_); }
+  std::string err() const { return wftest::ReadFile(err_); }
 
  private:
   std::filesystem::path out_, err_;

@@ -16,13 +16,6 @@
 
 namespace {
 
-std::string ReadAll(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 // A short straight-corridor run on a small generated floor (about 8 m, a few seconds of wall time).
 std::string SmallScenario(const std::string& extra) {
   return "world:\n  generate: {seed: 2, layout: double, rooms: 20}\n"
@@ -38,7 +31,7 @@ std::filesystem::path WriteScenario(const std::filesystem::path& dir, const std:
 }
 
 nlohmann::json Metrics(const std::filesystem::path& run) {
-  return nlohmann::json::parse(ReadAll(run / "metrics.json"));
+  return nlohmann::json::parse(wftest::ReadFile(run / "metrics.json"));
 }
 
 TEST(RunOutputs, KinectStreamIsRecordedAsATumLogWithTruePoses) {
@@ -95,7 +88,7 @@ TEST(RunOutputs, KinectStreamIsRecordedAsATumLogWithTruePoses) {
   // The table went into the world as a visual mesh with a box proxy.
   std::string world;
   for (const auto& e : std::filesystem::directory_iterator(dir / "cache")) {
-    if (std::filesystem::exists(e.path() / "world" / "world.xml")) world = ReadAll(e.path() / "world" / "world.xml");
+    if (std::filesystem::exists(e.path() / "world" / "world.xml")) world = wftest::ReadFile(e.path() / "world" / "world.xml");
   }
   EXPECT_NE(world.find("<mesh"), std::string::npos);
 }
@@ -122,7 +115,7 @@ TEST(RunOutputs, JobsDoNotChangeResults) {
   }
   for (const char* name : {"a", "b"}) {
     // Same seeds, same runs: every row of the trajectory and every metric but the clocks.
-    EXPECT_EQ(ReadAll(dir / "j1" / name / "trajectory.csv"), ReadAll(dir / "j2" / name / "trajectory.csv")) << name;
+    EXPECT_EQ(wftest::ReadFile(dir / "j1" / name / "trajectory.csv"), wftest::ReadFile(dir / "j2" / name / "trajectory.csv")) << name;
     nlohmann::json m1 = Metrics(dir / "j1" / name), m2 = Metrics(dir / "j2" / name);
     for (nlohmann::json* m : {&m1, &m2}) {
       for (const char* clock : {"wall_time_s", "real_time_factor", "stage_wall_s"}) m->erase(clock);
@@ -131,8 +124,8 @@ TEST(RunOutputs, JobsDoNotChangeResults) {
     EXPECT_GT(m1["frames"].get<int>(), 20) << name;
   }
   // The two walkers differ (perception error), so equal files are not a coincidence of both.
-  EXPECT_NE(ReadAll(dir / "j1" / "a" / "trajectory.csv"), ReadAll(dir / "j1" / "b" / "trajectory.csv"));
-  const nlohmann::json summary = nlohmann::json::parse(ReadAll(dir / "j2" / "summary.json"));
+  EXPECT_NE(wftest::ReadFile(dir / "j1" / "a" / "trajectory.csv"), wftest::ReadFile(dir / "j1" / "b" / "trajectory.csv"));
+  const nlohmann::json summary = nlohmann::json::parse(wftest::ReadFile(dir / "j2" / "summary.json"));
   ASSERT_TRUE(summary.is_array());
   EXPECT_EQ(summary.size(), 2u);
 }
@@ -163,9 +156,9 @@ TEST(RunOutputs, ReportRendersInHeadlessChromium) {
                           (dir / "profile").string() + " --window-size=1200,2400 --screenshot=" + png.string() +
                           " file://" + std::filesystem::absolute(dir / "run" / "report.html").string() + " >" +
                           (dir / "chromium.log").string() + " 2>&1";
-  ASSERT_EQ(std::system(cmd.c_str()), 0) << ReadAll(dir / "chromium.log");
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << wftest::ReadFile(dir / "chromium.log");
   const cv::Mat shot = cv::imread(png.string(), cv::IMREAD_COLOR);
-  ASSERT_FALSE(shot.empty()) << ReadAll(dir / "chromium.log");
+  ASSERT_FALSE(shot.empty()) << wftest::ReadFile(dir / "chromium.log");
   EXPECT_EQ(shot.cols, 1200);
   // The title's verdict (CSS colours #080 / #c00).
   const bool passed = Metrics(dir / "run")["passed"].get<bool>();

@@ -24,14 +24,14 @@ std::string ShellQuote(const std::string& s) {
   return out + "'";
 }
 
-std::string ReadAll(const std::filesystem::path& p) {
-  std::ifstream in(p);
+}  // namespace
+
+std::string ReadFile(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
   std::stringstream ss;
   ss << in.rdbuf();
   return ss.str();
 }
-
-}  // namespace
 
 std::filesystem::path SourceDir() { return WAYFINDER_SOURCE_DIR; }
 
@@ -59,8 +59,8 @@ CommandResult RunWayfinder(const std::vector<std::string>& args) {
   const int status = std::system(cmd.c_str());
   CommandResult r;
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  r.out = ReadAll(dir / "out.txt");
-  r.err = ReadAll(dir / "err.txt");
+  r.out = ReadFile(dir / "out.txt");
+  r.err = ReadFile(dir / "err.txt");
   return r;
 }
 

@@ -13,6 +13,9 @@ std::filesystem::path SharedDataDir();
 // A fresh, empty folder under the temp dir, unique per process, test and name.
 std::filesystem::path FreshTempDir(const std::string& name);
 
+// The whole file as bytes; empty when it cannot be read.
+std::string ReadFile(const std::filesystem::path& p);
+
 struct CommandResult {
   int exit_code = -1;
   std::string out;

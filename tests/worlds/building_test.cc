@@ -28,7 +28,7 @@ using worlds::BuildingModel;
 
 using wftest::CapsuleHits;
 using wftest::InsideAnyWall;
-using wftest::ReadAll;
+using wftest::ReadFile;
 using wftest::Ray;
 
 struct Built {
@@ -61,9 +61,9 @@ TEST(BuildingFromTruth, SameInputGivesByteIdenticalWorld) {
   for (const auto& entry : std::filesystem::directory_iterator(a.dir)) {
     const auto other = b.dir / entry.path().filename();
     ASSERT_TRUE(std::filesystem::exists(other)) << other;
-    EXPECT_EQ(ReadAll(entry.path()), ReadAll(other)) << entry.path().filename();
+    EXPECT_EQ(ReadFile(entry.path()), ReadFile(other)) << entry.path().filename();
   }
-  EXPECT_FALSE(ReadAll(a.dir / "world.xml").empty());
+  EXPECT_FALSE(ReadFile(a.dir / "world.xml").empty());
 }
 
 TEST(BuildingFromTruth, RaysFromTheCorridorCentreLineHitWallsWhereTheTruthSays) {
@@ -120,7 +120,7 @@ TEST(BuildingFromTruth, WallsAreDrawnByBatchedMeshesAndCollideAsBoxes) {
   EXPECT_EQ(meshes, 1);
   EXPECT_EQ(w.summary.wall_boxes, 16);
   // UVs are metric: the 12 m walls' faces span 12 texture repeats (u = +-x on faces along x).
-  const std::string obj = ReadAll(w.dir / "walls_visual_0.obj");
+  const std::string obj = ReadFile(w.dir / "walls_visual_0.obj");
   double u_min = 1e9, u_max = -1e9;
   std::istringstream in(obj);
   for (std::string line; std::getline(in, line);) {

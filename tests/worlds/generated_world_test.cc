@@ -201,7 +201,7 @@ TEST_P(GeneratedWorldTest, SameSeedGivesByteIdenticalWorldXml) {
   const auto dir = wftest::FreshTempDir("gen_again_" + CaseName({GetParam(), 0}));
   worlds::WriteMjcfWorld(worlds::BuildingModel::FromTruth(w.truth), dir);
   for (const auto& entry : std::filesystem::directory_iterator(w.dir)) {
-    EXPECT_EQ(wftest::ReadAll(entry.path()), wftest::ReadAll(dir / entry.path().filename()))
+    EXPECT_EQ(wftest::ReadFile(entry.path()), wftest::ReadFile(dir / entry.path().filename()))
         << entry.path().filename();
   }
 }

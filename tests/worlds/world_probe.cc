@@ -5,14 +5,9 @@
 #include <fstream>
 #include <sstream>
 
-namespace wftest {
+#include "tests/support/test_support.h"
 
-std::string ReadAll(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+namespace wftest {
 
 double Ray(const mjModel& m, mjData& d, const Eigen::Vector3d& from, const Eigen::Vector3d& dir,
            const mjtByte* groups) {
@@ -46,7 +41,7 @@ bool InsideAnyWall(const mjModel& m, const mjData& d, const Eigen::Vector3d& p) 
 }
 
 CapsuleProbe::CapsuleProbe(const std::filesystem::path& world_xml) {
-  std::string xml = ReadAll(world_xml);
+  std::string xml = ReadFile(world_xml);
   const std::string probe =
       "<body name=\"probe\" pos=\"0 0 1\"><freejoint/><geom name=\"probe\" type=\"capsule\" "
       "size=\"0.25 0.45\" contype=\"1\" conaffinity=\"1\"/></body>\n  </worldbody>";

@@ -14,8 +14,6 @@
 
 namespace wftest {
 
-std::string ReadAll(const std::filesystem::path& p);
-
 // Distance along the ray to the first geom, -1 if none. `groups` null: every geom group (collision
 // boxes in group 3 included); otherwise a mjNGROUP mask.
 double Ray(const mjModel& m, mjData& d, const Eigen::Vector3d& from, const Eigen::Vector3d& dir,
