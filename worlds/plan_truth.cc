@@ -1,14 +1,13 @@
 #include "worlds/plan_truth.h"
 
-#include <set>
+#include <fstream>
+#include <sstream>
 
 #include <nlohmann/json.hpp>
 
 #include "common/atomic_file.h"
 #include "common/error.h"
-
-#include <fstream>
-#include <sstream>
+#include "common/strict_json.h"
 
 namespace worlds {
 namespace {
@@ -35,66 +34,6 @@ const char* OpeningName(DoorOpening o) {
   }
   return "into_room";
 }
-
-// Strict reader: every object's keys are checked against the allowed set, and each failure names the
-// JSON path ("rooms[3].door_id").
-class Reader {
- public:
-  explicit Reader(std::string source) : source_(std::move(source)) {}
-
-  [[noreturn]] void Fail(const std::string& path, const std::string& expected) const {
-    throw wf::InputError(source_ + ": " + path + ": " + expected);
-  }
-
-  const json& Field(const json& obj, const std::string& path, const char* key) const {
-    if (!obj.contains(key)) Fail(path + "." + key, "missing");
-    return obj.at(key);
-  }
-
-  void CheckKeys(const json& obj, const std::string& path, std::set<std::string> allowed,
-                 std::set<std::string> optional = {}) const {
-    if (!obj.is_object()) Fail(path, "expected an object");
-    for (const auto& [k, v] : obj.items()) {
-      if (!allowed.count(k) && !optional.count(k)) Fail(path + "." + k, "unknown key");
-    }
-    for (const std::string& k : allowed) {
-      if (!obj.contains(k)) Fail(path + "." + k, "missing");
-    }
-  }
-
-  double Number(const json& v, const std::string& path) const {
-    if (!v.is_number()) Fail(path, "expected a number");
-    return v.get<double>();
-  }
-  int Int(const json& v, const std::string& path) const {
-    if (!v.is_number_integer()) Fail(path, "expected an integer");
-    return v.get<int>();
-  }
-  std::string String(const json& v, const std::string& path) const {
-    if (!v.is_string()) Fail(path, "expected a string");
-    return v.get<std::string>();
-  }
-  Eigen::Vector2d Point(const json& v, const std::string& path) const {
-    if (!v.is_array() || v.size() != 2 || !v[0].is_number() || !v[1].is_number()) {
-      Fail(path, "expected [x, y]");
-    }
-    return {v[0].get<double>(), v[1].get<double>()};
-  }
-  std::vector<Eigen::Vector2d> Polygon(const json& v, const std::string& path) const {
-    if (!v.is_array()) Fail(path, "expected a list of [x, y]");
-    std::vector<Eigen::Vector2d> out;
-    for (size_t i = 0; i < v.size(); ++i) out.push_back(Point(v[i], path + "[" + std::to_string(i) + "]"));
-    return out;
-  }
-  const json& Array(const json& obj, const std::string& path, const char* key) const {
-    const json& v = Field(obj, path, key);
-    if (!v.is_array()) Fail(path + "." + key, "expected a list");
-    return v;
-  }
-
- private:
-  std::string source_;
-};
 
 }  // namespace
 
@@ -231,20 +170,20 @@ std::string PlanTruthToJson(const PlanTruth& t) {
 }
 
 PlanTruth PlanTruthFromJson(const std::string& text, const std::string& source_name) {
-  const Reader rd(source_name);
+  const wf::StrictJson rd(source_name);
   json j;
   try {
     j = json::parse(text);
   } catch (const json::parse_error& e) {
     throw wf::InputError(source_name + ": not valid JSON: " + e.what());
   }
-  rd.CheckKeys(j, "",
+  rd.Keys(j, "",
                {"image", "scale_m_per_px", "layout", "wall_style", "seed", "walls", "doors", "rooms",
                 "corridors", "graph", "landmarks"},
                {"frame", "H_snapshot_plan"});
   PlanTruth t;
   const json& image = j["image"];
-  rd.CheckKeys(image, "image", {"width", "height"});
+  rd.Keys(image, "image", {"width", "height"});
   t.image_width = rd.Int(image["width"], "image.width");
   t.image_height = rd.Int(image["height"], "image.height");
   t.scale_m_per_px = rd.Number(j["scale_m_per_px"], "scale_m_per_px");
@@ -255,7 +194,7 @@ PlanTruth PlanTruthFromJson(const std::string& text, const std::string& source_n
   const json& walls = rd.Array(j, "", "walls");
   for (size_t i = 0; i < walls.size(); ++i) {
     const std::string at = "walls[" + std::to_string(i) + "]";
-    rd.CheckKeys(walls[i], at, {"p0_px", "p1_px", "thickness_px"}, {"p0_m", "p1_m", "thickness_m"});
+    rd.Keys(walls[i], at, {"p0_px", "p1_px", "thickness_px"}, {"p0_m", "p1_m", "thickness_m"});
     t.walls.push_back({rd.Point(walls[i]["p0_px"], at + ".p0_px"), rd.Point(walls[i]["p1_px"], at + ".p1_px"),
                        rd.Number(walls[i]["thickness_px"], at + ".thickness_px")});
   }
@@ -263,7 +202,7 @@ PlanTruth PlanTruthFromJson(const std::string& text, const std::string& source_n
   for (size_t i = 0; i < doors.size(); ++i) {
     const std::string at = "doors[" + std::to_string(i) + "]";
     const json& d = doors[i];
-    rd.CheckKeys(d, at, {"id", "hinge_px", "latch_px", "width_px", "swing", "double_leaf", "room", "anchor_px"},
+    rd.Keys(d, at, {"id", "hinge_px", "latch_px", "width_px", "swing", "double_leaf", "room", "anchor_px"},
                  {"width_m", "anchor_m", "opening"});
     Door door;
     door.id = rd.Int(d["id"], at + ".id");
@@ -273,8 +212,7 @@ PlanTruth PlanTruthFromJson(const std::string& text, const std::string& source_n
     const std::string swing = rd.String(d["swing"], at + ".swing");
     if (swing != "left" && swing != "right") rd.Fail(at + ".swing", "expected \"left\" or \"right\"");
     door.swing = swing == "left" ? SwingSide::kLeft : SwingSide::kRight;
-    if (!d["double_leaf"].is_boolean()) rd.Fail(at + ".double_leaf", "expected true or false");
-    door.double_leaf = d["double_leaf"].get<bool>();
+    door.double_leaf = rd.Bool(d["double_leaf"], at + ".double_leaf");
     door.room = rd.String(d["room"], at + ".room");
     door.anchor_px = rd.Point(d["anchor_px"], at + ".anchor_px");
     if (d.contains("opening")) {
@@ -295,7 +233,7 @@ PlanTruth PlanTruthFromJson(const std::string& text, const std::string& source_n
   for (size_t i = 0; i < rooms.size(); ++i) {
     const std::string at = "rooms[" + std::to_string(i) + "]";
     const json& r = rooms[i];
-    rd.CheckKeys(r, at, {"label", "polygon_px", "label_px", "door_id"});
+    rd.Keys(r, at, {"label", "polygon_px", "label_px", "door_id"});
     t.rooms.push_back({rd.String(r["label"], at + ".label"), rd.Polygon(r["polygon_px"], at + ".polygon_px"),
                        rd.Point(r["label_px"], at + ".label_px"), rd.Int(r["door_id"], at + ".door_id")});
   }
@@ -304,25 +242,25 @@ PlanTruth PlanTruthFromJson(const std::string& text, const std::string& source_n
     t.corridors.push_back(rd.Polygon(corridors[i], "corridors[" + std::to_string(i) + "]"));
   }
   const json& graph = j["graph"];
-  rd.CheckKeys(graph, "graph", {"nodes", "edges"});
+  rd.Keys(graph, "graph", {"nodes", "edges"});
   const json& nodes = rd.Array(graph, "graph", "nodes");
   for (size_t i = 0; i < nodes.size(); ++i) {
     const std::string at = "graph.nodes[" + std::to_string(i) + "]";
-    rd.CheckKeys(nodes[i], at, {"id", "kind", "label", "px"}, {"m"});
+    rd.Keys(nodes[i], at, {"id", "kind", "label", "px"}, {"m"});
     t.graph_nodes.push_back({rd.Int(nodes[i]["id"], at + ".id"), rd.String(nodes[i]["kind"], at + ".kind"),
                              rd.String(nodes[i]["label"], at + ".label"), rd.Point(nodes[i]["px"], at + ".px")});
   }
   const json& edges = rd.Array(graph, "graph", "edges");
   for (size_t i = 0; i < edges.size(); ++i) {
     const std::string at = "graph.edges[" + std::to_string(i) + "]";
-    rd.CheckKeys(edges[i], at, {"a", "b", "length_px"}, {"length_m"});
+    rd.Keys(edges[i], at, {"a", "b", "length_px"}, {"length_m"});
     t.graph_edges.push_back({rd.Int(edges[i]["a"], at + ".a"), rd.Int(edges[i]["b"], at + ".b"),
                              rd.Number(edges[i]["length_px"], at + ".length_px")});
   }
   const json& landmarks = rd.Array(j, "", "landmarks");
   for (size_t i = 0; i < landmarks.size(); ++i) {
     const std::string at = "landmarks[" + std::to_string(i) + "]";
-    rd.CheckKeys(landmarks[i], at, {"kind", "label", "px"}, {"m", "door_id"});
+    rd.Keys(landmarks[i], at, {"kind", "label", "px"}, {"m", "door_id"});
     Landmark landmark{rd.String(landmarks[i]["kind"], at + ".kind"),
                       rd.String(landmarks[i]["label"], at + ".label"),
                       rd.Point(landmarks[i]["px"], at + ".px")};
