@@ -1,6 +1,7 @@
 #include "navstack/ocr.h"
 
 #include <cctype>
+#include <dlfcn.h>
 #include <filesystem>
 
 #include <tesseract/baseapi.h>
@@ -21,8 +22,22 @@ struct TextReader::Impl {
   tesseract::TessBaseAPI api;
 };
 
+namespace {
+
+// Tesseract's LSTM opens an OpenMP region per time step; on one core the thread hand-offs cost more
+// than the work (5 ms -> 25 ms a crop). OMP_THREAD_LIMIT is read once when libgomp loads, so it cannot
+// be set from here; a maximum of zero active levels makes every region run on its caller, at any
+// time. Looked up at run time: navstack does not link OpenMP itself, tesseract does (or does not).
+void SerialiseOpenMp() {
+  using SetLevels = void (*)(int);
+  if (auto* set = reinterpret_cast<SetLevels>(dlsym(RTLD_DEFAULT, "omp_set_max_active_levels"))) set(0);
+}
+
+}  // namespace
+
 TextReader::TextReader(const OcrOptions& options) : impl_(std::make_unique<Impl>()) {
   options.Validate();
+  if (options.single_thread) SerialiseOpenMp();
   if (impl_->api.Init(options.tessdata_dir.c_str(), options.language.c_str(),
                       tesseract::OEM_LSTM_ONLY) != 0) {
     throw wf::EnvironmentError("tesseract could not initialise language " + options.language +
@@ -31,6 +46,9 @@ TextReader::TextReader(const OcrOptions& options) : impl_(std::make_unique<Impl>
   impl_->api.SetPageSegMode(tesseract::PSM_SINGLE_LINE);
   impl_->api.SetVariable("tessedit_char_whitelist", options.whitelist.c_str());
   impl_->api.SetVariable("debug_file", "/dev/null");
+  // Text is dark on light (the caller's contract). With inversion on, tesseract re-reads every line
+  // whose confidence is low as white-on-black too: a second LSTM pass on most non-text candidates.
+  impl_->api.SetVariable("tessedit_do_invert", "0");
 }
 
 TextReader::~TextReader() { impl_->api.End(); }

@@ -2,8 +2,9 @@
 //
 // One `TextReader` owns one tesseract engine (initialisation takes ~0.1 s: create one and reuse it).
 // Not thread-safe: use one reader per thread. Tesseract's OpenMP threads slow small crops down
-// several times; callers should set OMP_THREAD_LIMIT=1 before the first reader is created (the CLI
-// does, the tests do through ctest).
+// about five times; with `OcrOptions::single_thread` (the default) the reader makes tesseract's
+// OpenMP regions run on the calling thread, in-process, so OMP_THREAD_LIMIT=1 is no longer needed
+// (it still works, and is harmless).
 #pragma once
 
 #include <memory>
@@ -17,6 +18,10 @@ struct OcrOptions {
   std::string tessdata_dir = "/usr/share/tesseract-ocr/5/tessdata";
   std::string language = "eng";
   std::string whitelist = "0123456789ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz";
+  // Run OpenMP parallel regions on one thread (omp_set_max_active_levels(0)). This is process-wide:
+  // it also serialises any other OpenMP code in the process (nothing else in Wayfinder uses OpenMP;
+  // OpenCV uses TBB). A no-op when tesseract was built without OpenMP.
+  bool single_thread = true;
   void Validate() const;  // throws wf::InputError naming the field
 };
 
