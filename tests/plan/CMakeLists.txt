@@ -9,3 +9,6 @@ add_dependencies(plan_cli_test wayfinder)
 wayfinder_test(NAME plan_generated_test
   SOURCES plan_generated_test.cc
   LIBS wayfinder::scenarios wayfinder::worlds wayfinder::navstack)
+wayfinder_test(NAME ocr_test
+  SOURCES ocr_test.cc
+  LIBS wayfinder::navstack opencv_imgproc opencv_freetype)
