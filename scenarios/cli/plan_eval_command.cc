@@ -6,7 +6,6 @@
 #include "common/atomic_file.h"
 #include "common/error.h"
 #include "scenarios/cli/command.h"
-#include "scenarios/cli/plan_cli_common.h"
 #include "scenarios/plan_eval.h"
 
 namespace wfcli {
@@ -39,7 +38,6 @@ class PlanEvalCommand : public Command {
     }
     if (generated && generated_.first_seed == 0) generated_.first_seed = options_.seed;
     if (generated) generated_.Validate();
-    RestartWithSingleThreadOcr();
     navstack::PlanParser parser;
     const auto scores = generated          ? scenarios::EvaluateGenerated(generated_, parser, options_)
                         : cmuq_.empty()    ? scenarios::EvaluateTruthDir(truth_dir_, parser, options_)

@@ -11,7 +11,6 @@
 #include "common/error.h"
 #include "navstack/plan_parser.h"
 #include "scenarios/cli/command.h"
-#include "scenarios/cli/plan_cli_common.h"
 
 namespace wfcli {
 namespace {
@@ -33,7 +32,6 @@ class PlanParseCommand : public Command {
   }
 
   int Run() override {
-    RestartWithSingleThreadOcr();
     if (!std::filesystem::is_regular_file(image_)) throw wf::InputError(image_ + ": no such image file");
     const cv::Mat image = cv::imread(image_, cv::IMREAD_UNCHANGED);
     if (image.empty()) throw wf::InputError(image_ + ": not a readable image (or empty)");

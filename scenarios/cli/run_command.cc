@@ -19,7 +19,6 @@
 #include "common/atomic_file.h"
 #include "common/error.h"
 #include "scenarios/cli/command.h"
-#include "scenarios/cli/plan_cli_common.h"
 #include "scenarios/runner.h"
 #include "scenarios/scenario.h"
 
@@ -45,7 +44,6 @@ class RunCommand : public Command {
   }
 
   int Run() override {
-    RestartWithSingleThreadOcr();
     if (jobs_ < 1) throw wf::InputError("--jobs = " + std::to_string(jobs_) + ": must be >= 1");
     std::signal(SIGINT, OnSigint);
     if (files_.size() == 1) return RunOne(files_.front(), out_.empty() ? "runs/" + std::filesystem::path(files_.front()).stem().string() : out_);
