@@ -16,14 +16,17 @@
 //     (Nguyen, Izadi, Lovell 2012; theta = angle between the surface normal and the viewing ray);
 //  4. quantisation: disparity d = f b / z in pixels of the DEVICE's IR camera (focal_px, 580), rounded to
 //     1/8 pixel, z = f b / d. The step is z^2 / (8 f b): 2.9 mm at 1 m, 11.5 mm at 2 m, 26 mm at 3 m;
-//  5. random dropout and small square specks of missing readings.
+//  5. random dropout and small square specks of missing readings (seeded only where a reading survived).
 // RGB: a constant residual misregistration (integer pixel shift), Gaussian noise per channel, an optional
 // horizontal motion blur. Timestamps: Gaussian jitter, never earlier than the previous frame's; the
 // decorator also drops frames with probability frame_drop_probability.
 //
-// Randomness: each Apply() draws one 64-bit seed from the generator passed in and runs a fast local
-// generator from it, so the same generator state gives the same output. Cost: one pass over the depth rows
-// and one over the RGB rows, no allocation after the first frame of a given size.
+// Randomness: each Apply() draws two 64-bit seeds (depth, RGB) and one timestamp jitter from the generator
+// passed in; the pixels' draws come from local generators started from those seeds (xoshiro128** streams,
+// one 32-bit word per depth pixel, two RGB samples per word; dropouts and specks as geometric gaps), so
+// the same generator state gives byte-identical output. Noise is drawn from 4096 quantiles of N(0, 1),
+// tails cut at 3.5 sigma. Cost: a few vectorised passes over each depth row and one over each RGB row,
+// one thread, no allocation after the first frame of a given size.
 #pragma once
 
 #include <cstdint>
@@ -94,10 +97,14 @@ class KinectModel {
   std::vector<float> normal_table_;   // 4096 quantiles of N(0, 1)
   std::vector<int16_t> rgb_noise_;    // the same quantiles times rgb_noise_sigma, grey levels
   std::vector<float> angle_term_;     // theta^2 / (pi/2 - theta)^2 tabulated over cos^2(theta)
-  std::vector<float> depth_of_code_;  // quantised depth of each disparity code
-  std::vector<uint8_t> shadow_row_;
-  std::vector<float> inv_z_row_;
-  std::vector<int> speck_seeds_;
+  // Row buffers of the depth passes, the random words of a row and the RGB noise of a row.
+  std::vector<float> z_pad_, z_up_pad_, z_dn_pad_, ray_x_, ray_x2_, inv_z_rows_;
+  std::vector<float> proj_, proj_min_, z_sel_, inv_z_sel_, angle_of_pixel_, normal_of_pixel_, out_row_;
+  std::vector<int32_t> angle_index_;
+  std::vector<uint32_t> words_;
+  std::vector<uint16_t> rgb_index_;
+  std::vector<int16_t> rgb_noise_row_;
+  std::vector<int64_t> speck_seeds_;
   cv::Mat depth_out_;
   cv::Mat rgb_out_;
   cv::Mat rgb_blur_;

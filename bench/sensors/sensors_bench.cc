@@ -58,6 +58,28 @@ void BM_KinectModel(benchmark::State& state) {
 BENCHMARK(BM_KinectModel)->Arg(0)->Arg(9)->ArgName("blur_px")->Unit(benchmark::kMillisecond)
     ->MinTime(2.0)->UseRealTime();
 
+// The split of BM_KinectModel: depth alone (arg 0) and RGB alone (arg 1), same scene and copies.
+void BM_KinectModelPart(benchmark::State& state) {
+  sensors::KinectModel model(sensors::KinectModelOptions{});
+  std::mt19937 rng(1);
+  sensors::RgbdFrame clean = Scene();
+  if (state.range(0) == 0) {
+    clean.rgb = cv::Mat();
+  } else {
+    clean.depth_m = cv::Mat();
+  }
+  sensors::RgbdFrame f = clean;
+  for (auto _ : state) {
+    clean.depth_m.copyTo(f.depth_m);
+    clean.rgb.copyTo(f.rgb);
+    model.Apply(f, rng);
+    benchmark::DoNotOptimize(f.depth_m.data);
+    benchmark::DoNotOptimize(f.rgb.data);
+  }
+}
+BENCHMARK(BM_KinectModelPart)->Arg(0)->Arg(1)->ArgName("rgb")->Unit(benchmark::kMillisecond)
+    ->MinTime(2.0);
+
 template <class Source, class... Args>
 void ReadAll(benchmark::State& state, const std::filesystem::path& dir, Args... args) {
   if (!std::filesystem::exists(dir)) {

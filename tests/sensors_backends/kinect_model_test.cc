@@ -225,6 +225,85 @@ TEST(KinectModel, SameSeedSameOutputAndInputUntouched) {
   EXPECT_EQ(cv::norm(fa.depth_m, first, cv::NORM_INF), 0.0);
 }
 
+// Widths and heights that are not a multiple of the model's vector width, a foreground box reaching the
+// last column: the same statistics as a 640x480 frame, and the right-most columns still read.
+TEST(KinectModel, OddSizedFramesKeepTheModel) {
+  KinectModelOptions o;
+  o.dropout_probability = 0;
+  o.speck_probability = 0;
+  o.edge_jitter_probability = 0;
+  o.disparity_step_px = 0;
+  KinectModel model(o);
+  std::mt19937 rng(21);
+  RgbdFrame f;
+  f.intrinsics = CameraIntrinsics::FromVerticalFov(637, 479, 0.8);
+  f.rgb = cv::Mat(479, 637, CV_8UC3, cv::Scalar(100, 120, 140));
+  f.depth_m = cv::Mat(479, 637, CV_32FC1, cv::Scalar(3.0f));
+  f.depth_m(cv::Rect(500, 100, 137, 280)).setTo(cv::Scalar(1.0f));  // box up to the last column
+  model.Apply(f, rng);
+  ASSERT_EQ(f.depth_m.size(), cv::Size(637, 479));
+  ASSERT_EQ(f.rgb.size(), cv::Size(637, 479));
+  const double expected = f.intrinsics.fx * o.projector_baseline_m * (2.0 / 3.0);
+  for (int row : {150, 240, 330}) {
+    EXPECT_NEAR(MissingRun(f.depth_m, row, 499, -1), expected, 1.5) << "row " << row;
+    for (int u = 630; u < 637; ++u) EXPECT_NEAR(f.depth_m.at<float>(row, u), 1.0f, 0.02f) << u;
+  }
+  // Noise on the wall part of the last rows and columns.
+  double sum = 0, sum2 = 0;
+  long n = 0;
+  for (int v = 400; v < 479; ++v) {
+    for (int u = 560; u < 637; ++u) {
+      const float z = f.depth_m.at<float>(v, u);
+      ASSERT_GT(z, 0.0f) << v << ", " << u;
+      sum += z - 3.0;
+      sum2 += (z - 3.0) * (z - 3.0);
+      ++n;
+    }
+  }
+  const double mean = sum / n, sigma = o.SigmaZ(3.0, 0.0);
+  EXPECT_NEAR(std::sqrt(sum2 / n - mean * mean), sigma, 0.15 * sigma);
+}
+
+// Beside a vertical step (2 m left, 3 m right, no shadow on that side), an edge pixel takes each of its
+// four neighbours with probability edge_jitter_probability / 4, so one across the step 1/8 of the time.
+TEST(KinectModel, LateralJitterTakesARandomNeighbour) {
+  KinectModelOptions o;
+  o.dropout_probability = 0;
+  o.speck_probability = 0;
+  o.edge_jitter_probability = 0.5;
+  KinectModel model(o);
+  std::mt19937 rng(8);
+  int left_far = 0, right_near = 0, inner_changed = 0, rows = 0;
+  for (int frame = 0; frame < 4; ++frame) {
+    RgbdFrame f = Wall(2.0);
+    f.depth_m(cv::Rect(320, 0, 320, 480)).setTo(cv::Scalar(3.0f));
+    model.Apply(f, rng);
+    for (int v = 1; v < 479; ++v, ++rows) {
+      left_far += f.depth_m.at<float>(v, 319) > 2.5f;
+      right_near += f.depth_m.at<float>(v, 320) > 0 && f.depth_m.at<float>(v, 320) < 2.5f;
+      inner_changed += f.depth_m.at<float>(v, 318) > 2.5f || f.depth_m.at<float>(v, 321) < 2.5f;
+    }
+  }
+  EXPECT_NEAR(static_cast<double>(left_far) / rows, 0.125, 0.03);
+  EXPECT_NEAR(static_cast<double>(right_near) / rows, 0.125, 0.03);
+  EXPECT_EQ(inner_changed, 0);  // one pixel from the step is no edge
+}
+
+// Specks: seeds at rate speck_probability grow to (2r+1)^2 squares of missing readings.
+TEST(KinectModel, SpecksCoverTheExpectedFraction) {
+  KinectModelOptions o;
+  o.dropout_probability = 0;
+  o.speck_probability = 0.002;
+  o.speck_radius_px = 1;
+  KinectModel model(o);
+  std::mt19937 rng(4);
+  RgbdFrame f = Wall(2.0);
+  model.Apply(f, rng);
+  const double missing = 1.0 - cv::countNonZero(f.depth_m) / (640.0 * 480.0);
+  const double expected = 1.0 - std::pow(1.0 - o.speck_probability, 9);  // 0.0178
+  EXPECT_NEAR(missing, expected, 0.15 * expected);
+}
+
 TEST(KinectModel, RgbShiftNoiseAndBlur) {
   KinectModelOptions o;
   o.rgb_noise_sigma = 5.0;
