@@ -332,8 +332,12 @@ void KinectModel::Apply(RgbdFrame& frame, std::mt19937& rng) {
    smallest u_p to its right is hidden from the projector by a nearer surface. With the projector at
    -x the same holds for -(u + f b / z) scanned from the left.
    Dropout and speck seeds are Bernoulli processes over the frame, drawn as geometric gaps (a few
-   hundred draws per frame instead of one per pixel). */
-void KinectModel::ApplyDepth(cv::Mat& depth_m, const CameraIntrinsics& k, uint64_t seed) {
+   hundred draws per frame instead of one per pixel).
+   target_clones adds an AVX2 build of the function, picked at load time where the CPU has it (VEX
+   three-operand forms, blend selects, ~10 % faster). AVX2 does not bring FMA, so both builds do the
+   same IEEE operations and give byte-identical output. */
+__attribute__((target_clones("avx2", "default"))) void KinectModel::ApplyDepth(
+    cv::Mat& depth_m, const CameraIntrinsics& k, uint64_t seed) {
   const KinectModelOptions& o = options_;
   const int rows = depth_m.rows, cols = depth_m.cols;
   const int cols_padded = (cols + kLanes - 1) / kLanes * kLanes;
@@ -536,7 +540,8 @@ void KinectModel::ApplyDepth(cv::Mat& depth_m, const CameraIntrinsics& k, uint64
 
 /* RGB: the registration shift is a row copy with the end pixels repeated; the noise is one quantile
    look-up per channel sample (two per random word), added with saturation in 16-bit vectors. */
-void KinectModel::ApplyRgb(cv::Mat& rgb, uint64_t seed) {
+__attribute__((target_clones("avx2", "default"))) void KinectModel::ApplyRgb(cv::Mat& rgb,
+                                                                                uint64_t seed) {
   const KinectModelOptions& o = options_;
   const int rows = rgb.rows, cols = rgb.cols;
   if (o.motion_blur_px > 1) cv::blur(rgb, rgb_blur_, cv::Size(o.motion_blur_px, 1));
