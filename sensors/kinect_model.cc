@@ -88,6 +88,14 @@ VecF Sqrt(VecF x) {
   return x;
 }
 
+// An AVX2 build of a function beside the baseline one, chosen at load time (x86-64 only; elsewhere,
+// e.g. an ARM board on the rig, just the one build).
+#if defined(__x86_64__)
+#define WF_AVX2_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define WF_AVX2_CLONES
+#endif
+
 // kLanes xoshiro128** streams (Blackman and Vigna) side by side in one vector, seeded from a
 // FastRng: filling a buffer costs a few vector instructions per kLanes words. Word i comes from
 // lane i % kLanes.
@@ -333,11 +341,11 @@ void KinectModel::Apply(RgbdFrame& frame, std::mt19937& rng) {
    -x the same holds for -(u + f b / z) scanned from the left.
    Dropout and speck seeds are Bernoulli processes over the frame, drawn as geometric gaps (a few
    hundred draws per frame instead of one per pixel).
-   target_clones adds an AVX2 build of the function, picked at load time where the CPU has it (VEX
+   WF_AVX2_CLONES adds an AVX2 build of the function, picked at load time where the CPU has it (VEX
    three-operand forms, blend selects, ~10 % faster). AVX2 does not bring FMA, so both builds do the
    same IEEE operations and give byte-identical output. */
-__attribute__((target_clones("avx2", "default"))) void KinectModel::ApplyDepth(
-    cv::Mat& depth_m, const CameraIntrinsics& k, uint64_t seed) {
+WF_AVX2_CLONES void KinectModel::ApplyDepth(cv::Mat& depth_m, const CameraIntrinsics& k,
+                                            uint64_t seed) {
   const KinectModelOptions& o = options_;
   const int rows = depth_m.rows, cols = depth_m.cols;
   const int cols_padded = (cols + kLanes - 1) / kLanes * kLanes;
@@ -540,8 +548,7 @@ __attribute__((target_clones("avx2", "default"))) void KinectModel::ApplyDepth(
 
 /* RGB: the registration shift is a row copy with the end pixels repeated; the noise is one quantile
    look-up per channel sample (two per random word), added with saturation in 16-bit vectors. */
-__attribute__((target_clones("avx2", "default"))) void KinectModel::ApplyRgb(cv::Mat& rgb,
-                                                                                uint64_t seed) {
+WF_AVX2_CLONES void KinectModel::ApplyRgb(cv::Mat& rgb, uint64_t seed) {
   const KinectModelOptions& o = options_;
   const int rows = rgb.rows, cols = rgb.cols;
   if (o.motion_blur_px > 1) cv::blur(rgb, rgb_blur_, cv::Size(o.motion_blur_px, 1));
