@@ -11,6 +11,8 @@
 #include <set>
 
 #include <opencv2/imgproc.hpp>
+#include <opencv2/imgcodecs.hpp>  // DEBUG
+#include <cstdlib>  // DEBUG
 
 #include "common/error.h"
 #include "navstack/plan_skeleton.h"
@@ -137,6 +139,53 @@ std::string Upper(std::string s) {
   return s;
 }
 
+/* Hairline glyphs break apart under Canny where a stroke thins (the waist of an 8, the joint of a
+ * 2's diagonal, a 1's flag): pieces stacked on each other whose boxes touch or overlap, with the
+ * union still shaped like one character (pieces of similar width unless one is a speck below
+ * character size, no wider than the wider piece, at most about twice as tall as the taller one), become
+ * one box. Side-by-side pieces are left alone: those are neighbouring
+ * characters. */
+void MergeGlyphFragments(std::vector<cv::Rect>& rs, int min_char_px, int max_char_px) {
+  std::sort(rs.begin(), rs.end(), [](const cv::Rect& a, const cv::Rect& b) { return a.x < b.x; });
+  std::vector<char> gone(rs.size(), 0);
+  for (int pass = 0; pass < 3; ++pass) {
+    bool merged = false;
+    for (size_t i = 0; i < rs.size(); ++i) {
+      if (gone[i]) continue;
+      for (size_t j = i + 1; j < rs.size(); ++j) {
+        if (rs[j].x >= rs[i].x + rs[i].width) break;
+        if (gone[j]) continue;
+        cv::Rect& a = rs[i];
+        const cv::Rect& b = rs[j];
+        const int x_overlap = std::min(a.x + a.width, b.x + b.width) - std::max(a.x, b.x);
+        if (x_overlap < 0.5 * std::min(a.width, b.width)) continue;
+        const int y_gap = std::max(a.y, b.y) - std::min(a.y + a.height, b.y + b.height);
+        if (y_gap > 1) continue;
+        const cv::Rect u = a | b;
+        const cv::Rect& small = a.area() < b.area() ? a : b;
+        const bool speck = std::max(small.width, small.height) < min_char_px;
+        if (u.height > max_char_px || u.width > 1.25 * std::max(a.width, b.width) ||
+            (std::min(a.width, b.width) < 0.3 * std::max(a.width, b.width) && !speck) ||
+            u.height > 2.05 * std::max(a.height, b.height) || u.height < 1.2 * u.width) {
+          continue;
+        }
+        // A box mostly inside the other is an inner ring or a character inside a room outline (double-
+        // line walls draw each room as its own small contour), not a fragment.
+        if ((a & b).area() > 0.6 * std::min(a.area(), b.area())) continue;
+        a = u;
+        gone[j] = 1;
+        merged = true;
+      }
+    }
+    if (!merged) break;
+  }
+  size_t k = 0;
+  for (size_t i = 0; i < rs.size(); ++i) {
+    if (!gone[i]) rs[k++] = rs[i];
+  }
+  rs.resize(k);
+}
+
 // Links each box to its nearest follower along the reading direction (x, or y when `vertical`),
 // then keeps chains of 3 or more: the triplet rule, for runs of any length.
 std::vector<Group> GroupCharacters(std::vector<Box>& boxes, bool vertical, int min_count) {
@@ -172,6 +221,11 @@ std::vector<Group> GroupCharacters(std::vector<Box>& boxes, bool vertical, int m
       if (gap < best_gap) best_gap = gap, best = order[oj];
     }
     if (best >= 0) parent[find(order[oi])] = find(best);
+    if (std::getenv("WF_DBG_X") && !vertical) {  // DEBUG
+      const int dx = std::atoi(std::getenv("WF_DBG_X")), dy = std::atoi(std::getenv("WF_DBG_Y"));
+      if (std::abs(a.x - dx) < 120 && std::abs(a.y - dy) < 60)
+        fprintf(stderr, "box %d,%d %dx%d -> %d\n", a.x, a.y, a.width, a.height, best >= 0 ? boxes[best].r.x : -1);
+    }
   }
   std::map<int, std::vector<int>> chains;
   for (int i : order) chains[find(i)].push_back(i);
@@ -179,6 +233,11 @@ std::vector<Group> GroupCharacters(std::vector<Box>& boxes, bool vertical, int m
   for (auto& [root, members] : chains) {
     int chars = 0;
     for (int m : members) chars += len(boxes[m].r) > 1.15 * size(boxes[m].r) ? 2 : 1;
+    if (std::getenv("WF_DBG_X") && !vertical) {  // DEBUG
+      const int dx = std::atoi(std::getenv("WF_DBG_X")), dy = std::atoi(std::getenv("WF_DBG_Y"));
+      const cv::Rect& a = boxes[members[0]].r;
+      if (std::abs(a.x - dx) < 120 && std::abs(a.y - dy) < 60) fprintf(stderr, "chain at %d,%d chars %d n %zu\n", a.x, a.y, chars, members.size());
+    }
     if (chars < min_count || chars > 14) continue;
     Group g;
     g.vertical = vertical;
@@ -339,11 +398,13 @@ PlanParse PlanParser::Parse(const cv::Mat& image) {
   cv::Mat edges, labels, stats, centroids;
   cv::Canny(gray, edges, 60, 160);
   const int ncomp = cv::connectedComponentsWithStats(edges, labels, stats, centroids, 8, CV_32S);
+  std::vector<cv::Rect> pieces;
   std::vector<Box> boxes;
   for (int i = 1; i < ncomp; ++i) {
     const cv::Rect r(stats.at<int>(i, 0), stats.at<int>(i, 1), stats.at<int>(i, 2), stats.at<int>(i, 3));
     const int big = std::max(r.width, r.height);
     if (big >= options_.min_char_px && big <= options_.max_char_px) boxes.push_back({r});
+    else if (big >= 3 && big < options_.min_char_px) pieces.push_back(r);  // maybe part of a glyph
   }
   lap(out.timings.edges);
 
@@ -375,12 +436,27 @@ PlanParse PlanParser::Parse(const cv::Mat& image) {
       }
       if (!inside) kept.push_back(boxes[i]);
     }
-    boxes.swap(kept);
+    // Then glyph fragments are joined (after the inner rings are gone, so that a merged box never
+    // swallows a character as its "inner ring"), and what is still too small is dropped.
+    for (const Box& b : kept) pieces.push_back(b.r);
+    MergeGlyphFragments(pieces, options_.min_char_px, options_.max_char_px);
+    boxes.clear();
+    for (const cv::Rect& r : pieces) {
+      if (std::max(r.width, r.height) >= options_.min_char_px) boxes.push_back({r});
+    }
   }
   std::vector<Group> groups = GroupCharacters(boxes, false, 3);
   for (Group& g : GroupCharacters(boxes, true, 3)) groups.push_back(g);
   out.candidate_regions = static_cast<int>(groups.size());
   lap(out.timings.grouping);
+  if (const char* dbg = std::getenv("WF_PLAN_DEBUG")) {  // DEBUG
+    cv::Mat v;
+    cv::cvtColor(gray, v, cv::COLOR_GRAY2BGR);
+    v.setTo(cv::Scalar(0, 0, 255), edges);
+    for (const Box& b : boxes) cv::rectangle(v, b.r, b.used ? cv::Scalar(0, 180, 0) : cv::Scalar(255, 0, 0), 1);
+    for (const Group& g : groups) cv::rectangle(v, g.r, cv::Scalar(0, 200, 200), 1);
+    cv::imwrite(dbg, v);
+  }
 
   // --- OCR on the candidate regions only ---------------------------------------------------------
   struct Read {
