@@ -252,16 +252,59 @@ std::vector<Group> GroupCharacters(std::vector<Box>& boxes, bool vertical, int m
   return groups;
 }
 
-cv::Mat PrepareCrop(const cv::Mat& gray, const Group& g, int rotate_code, bool thicken) {
+constexpr double kInkSplit = 0.45;
+
+cv::Mat PrepareCrop(const cv::Mat& gray, const Group& g, int rotate_code, bool thicken, bool* thickened = nullptr) {
   const int pad = static_cast<int>(std::ceil(0.3 * g.char_px)) + 2;
   const cv::Rect roi = (g.r + cv::Size(2 * pad, 2 * pad) - cv::Point(pad, pad)) & cv::Rect(0, 0, gray.cols, gray.rows);
   cv::Mat crop = gray(roi).clone();
   const double s = std::clamp(40.0 / g.char_px, 0.5, 4.0);
   if (std::abs(s - 1.0) > 0.05) cv::resize(crop, crop, {}, s, s, s > 1 ? cv::INTER_CUBIC : cv::INTER_AREA);
-  cv::threshold(crop, crop, 0, 255, cv::THRESH_BINARY | cv::THRESH_OTSU);
-  // Plans print numbers in hairline fonts; tesseract reads strokes of a few pixels far better.
-  const int stroke = static_cast<int>(std::round(s * g.char_px / 14.0));
-  if (thicken && stroke >= 2) cv::erode(crop, crop, cv::getStructuringElement(cv::MORPH_ELLIPSE, {stroke, stroke}));
+  {
+    // Otsu's split, but no lighter than 45 % of the way from the ink to the paper: the grey rims of
+    // blurred strokes then stay paper, and the small loops of 6, 8, 9 stay open.
+    int hist[256] = {0};
+    for (int y = 0; y < crop.rows; ++y) {
+      const uchar* p = crop.ptr<uchar>(y);
+      for (int x = 0; x < crop.cols; ++x) ++hist[p[x]];
+    }
+    const int n = crop.rows * crop.cols;
+    int ink = 0, paper = 255;
+    for (int acc = 0; ink < 255 && (acc += hist[ink]) < 0.02 * n;) ++ink;
+    for (int acc = 0; paper > 0 && (acc += hist[paper]) < 0.3 * n;) --paper;
+    cv::Mat tmp;
+    const double otsu = cv::threshold(crop, tmp, 0, 255, cv::THRESH_BINARY | cv::THRESH_OTSU);
+    const double t = std::min(otsu, ink + kInkSplit * (paper - ink));
+    cv::threshold(crop, crop, t, 255, cv::THRESH_BINARY);
+  }
+  {
+    // Ink that does not reach into the characters' own box is a neighbour caught by the padding (a
+    // wall line just above the number, an arc beside it): tesseract often reads nothing at all then.
+    const cv::Rect core(cvRound((g.r.x - roi.x) * s), cvRound((g.r.y - roi.y) * s), cvRound(g.r.width * s),
+                        cvRound(g.r.height * s));
+    cv::Mat lab, st, cen;
+    const int n = cv::connectedComponentsWithStats(255 - crop, lab, st, cen, 8, CV_32S);
+    for (int k = 1; k < n; ++k) {
+      const cv::Rect b(st.at<int>(k, 0), st.at<int>(k, 1), st.at<int>(k, 2), st.at<int>(k, 3));
+      if ((b & core).area() == 0) crop.setTo(255, lab == k);
+    }
+  }
+  // Plans print numbers in hairline fonts; tesseract reads strokes of a few pixels far better. The
+  // strokes are thickened up to about a tenth of the character height, by what they lack: a blurred
+  // photo's strokes come out of the threshold bold already, and more would close the loops of 6, 8, 9.
+  if (thickened) *thickened = false;
+  if (thicken) {
+    const cv::Mat ink = crop == 0;
+    cv::Mat inner;
+    cv::erode(ink, inner, cv::Mat());  // 3x3: boundary = ink - inner
+    const double area = cv::countNonZero(ink), boundary = area - cv::countNonZero(inner);
+    const double width_px = boundary > 0 ? 2.0 * area / boundary : 0.0;
+    const int k = static_cast<int>(std::round(s * g.char_px / 10.0 - width_px)) + 1;
+    if (area > 0 && k >= 2) {
+      cv::erode(crop, crop, cv::getStructuringElement(cv::MORPH_ELLIPSE, {k, k}));
+      if (thickened) *thickened = true;
+    }
+  }
   cv::copyMakeBorder(crop, crop, 16, 16, 16, 16, cv::BORDER_CONSTANT, cv::Scalar(255));
   if (rotate_code >= 0) cv::rotate(crop, crop, rotate_code);
   return crop;
@@ -475,8 +518,13 @@ PlanParse PlanParser::Parse(const cv::Mat& image) {
                                               : std::vector<int>{-1};
     for (int code : codes) {
       for (const bool thicken : {true, false}) {
-        const cv::Mat crop = PrepareCrop(gray, g, code, thicken);
+        bool thickened = false;
+        const cv::Mat crop = PrepareCrop(gray, g, code, thicken, &thickened);
         const OcrResult r = reader_->ReadLine(crop);
+        if (const char* cd = std::getenv("WF_DBG_CROPS")) {  // DEBUG
+          cv::imwrite(std::string(cd) + "/c" + std::to_string(g.r.x) + "_" + std::to_string(g.r.y) + "_" +
+                          std::to_string(thicken) + "_" + r.text + ".png", crop);
+        }
         const std::string room = RoomLabel(r.text), lm = room.empty() ? LandmarkKind(r.text) : "";
         const bool right_length = static_cast<int>(r.text.size()) == g.count;
         // Tesseract's LSTM often reports confidence 0 for a whitelisted line it read right; a room
@@ -487,7 +535,7 @@ PlanParse PlanParser::Parse(const cv::Mat& image) {
         if (score > best_score || (score == best_score && r.confidence > best.confidence)) {
           best = r, best_room = room, best_landmark = lm, best_score = score, best_exact = exact;
         }
-        if (best_score == 3) break;
+        if (best_score == 3 || (thicken && !thickened)) break;  // the plain crop would be the same
       }
       if (best_score == 3) break;
     }
