@@ -188,15 +188,43 @@ void MergeGlyphFragments(std::vector<cv::Rect>& rs, int min_char_px, int max_cha
 
 // Links each box to its nearest follower along the reading direction (x, or y when `vertical`),
 // then keeps chains of 3 or more: the triplet rule, for runs of any length.
-std::vector<Group> GroupCharacters(std::vector<Box>& boxes, bool vertical, int min_count) {
+// Characters one box holds, from its length in character heights.
+int CharsInBox(double len, double size) {
+  const double ratio = len / size;
+  return ratio <= 1.15 ? 1 : ratio <= 1.9 ? 2 : static_cast<int>(std::lround(ratio / 0.7));
+}
+
+/* Does a box of several touching characters (a blurred photo joins a whole number into one edge
+ * component) look like text rather than a room outline or a wall stub? The line through its middle,
+ * along the reading direction, crosses edges at least twice per character. */
+bool CrossesLikeText(const cv::Mat& edges, const cv::Rect& r, bool vertical, int chars) {
+  int crossings = 0;
+  bool in = false;
+  const int n = vertical ? r.height : r.width;
+  for (int k = 0; k < n; ++k) {
+    const bool e = vertical ? edges.at<uchar>(r.y + k, r.x + r.width / 2) != 0
+                            : edges.at<uchar>(r.y + r.height / 2, r.x + k) != 0;
+    if (e && !in) ++crossings;
+    in = e;
+  }
+  return crossings >= 2 * chars;
+}
+
+std::vector<Group> GroupCharacters(std::vector<Box>& boxes, const cv::Mat& edges, bool vertical, int min_count) {
   auto along = [&](const cv::Rect& r) { return vertical ? r.y : r.x; };
   auto len = [&](const cv::Rect& r) { return vertical ? r.height : r.width; };
   auto across = [&](const cv::Rect& r) { return vertical ? r.x : r.y; };
   auto size = [&](const cv::Rect& r) { return vertical ? r.width : r.height; };  // character height
   std::vector<int> order;
   for (int i = 0; i < static_cast<int>(boxes.size()); ++i) {
-    // Up to 1.9 heights long: two characters that touch (resampling, tight kerning) make one box.
-    if (!boxes[i].used && len(boxes[i].r) <= 1.9 * size(boxes[i].r)) order.push_back(i);
+    // Up to 1.9 heights long: two characters that touch (resampling, tight kerning) make one box;
+    // up to 3.6 (five characters) when the box crosses edges like text.
+    if (boxes[i].used) continue;
+    const cv::Rect& r = boxes[i].r;
+    if (len(r) <= 1.9 * size(r) ||
+        (len(r) <= 3.6 * size(r) && CrossesLikeText(edges, r, vertical, CharsInBox(len(r), size(r))))) {
+      order.push_back(i);
+    }
   }
   std::sort(order.begin(), order.end(), [&](int a, int b) { return along(boxes[a].r) < along(boxes[b].r); });
   std::vector<int> parent(boxes.size());
@@ -232,7 +260,7 @@ std::vector<Group> GroupCharacters(std::vector<Box>& boxes, bool vertical, int m
   std::vector<Group> groups;
   for (auto& [root, members] : chains) {
     int chars = 0;
-    for (int m : members) chars += len(boxes[m].r) > 1.15 * size(boxes[m].r) ? 2 : 1;
+    for (int m : members) chars += CharsInBox(len(boxes[m].r), size(boxes[m].r));
     if (std::getenv("WF_DBG_X") && !vertical) {  // DEBUG
       const int dx = std::atoi(std::getenv("WF_DBG_X")), dy = std::atoi(std::getenv("WF_DBG_Y"));
       const cv::Rect& a = boxes[members[0]].r;
@@ -488,8 +516,8 @@ PlanParse PlanParser::Parse(const cv::Mat& image) {
       if (std::max(r.width, r.height) >= options_.min_char_px) boxes.push_back({r});
     }
   }
-  std::vector<Group> groups = GroupCharacters(boxes, false, 3);
-  for (Group& g : GroupCharacters(boxes, true, 3)) groups.push_back(g);
+  std::vector<Group> groups = GroupCharacters(boxes, edges, false, 3);
+  for (Group& g : GroupCharacters(boxes, edges, true, 3)) groups.push_back(g);
   out.candidate_regions = static_cast<int>(groups.size());
   lap(out.timings.grouping);
   if (const char* dbg = std::getenv("WF_PLAN_DEBUG")) {  // DEBUG
