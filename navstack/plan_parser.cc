@@ -468,7 +468,10 @@ PlanParse PlanParser::Parse(const cv::Mat& image) {
   // --- edges: Canny, connected edge pixels, one box each ------------------------------------------
   cv::Mat edges, labels, stats, centroids;
   cv::Canny(gray, edges, 60, 160);
-  const int ncomp = cv::connectedComponentsWithStats(edges, labels, stats, centroids, 8, CV_32S);
+  // Components of edge pixels joined by the ink under them: Canny breaks a hairline stroke where its
+  // contrast dips (a 2's diagonal), the ink threshold does not.
+  const cv::Mat strokes = edges | ink;
+  const int ncomp = cv::connectedComponentsWithStats(strokes, labels, stats, centroids, 8, CV_32S);
   std::vector<cv::Rect> pieces;
   std::vector<Box> boxes;
   for (int i = 1; i < ncomp; ++i) {
