@@ -11,8 +11,6 @@
 #include <set>
 
 #include <opencv2/imgproc.hpp>
-#include <opencv2/imgcodecs.hpp>  // DEBUG
-#include <cstdlib>  // DEBUG
 
 #include "common/error.h"
 #include "navstack/plan_skeleton.h"
@@ -249,11 +247,6 @@ std::vector<Group> GroupCharacters(std::vector<Box>& boxes, const cv::Mat& edges
       if (gap < best_gap) best_gap = gap, best = order[oj];
     }
     if (best >= 0) parent[find(order[oi])] = find(best);
-    if (std::getenv("WF_DBG_X") && !vertical) {  // DEBUG
-      const int dx = std::atoi(std::getenv("WF_DBG_X")), dy = std::atoi(std::getenv("WF_DBG_Y"));
-      if (std::abs(a.x - dx) < 120 && std::abs(a.y - dy) < 60)
-        fprintf(stderr, "box %d,%d %dx%d -> %d\n", a.x, a.y, a.width, a.height, best >= 0 ? boxes[best].r.x : -1);
-    }
   }
   std::map<int, std::vector<int>> chains;
   for (int i : order) chains[find(i)].push_back(i);
@@ -261,11 +254,6 @@ std::vector<Group> GroupCharacters(std::vector<Box>& boxes, const cv::Mat& edges
   for (auto& [root, members] : chains) {
     int chars = 0;
     for (int m : members) chars += CharsInBox(len(boxes[m].r), size(boxes[m].r));
-    if (std::getenv("WF_DBG_X") && !vertical) {  // DEBUG
-      const int dx = std::atoi(std::getenv("WF_DBG_X")), dy = std::atoi(std::getenv("WF_DBG_Y"));
-      const cv::Rect& a = boxes[members[0]].r;
-      if (std::abs(a.x - dx) < 120 && std::abs(a.y - dy) < 60) fprintf(stderr, "chain at %d,%d chars %d n %zu\n", a.x, a.y, chars, members.size());
-    }
     if (chars < min_count || chars > 14) continue;
     Group g;
     g.vertical = vertical;
@@ -308,13 +296,16 @@ cv::Mat PrepareCrop(const cv::Mat& gray, const Group& g, int rotate_code, bool t
   {
     // Ink that does not reach into the characters' own box is a neighbour caught by the padding (a
     // wall line just above the number, an arc beside it): tesseract often reads nothing at all then.
+    // So is a wall corner that the padding cuts.
     const cv::Rect core(cvRound((g.r.x - roi.x) * s), cvRound((g.r.y - roi.y) * s), cvRound(g.r.width * s),
                         cvRound(g.r.height * s));
     cv::Mat lab, st, cen;
     const int n = cv::connectedComponentsWithStats(255 - crop, lab, st, cen, 8, CV_32S);
     for (int k = 1; k < n; ++k) {
       const cv::Rect b(st.at<int>(k, 0), st.at<int>(k, 1), st.at<int>(k, 2), st.at<int>(k, 3));
-      if ((b & core).area() == 0) crop.setTo(255, lab == k);
+      // Ink reaching the crop's edge from outside the characters' box is a wall or an arc passing by.
+      const bool edge = b.x == 0 || b.y == 0 || b.x + b.width == crop.cols || b.y + b.height == crop.rows;
+      if ((b & core).area() == 0 || (edge && (b & core).area() < 0.5 * b.area())) crop.setTo(255, lab == k);
     }
   }
   // Plans print numbers in hairline fonts; tesseract reads strokes of a few pixels far better. The
@@ -523,14 +514,6 @@ PlanParse PlanParser::Parse(const cv::Mat& image) {
   for (Group& g : GroupCharacters(boxes, edges, true, 3)) groups.push_back(g);
   out.candidate_regions = static_cast<int>(groups.size());
   lap(out.timings.grouping);
-  if (const char* dbg = std::getenv("WF_PLAN_DEBUG")) {  // DEBUG
-    cv::Mat v;
-    cv::cvtColor(gray, v, cv::COLOR_GRAY2BGR);
-    v.setTo(cv::Scalar(0, 0, 255), edges);
-    for (const Box& b : boxes) cv::rectangle(v, b.r, b.used ? cv::Scalar(0, 180, 0) : cv::Scalar(255, 0, 0), 1);
-    for (const Group& g : groups) cv::rectangle(v, g.r, cv::Scalar(0, 200, 200), 1);
-    cv::imwrite(dbg, v);
-  }
 
   // --- OCR on the candidate regions only ---------------------------------------------------------
   struct Read {
@@ -552,10 +535,6 @@ PlanParse PlanParser::Parse(const cv::Mat& image) {
         bool thickened = false;
         const cv::Mat crop = PrepareCrop(gray, g, code, thicken, &thickened);
         const OcrResult r = reader_->ReadLine(crop);
-        if (const char* cd = std::getenv("WF_DBG_CROPS")) {  // DEBUG
-          cv::imwrite(std::string(cd) + "/c" + std::to_string(g.r.x) + "_" + std::to_string(g.r.y) + "_" +
-                          std::to_string(thicken) + "_" + r.text + ".png", crop);
-        }
         const std::string room = RoomLabel(r.text), lm = room.empty() ? LandmarkKind(r.text) : "";
         const bool right_length = static_cast<int>(r.text.size()) == g.count;
         // Tesseract's LSTM often reports confidence 0 for a whitelisted line it read right; a room

@@ -1,9 +1,12 @@
 // Floor-plan image -> semantic schema (the paper's "visual semantic parameterization").
 //
 // Stages (timed separately): preprocess (grey, deskew by the dominant wall direction, adaptive ink
-// threshold), edges (Canny, connected edge pixels, a box per component), grouping (character-size
-// boxes chained into runs of >= 3 in a row or a column: the paper's triplet rule extended), OCR
-// (tesseract on each candidate region only), doors (the D-shape: the door's swept sector is hallway
+// threshold), edges (Canny, edge pixels connected with the ink under them, a box per component),
+// grouping (glyph fragments stacked on each other joined; character-size boxes chained into runs of
+// >= 3 in a row or a column: the paper's triplet rule extended; a box of 3-5 touching characters
+// counts as a run when its middle line crosses edges like text), OCR (tesseract on each candidate
+// region only: ink outside the region's characters removed, thresholded no lighter than 45 % from ink
+// to paper, thin strokes thickened to about a tenth of the height), doors (the D-shape: the door's swept sector is hallway
 // space reaching into the room's rectangle; gap, hinge, anchor), graph (hallway free space thinned to
 // a skeleton, simplified to junctions, corners, anchors and landmarks, with lengths).
 //

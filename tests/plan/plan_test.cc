@@ -84,13 +84,27 @@ TEST(PlanParse, RealMiniCorridorRoomNumbersFound) {
   ASSERT_FALSE(image.empty());
   navstack::PlanParser parser;
   const navstack::PlanParse parse = parser.Parse(image);
-  // The rooms of Mini-corridor.json. 1013 is printed touching a thin line and is still missed.
-  int found = 0;
+  // The rooms of Mini-corridor.json, 1013 included (printed touching a thin line).
   for (const char* label : {"1001", "1004", "1005", "1006", "1013", "1014", "1015", "1016", "1017"}) {
-    found += parse.schema.FindRoom(label) != nullptr;
+    EXPECT_NE(parse.schema.FindRoom(label), nullptr) << label;
   }
-  EXPECT_GE(found, 8);
   for (const auto& r : parse.schema.rooms()) EXPECT_EQ(r.label.size(), 4u) << r.label;
+}
+
+TEST(PlanParse, RealCsCorridorHairlineNumbersFound) {
+  WF_REQUIRE_SHARED_DATA("floorplans_cmuq");
+  const cv::Mat image = cv::imread((wftest::SharedDataDir() / "floorplans_cmuq/CS-corridor-labelled.png").string(),
+                                   cv::IMREAD_UNCHANGED);
+  ASSERT_FALSE(image.empty());
+  navstack::PlanParser parser;
+  const navstack::PlanParse parse = parser.Parse(image);
+  // Printed in a hairline font whose 2, 3 and 8 break apart under Canny (these were all missed once),
+  // and 1013 read as 1015 beside a thin wall line.
+  for (const char* label : {"1013", "1018", "1020", "1021", "1022", "1023", "1024"}) {
+    EXPECT_NE(parse.schema.FindRoom(label), nullptr) << label;
+  }
+  // Fewer false candidate regions make OCR cheaper: hatching and window mullions are no text.
+  EXPECT_LT(parse.candidate_regions, 55);
 }
 
 // room A --door-- h1 --- h2 (corner) --- h3 --door-- room B; a landmark hangs off h2, C's door off h1.
