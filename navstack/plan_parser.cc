@@ -640,6 +640,22 @@ PlanParse PlanParser::Parse(const cv::Mat& image) {
     room_comp[i] = c;
     if (c > 0) ++(room ? rooms_in : landmarks_in)[c];
   }
+  {
+    // One stray "room number" read in the corridor (a misread symbol) would make the corridor a room
+    // and cost every door on the plan. A free space holding one label but far larger than the rooms
+    // that hold theirs (with enough rooms to tell) stays hallway space; its label keeps no door.
+    std::vector<double> areas;
+    for (int c = 1; c < nfree; ++c) {
+      if (rooms_in[c] == 1) areas.push_back(fstats.at<int>(c, cv::CC_STAT_AREA));
+    }
+    if (areas.size() >= 6) {
+      std::nth_element(areas.begin(), areas.begin() + areas.size() / 2, areas.end());
+      const double median = areas[areas.size() / 2];
+      for (int c = 1; c < nfree; ++c) {
+        if (rooms_in[c] == 1 && fstats.at<int>(c, cv::CC_STAT_AREA) > 6.0 * median) rooms_in[c] = 0;
+      }
+    }
+  }
   double char_px = 0;  // typical room-number height: the plan's own yardstick
   {
     std::vector<double> hs;
