@@ -137,17 +137,92 @@ std::string Upper(std::string s) {
   return s;
 }
 
+/* Hairline glyphs break apart under Canny where a stroke thins (the waist of an 8, the joint of a
+ * 2's diagonal, a 1's flag): pieces stacked on each other whose boxes touch or overlap, with the
+ * union still shaped like one character (pieces of similar width unless one is a speck below
+ * character size, no wider than the wider piece, at most about twice as tall as the taller one), become
+ * one box. Side-by-side pieces are left alone: those are neighbouring
+ * characters. */
+void MergeGlyphFragments(std::vector<cv::Rect>& rs, int min_char_px, int max_char_px) {
+  std::sort(rs.begin(), rs.end(), [](const cv::Rect& a, const cv::Rect& b) { return a.x < b.x; });
+  std::vector<char> gone(rs.size(), 0);
+  for (int pass = 0; pass < 3; ++pass) {
+    bool merged = false;
+    for (size_t i = 0; i < rs.size(); ++i) {
+      if (gone[i]) continue;
+      for (size_t j = i + 1; j < rs.size(); ++j) {
+        if (rs[j].x >= rs[i].x + rs[i].width) break;
+        if (gone[j]) continue;
+        cv::Rect& a = rs[i];
+        const cv::Rect& b = rs[j];
+        const int x_overlap = std::min(a.x + a.width, b.x + b.width) - std::max(a.x, b.x);
+        if (x_overlap < 0.5 * std::min(a.width, b.width)) continue;
+        const int y_gap = std::max(a.y, b.y) - std::min(a.y + a.height, b.y + b.height);
+        if (y_gap > 1) continue;
+        const cv::Rect u = a | b;
+        const cv::Rect& small = a.area() < b.area() ? a : b;
+        const bool speck = std::max(small.width, small.height) < min_char_px;
+        if (u.height > max_char_px || u.width > 1.25 * std::max(a.width, b.width) ||
+            (std::min(a.width, b.width) < 0.3 * std::max(a.width, b.width) && !speck) ||
+            u.height > 2.05 * std::max(a.height, b.height) || u.height < 1.2 * u.width) {
+          continue;
+        }
+        // A box mostly inside the other is an inner ring or a character inside a room outline (double-
+        // line walls draw each room as its own small contour), not a fragment.
+        if ((a & b).area() > 0.6 * std::min(a.area(), b.area())) continue;
+        a = u;
+        gone[j] = 1;
+        merged = true;
+      }
+    }
+    if (!merged) break;
+  }
+  size_t k = 0;
+  for (size_t i = 0; i < rs.size(); ++i) {
+    if (!gone[i]) rs[k++] = rs[i];
+  }
+  rs.resize(k);
+}
+
 // Links each box to its nearest follower along the reading direction (x, or y when `vertical`),
 // then keeps chains of 3 or more: the triplet rule, for runs of any length.
-std::vector<Group> GroupCharacters(std::vector<Box>& boxes, bool vertical, int min_count) {
+// Characters one box holds, from its length in character heights.
+int CharsInBox(double len, double size) {
+  const double ratio = len / size;
+  return ratio <= 1.15 ? 1 : ratio <= 1.9 ? 2 : static_cast<int>(std::lround(ratio / 0.7));
+}
+
+/* Does a box of several touching characters (a blurred photo joins a whole number into one edge
+ * component) look like text rather than a room outline or a wall stub? The line through its middle,
+ * along the reading direction, crosses edges at least twice per character. */
+bool CrossesLikeText(const cv::Mat& edges, const cv::Rect& r, bool vertical, int chars) {
+  int crossings = 0;
+  bool in = false;
+  const int n = vertical ? r.height : r.width;
+  for (int k = 0; k < n; ++k) {
+    const bool e = vertical ? edges.at<uchar>(r.y + k, r.x + r.width / 2) != 0
+                            : edges.at<uchar>(r.y + r.height / 2, r.x + k) != 0;
+    if (e && !in) ++crossings;
+    in = e;
+  }
+  return crossings >= 2 * chars;
+}
+
+std::vector<Group> GroupCharacters(std::vector<Box>& boxes, const cv::Mat& edges, bool vertical, int min_count) {
   auto along = [&](const cv::Rect& r) { return vertical ? r.y : r.x; };
   auto len = [&](const cv::Rect& r) { return vertical ? r.height : r.width; };
   auto across = [&](const cv::Rect& r) { return vertical ? r.x : r.y; };
   auto size = [&](const cv::Rect& r) { return vertical ? r.width : r.height; };  // character height
   std::vector<int> order;
   for (int i = 0; i < static_cast<int>(boxes.size()); ++i) {
-    // Up to 1.9 heights long: two characters that touch (resampling, tight kerning) make one box.
-    if (!boxes[i].used && len(boxes[i].r) <= 1.9 * size(boxes[i].r)) order.push_back(i);
+    // Up to 1.9 heights long: two characters that touch (resampling, tight kerning) make one box;
+    // up to 3.6 (five characters) when the box crosses edges like text.
+    if (boxes[i].used) continue;
+    const cv::Rect& r = boxes[i].r;
+    if (len(r) <= 1.9 * size(r) ||
+        (len(r) <= 3.6 * size(r) && CrossesLikeText(edges, r, vertical, CharsInBox(len(r), size(r))))) {
+      order.push_back(i);
+    }
   }
   std::sort(order.begin(), order.end(), [&](int a, int b) { return along(boxes[a].r) < along(boxes[b].r); });
   std::vector<int> parent(boxes.size());
@@ -178,7 +253,7 @@ std::vector<Group> GroupCharacters(std::vector<Box>& boxes, bool vertical, int m
   std::vector<Group> groups;
   for (auto& [root, members] : chains) {
     int chars = 0;
-    for (int m : members) chars += len(boxes[m].r) > 1.15 * size(boxes[m].r) ? 2 : 1;
+    for (int m : members) chars += CharsInBox(len(boxes[m].r), size(boxes[m].r));
     if (chars < min_count || chars > 14) continue;
     Group g;
     g.vertical = vertical;
@@ -193,16 +268,62 @@ std::vector<Group> GroupCharacters(std::vector<Box>& boxes, bool vertical, int m
   return groups;
 }
 
-cv::Mat PrepareCrop(const cv::Mat& gray, const Group& g, int rotate_code, bool thicken) {
+constexpr double kInkSplit = 0.45;
+
+cv::Mat PrepareCrop(const cv::Mat& gray, const Group& g, int rotate_code, bool thicken, bool* thickened = nullptr) {
   const int pad = static_cast<int>(std::ceil(0.3 * g.char_px)) + 2;
   const cv::Rect roi = (g.r + cv::Size(2 * pad, 2 * pad) - cv::Point(pad, pad)) & cv::Rect(0, 0, gray.cols, gray.rows);
   cv::Mat crop = gray(roi).clone();
   const double s = std::clamp(40.0 / g.char_px, 0.5, 4.0);
   if (std::abs(s - 1.0) > 0.05) cv::resize(crop, crop, {}, s, s, s > 1 ? cv::INTER_CUBIC : cv::INTER_AREA);
-  cv::threshold(crop, crop, 0, 255, cv::THRESH_BINARY | cv::THRESH_OTSU);
-  // Plans print numbers in hairline fonts; tesseract reads strokes of a few pixels far better.
-  const int stroke = static_cast<int>(std::round(s * g.char_px / 14.0));
-  if (thicken && stroke >= 2) cv::erode(crop, crop, cv::getStructuringElement(cv::MORPH_ELLIPSE, {stroke, stroke}));
+  {
+    // Otsu's split, but no lighter than 45 % of the way from the ink to the paper: the grey rims of
+    // blurred strokes then stay paper, and the small loops of 6, 8, 9 stay open.
+    int hist[256] = {0};
+    for (int y = 0; y < crop.rows; ++y) {
+      const uchar* p = crop.ptr<uchar>(y);
+      for (int x = 0; x < crop.cols; ++x) ++hist[p[x]];
+    }
+    const int n = crop.rows * crop.cols;
+    int ink = 0, paper = 255;
+    for (int acc = 0; ink < 255 && (acc += hist[ink]) < 0.02 * n;) ++ink;
+    for (int acc = 0; paper > 0 && (acc += hist[paper]) < 0.3 * n;) --paper;
+    cv::Mat tmp;
+    const double otsu = cv::threshold(crop, tmp, 0, 255, cv::THRESH_BINARY | cv::THRESH_OTSU);
+    const double t = std::min(otsu, ink + kInkSplit * (paper - ink));
+    cv::threshold(crop, crop, t, 255, cv::THRESH_BINARY);
+  }
+  {
+    // Ink that does not reach into the characters' own box is a neighbour caught by the padding (a
+    // wall line just above the number, an arc beside it): tesseract often reads nothing at all then.
+    // So is a wall corner that the padding cuts.
+    const cv::Rect core(cvRound((g.r.x - roi.x) * s), cvRound((g.r.y - roi.y) * s), cvRound(g.r.width * s),
+                        cvRound(g.r.height * s));
+    cv::Mat lab, st, cen;
+    const int n = cv::connectedComponentsWithStats(255 - crop, lab, st, cen, 8, CV_32S);
+    for (int k = 1; k < n; ++k) {
+      const cv::Rect b(st.at<int>(k, 0), st.at<int>(k, 1), st.at<int>(k, 2), st.at<int>(k, 3));
+      // Ink reaching the crop's edge from outside the characters' box is a wall or an arc passing by.
+      const bool edge = b.x == 0 || b.y == 0 || b.x + b.width == crop.cols || b.y + b.height == crop.rows;
+      if ((b & core).area() == 0 || (edge && (b & core).area() < 0.5 * b.area())) crop.setTo(255, lab == k);
+    }
+  }
+  // Plans print numbers in hairline fonts; tesseract reads strokes of a few pixels far better. The
+  // strokes are thickened up to about a tenth of the character height, by what they lack: a blurred
+  // photo's strokes come out of the threshold bold already, and more would close the loops of 6, 8, 9.
+  if (thickened) *thickened = false;
+  if (thicken) {
+    const cv::Mat ink = crop == 0;
+    cv::Mat inner;
+    cv::erode(ink, inner, cv::Mat());  // 3x3: boundary = ink - inner
+    const double area = cv::countNonZero(ink), boundary = area - cv::countNonZero(inner);
+    const double width_px = boundary > 0 ? 2.0 * area / boundary : 0.0;
+    const int k = static_cast<int>(std::round(s * g.char_px / 10.0 - width_px)) + 1;
+    if (area > 0 && k >= 2) {
+      cv::erode(crop, crop, cv::getStructuringElement(cv::MORPH_ELLIPSE, {k, k}));
+      if (thickened) *thickened = true;
+    }
+  }
   cv::copyMakeBorder(crop, crop, 16, 16, 16, 16, cv::BORDER_CONSTANT, cv::Scalar(255));
   if (rotate_code >= 0) cv::rotate(crop, crop, rotate_code);
   return crop;
@@ -338,12 +459,17 @@ PlanParse PlanParser::Parse(const cv::Mat& image) {
   // --- edges: Canny, connected edge pixels, one box each ------------------------------------------
   cv::Mat edges, labels, stats, centroids;
   cv::Canny(gray, edges, 60, 160);
-  const int ncomp = cv::connectedComponentsWithStats(edges, labels, stats, centroids, 8, CV_32S);
+  // Components of edge pixels joined by the ink under them: Canny breaks a hairline stroke where its
+  // contrast dips (a 2's diagonal), the ink threshold does not.
+  const cv::Mat strokes = edges | ink;
+  const int ncomp = cv::connectedComponentsWithStats(strokes, labels, stats, centroids, 8, CV_32S);
+  std::vector<cv::Rect> pieces;
   std::vector<Box> boxes;
   for (int i = 1; i < ncomp; ++i) {
     const cv::Rect r(stats.at<int>(i, 0), stats.at<int>(i, 1), stats.at<int>(i, 2), stats.at<int>(i, 3));
     const int big = std::max(r.width, r.height);
     if (big >= options_.min_char_px && big <= options_.max_char_px) boxes.push_back({r});
+    else if (big >= 3 && big < options_.min_char_px) pieces.push_back(r);  // maybe part of a glyph
   }
   lap(out.timings.edges);
 
@@ -375,10 +501,17 @@ PlanParse PlanParser::Parse(const cv::Mat& image) {
       }
       if (!inside) kept.push_back(boxes[i]);
     }
-    boxes.swap(kept);
+    // Then glyph fragments are joined (after the inner rings are gone, so that a merged box never
+    // swallows a character as its "inner ring"), and what is still too small is dropped.
+    for (const Box& b : kept) pieces.push_back(b.r);
+    MergeGlyphFragments(pieces, options_.min_char_px, options_.max_char_px);
+    boxes.clear();
+    for (const cv::Rect& r : pieces) {
+      if (std::max(r.width, r.height) >= options_.min_char_px) boxes.push_back({r});
+    }
   }
-  std::vector<Group> groups = GroupCharacters(boxes, false, 3);
-  for (Group& g : GroupCharacters(boxes, true, 3)) groups.push_back(g);
+  std::vector<Group> groups = GroupCharacters(boxes, edges, false, 3);
+  for (Group& g : GroupCharacters(boxes, edges, true, 3)) groups.push_back(g);
   out.candidate_regions = static_cast<int>(groups.size());
   lap(out.timings.grouping);
 
@@ -399,7 +532,8 @@ PlanParse PlanParser::Parse(const cv::Mat& image) {
                                               : std::vector<int>{-1};
     for (int code : codes) {
       for (const bool thicken : {true, false}) {
-        const cv::Mat crop = PrepareCrop(gray, g, code, thicken);
+        bool thickened = false;
+        const cv::Mat crop = PrepareCrop(gray, g, code, thicken, &thickened);
         const OcrResult r = reader_->ReadLine(crop);
         const std::string room = RoomLabel(r.text), lm = room.empty() ? LandmarkKind(r.text) : "";
         const bool right_length = static_cast<int>(r.text.size()) == g.count;
@@ -411,7 +545,7 @@ PlanParse PlanParser::Parse(const cv::Mat& image) {
         if (score > best_score || (score == best_score && r.confidence > best.confidence)) {
           best = r, best_room = room, best_landmark = lm, best_score = score, best_exact = exact;
         }
-        if (best_score == 3) break;
+        if (best_score == 3 || (thicken && !thickened)) break;  // the plain crop would be the same
       }
       if (best_score == 3) break;
     }
@@ -505,6 +639,22 @@ PlanParse PlanParser::Parse(const cv::Mat& image) {
     const int c = surrounding(reads[i].g);
     room_comp[i] = c;
     if (c > 0) ++(room ? rooms_in : landmarks_in)[c];
+  }
+  {
+    // One stray "room number" read in the corridor (a misread symbol) would make the corridor a room
+    // and cost every door on the plan. A free space holding one label but far larger than the rooms
+    // that hold theirs (with enough rooms to tell) stays hallway space; its label keeps no door.
+    std::vector<double> areas;
+    for (int c = 1; c < nfree; ++c) {
+      if (rooms_in[c] == 1) areas.push_back(fstats.at<int>(c, cv::CC_STAT_AREA));
+    }
+    if (areas.size() >= 6) {
+      std::nth_element(areas.begin(), areas.begin() + areas.size() / 2, areas.end());
+      const double median = areas[areas.size() / 2];
+      for (int c = 1; c < nfree; ++c) {
+        if (rooms_in[c] == 1 && fstats.at<int>(c, cv::CC_STAT_AREA) > 6.0 * median) rooms_in[c] = 0;
+      }
+    }
   }
   double char_px = 0;  // typical room-number height: the plan's own yardstick
   {
