@@ -29,8 +29,8 @@ class OwningSimSource : public sensors::RgbdSource {
 };
 
 constexpr const char* kForms =
-    "expected sim:WORLD.xml:CAMERA, tum:DIR, fakenect:DIR, kinect[:N], openni2[:URI|FILE.oni] or a log "
-    "folder";
+    "expected sim:WORLD.xml:CAMERA, tum:DIR, fakenect:DIR, kinect[:N], openni2[:URI|FILE], oni:FILE, "
+    "a log folder or a FILE.oni";
 
 }  // namespace
 
@@ -80,11 +80,17 @@ std::unique_ptr<sensors::RgbdSource> OpenSource(const std::string& spec,
     }
     return std::make_unique<sensors::FreenectSource>(o);
   }
-  if (kind == "openni2") {  // untested backend: see openni2_source.h
+  if (kind == "openni2" || kind == "oni") {
+    if (kind == "oni" && !std::filesystem::is_regular_file(rest)) {
+      throw wf::InputError("--source \"" + spec + "\": " + (rest.empty() ? "expected oni:FILE" : rest + ": no such recording"));
+    }
     sensors::OpenNi2SourceOptions o;
     o.uri = rest;
     o.max_frames = options.max_frames;
     return std::make_unique<sensors::OpenNi2Source>(o);
+  }
+  if (spec.size() > 4 && spec.substr(spec.size() - 4) == ".oni" && std::filesystem::is_regular_file(spec)) {
+    return OpenSource("oni:" + spec, options);
   }
   if (colon == std::string::npos && std::filesystem::is_directory(spec)) {
     if (std::filesystem::exists(std::filesystem::path(spec) / "rgb.txt")) {

@@ -3,8 +3,10 @@
 //   tum:DIR                a TUM RGB-D log
 //   fakenect:DIR           a fakenect dump read directly (no libfreenect)
 //   kinect[:N]             the live Kinect v1 through libfreenect (or fakenect via LD_LIBRARY_PATH)
-//   openni2[:URI|FILE.oni] OpenNI2 device or recording (untested backend)
-// A bare DIR is taken as tum: when it holds rgb.txt and as fakenect: when it holds INDEX.txt.
+//   openni2[:URI|FILE]     an OpenNI2 device (live path untested here) or an .oni recording
+//   oni:FILE               an .oni recording played through OpenNI2 (must exist)
+// A bare DIR is taken as tum: when it holds rgb.txt and as fakenect: when it holds INDEX.txt; a bare
+// FILE.oni as oni:FILE.oni.
 #pragma once
 
 #include <memory>

@@ -1,4 +1,4 @@
-// `wayfinder sensors record`: copy any RGB-D source into a TUM log or a fakenect dump.
+// `wayfinder sensors record`: copy any RGB-D source into a TUM log, a fakenect dump or an .oni file.
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
@@ -9,6 +9,7 @@
 #include "scenarios/sensor_sources.h"
 #include "sensors/fakenect.h"
 #include "sensors/kinect_model.h"
+#include "sensors/oni_writer.h"
 #include "sensors/tum_log.h"
 
 namespace wfcli {
@@ -18,11 +19,12 @@ class SensorsRecordCommand : public Command {
  public:
   void Configure(CLI::App& app) override {
     app.add_option("--source", source_,
-                   "sim:WORLD.xml:CAMERA | tum:DIR | fakenect:DIR | kinect[:N]")
+                   "sim:WORLD.xml:CAMERA | tum:DIR | fakenect:DIR | kinect[:N] | oni:FILE")
         ->required();
-    app.add_option("--out", out_, "output folder")->required();
-    app.add_option("--format", format_, "tum or fakenect")
-        ->check(CLI::IsMember({"tum", "fakenect"}))
+    app.add_option("--out", out_, "output folder (oni: output file)")->required();
+    app.add_option("--format", format_,
+                   "tum, fakenect, or oni (an OpenNI recording any OpenNI2 application plays)")
+        ->check(CLI::IsMember({"tum", "fakenect", "oni"}))
         ->capture_default_str();
     app.add_option("--frames", frames_, "number of frames (0 = until the source ends)")
         ->capture_default_str();
@@ -46,8 +48,9 @@ class SensorsRecordCommand : public Command {
       source = std::make_unique<sensors::KinectModelSource>(
           std::move(source), sensors::KinectModelOptions{}, std::mt19937(seed_));
     }
-    const long n = format_ == "tum" ? sensors::RecordTum(*source, out_, frames_)
-                                    : sensors::RecordFakenect(*source, out_, frames_);
+    const long n = format_ == "tum"        ? sensors::RecordTum(*source, out_, frames_)
+                   : format_ == "fakenect" ? sensors::RecordFakenect(*source, out_, frames_)
+                                           : sensors::RecordOni(*source, out_, frames_);
     std::printf("recorded %ld frames of %s as %s into %s\n", n, source->name().c_str(),
                 format_.c_str(), out_.c_str());
     return 0;
@@ -63,7 +66,7 @@ class SensorsRecordCommand : public Command {
 }  // namespace
 
 WAYFINDER_COMMAND_GROUP("sensors", "RGB-D sources: record, inspect, compare with real Kinect data");
-WAYFINDER_COMMAND("sensors record", "copy an RGB-D source into a TUM log or a fakenect dump",
+WAYFINDER_COMMAND("sensors record", "copy an RGB-D source into a TUM log, a fakenect dump or an .oni file",
                   SensorsRecordCommand);
 
 }  // namespace wfcli
