@@ -5,11 +5,45 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <map>
+#include <mutex>
+#include <set>
+#include <tuple>
 
 #include "common/error.h"
 #include "sensors/oni_writer.h"
 
 namespace sensors {
+namespace {
+
+// OpenNI opens a URI once per process and shares that one player among everyone who opens it, so two
+// sources on one recording would steal each other's frames. Each source on a recording gets its own
+// spelling of the path instead ("/dir/rec.oni", "/dir/./rec.oni", ...): its own player.
+class RecordingAliases {
+ public:
+  static std::pair<std::string, int> Acquire(const std::string& path) {
+    const std::filesystem::path p = std::filesystem::absolute(path).lexically_normal();
+    std::lock_guard<std::mutex> lock(mu_);
+    std::set<int>& used = used_[p.string()];
+    int slot = 0;
+    while (used.count(slot)) ++slot;
+    used.insert(slot);
+    std::string dir = p.parent_path().string();
+    for (int i = 0; i < slot; ++i) dir += "/.";
+    return {dir + "/" + p.filename().string(), slot};
+  }
+  static void Release(const std::string& path, int slot) {
+    const std::filesystem::path p = std::filesystem::absolute(path).lexically_normal();
+    std::lock_guard<std::mutex> lock(mu_);
+    used_[p.string()].erase(slot);
+  }
+
+ private:
+  static inline std::mutex mu_;
+  static inline std::map<std::string, std::set<int>> used_;
+};
+
+}  // namespace
 
 struct OpenNi2Source::Impl {
   OpenNi2SourceOptions options;
@@ -22,6 +56,8 @@ struct OpenNi2Source::Impl {
   long frames = 0;               // frames handed out
   long depth_read = 0;           // depth frames read from OpenNI
   cv::Mat last_rgb;
+  std::string open_uri;  // what OpenNI was given (a recording: a per-source alias of its path)
+  int alias_slot = -1;
 
   std::string Where() const { return options.uri.empty() ? std::string("any device") : options.uri; }
   [[noreturn]] void FailDevice(const std::string& what) const {
@@ -42,6 +78,10 @@ struct OpenNi2Source::Impl {
     device.close();
     open = false;
   }
+  void ReleaseAlias() {
+    if (alias_slot >= 0) RecordingAliases::Release(options.uri, alias_slot);
+    alias_slot = -1;
+  }
 };
 
 OpenNi2Source::OpenNi2Source(const OpenNi2SourceOptions& options) : impl_(std::make_unique<Impl>()) {
@@ -54,16 +94,21 @@ OpenNi2Source::OpenNi2Source(const OpenNi2SourceOptions& options) : impl_(std::m
   if (!options.uri.empty() && std::filesystem::exists(options.uri)) {
     m.playback = true;
     InspectOniFile(options.uri);
-  } else if (options.uri.size() > 4 && options.uri.substr(options.uri.size() - 4) == ".oni") {
+    std::tie(m.open_uri, m.alias_slot) = RecordingAliases::Acquire(options.uri);
+  } else {
+    m.open_uri = options.uri;
+  }
+  if (!m.playback && options.uri.size() > 4 && options.uri.substr(options.uri.size() - 4) == ".oni") {
     throw wf::InputError("openni2: " + options.uri + ": no such recording");
   }
   if (openni::OpenNI::initialize() != openni::STATUS_OK) {
+    m.ReleaseAlias();
     throw wf::EnvironmentError(std::string("openni2: cannot initialise OpenNI: ") +
                                openni::OpenNI::getExtendedError());
   }
   m.initialized = true;
   try {
-    if (m.device.open(options.uri.empty() ? openni::ANY_DEVICE : options.uri.c_str()) !=
+    if (m.device.open(m.open_uri.empty() ? openni::ANY_DEVICE : m.open_uri.c_str()) !=
         openni::STATUS_OK) {
       m.FailDevice(m.playback ? "OpenNI cannot play this file" : "cannot open");
     }
@@ -130,6 +175,7 @@ OpenNi2Source::OpenNi2Source(const OpenNi2SourceOptions& options) : impl_(std::m
     }
   } catch (...) {
     m.Close();
+    m.ReleaseAlias();
     openni::OpenNI::shutdown();
     throw;
   }
@@ -137,6 +183,7 @@ OpenNi2Source::OpenNi2Source(const OpenNi2SourceOptions& options) : impl_(std::m
 
 OpenNi2Source::~OpenNi2Source() {
   impl_->Close();
+  impl_->ReleaseAlias();
   if (impl_->initialized) openni::OpenNI::shutdown();
 }
 

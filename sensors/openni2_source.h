@@ -17,8 +17,8 @@
 // recording's clock. Intrinsics: from the colour stream's fields of view, principal point at the image
 // centre ((W - 1) / 2, (H - 1) / 2): OpenNI does not carry one. Depth: millimetres / 1000, 0 = none.
 //
-// OpenNI opens a URI once per process: two sources on the same recording share one player, and each
-// sees the frames the other has asked for. Read them one after the other, or copy the file.
+// OpenNI opens a URI once per process and shares its player; each source on a recording therefore opens
+// it under its own spelling of the path ("dir/./rec.oni"), so sources on one file play independently.
 // Errors: wf::InputError for a recording that is missing, unreadable or not playable; wf::EnvironmentError
 // with OpenNI's message for a device that cannot be opened or stops delivering. Not thread-safe.
 #pragma once

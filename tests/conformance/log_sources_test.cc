@@ -1,10 +1,13 @@
 // Conformance of the recorded-log sources: TUM (written here, and the shared fr1/xyz), fakenect dumps
-// (written here, and the shared Kinect recording), and the Kinect model decorator over them.
+// (written here, and the shared Kinect recording), an .oni recording written here and played through
+// OpenNI2 (libOniFile), and the Kinect model decorator over them.
 #include <map>
 #include <random>
 
 #include "sensors/fakenect.h"
 #include "sensors/kinect_model.h"
+#include "sensors/oni_writer.h"
+#include "sensors/openni2_source.h"
 #include "sensors/tum_log.h"
 #include "tests/conformance/conformance.h"
 #include "tests/support/test_support.h"
@@ -44,6 +47,8 @@ std::filesystem::path WrittenLog(const std::string& format) {
     SceneSource scene(6);
     if (format == "tum") {
       sensors::RecordTum(scene, dir);
+    } else if (format == "oni") {
+      sensors::RecordOni(scene, dir / "scene.oni");
     } else {
       sensors::RecordFakenect(scene, dir);
     }
@@ -91,6 +96,13 @@ std::vector<SourceCase> Cases() {
          return std::make_unique<sensors::FakenectDumpSource>(d);
        },
        20},
+      {"oni_written_via_openni2",
+       [](std::string*) -> std::unique_ptr<sensors::RgbdSource> {
+         sensors::OpenNi2SourceOptions o;
+         o.uri = (WrittenLog("oni") / "scene.oni").string();
+         return std::make_unique<sensors::OpenNi2Source>(o);
+       },
+       6},
   };
 }
 

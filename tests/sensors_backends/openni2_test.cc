@@ -142,6 +142,23 @@ INSTANTIATE_TEST_SUITE_P(Codecs, OniPlayback,
                                   std::to_string(info.param.height);
                          });
 
+// OpenNI shares one player per URI; each source must still see every frame, whatever the other reads.
+TEST(OpenNi2Source, TwoSourcesOnOneRecordingPlayIndependently) {
+  PatternSource s(6, 160, 120);
+  const auto path = wftest::FreshTempDir("oni_two") / "six.oni";
+  RecordOni(s, path);
+  OpenNi2SourceOptions o;
+  o.uri = path.string();
+  OpenNi2Source a(o), b(o);
+  const auto fa = AllFrames(a);
+  const auto fb = AllFrames(b);
+  ASSERT_EQ(fa.size(), 6u);
+  ASSERT_EQ(fb.size(), 6u);
+  for (size_t i = 0; i < 6; ++i) EXPECT_EQ(fa[i].timestamp, fb[i].timestamp);
+  OpenNi2Source c(o);  // a slot freed by an ended or destroyed source is reused
+  EXPECT_EQ(AllFrames(c).size(), 6u);
+}
+
 TEST(OpenNi2Source, MaxFramesStopsEarly) {
   PatternSource s(5, 160, 120);
   const auto path = wftest::FreshTempDir("oni_max") / "five.oni";
