@@ -116,9 +116,14 @@ OpenNi2Source::OpenNi2Source(const OpenNi2SourceOptions& options) : impl_(std::m
     m.playback = m.device.isFile();
     if (m.playback) {
       openni::PlaybackControl* pc = m.device.getPlaybackControl();
-      if (!pc || pc->setRepeatEnabled(false) != openni::STATUS_OK ||
+      // Repeat stays on although the stream ends after the recorded frame count: without repeat,
+      // libOniFile's player thread spins over the closed file after its End record, walking its
+      // stream list unlocked, and destroying the streams then races with it (a crash seen here about
+      // once in six runs). With repeat it rewinds and waits for the next manual trigger, which never
+      // comes.
+      if (!pc || pc->setRepeatEnabled(true) != openni::STATUS_OK ||
           pc->setSpeed(-1.0f) != openni::STATUS_OK) {
-        m.FailDevice("cannot set manual playback without repeat");
+        m.FailDevice("cannot set manual playback");
       }
     }
     if (!m.device.hasSensor(openni::SENSOR_DEPTH) || !m.device.hasSensor(openni::SENSOR_COLOR)) {

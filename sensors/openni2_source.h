@@ -7,9 +7,10 @@
 // (IMAGE_REGISTRATION_DEPTH_TO_COLOR) when supported, colour RGB888, both 640x480.
 // Playback: the recording's own modes (depth DEPTH_1_MM or DEPTH_100_UM, colour RGB888, equal sizes),
 // played in OpenNI's "manual" speed (-1: a frame is read from the file only when this source asks for
-// one, so playback is as fast as the consumer and no frame is dropped) with repeat off. The file is
-// first walked by InspectOniFile, so a truncated or corrupt recording is an InputError naming the file
-// and byte offset before OpenNI reads it. The stream ends after the depth stream's recorded frame count.
+// one, so playback is as fast as the consumer and no frame is dropped). The file is first walked by
+// InspectOniFile, so a truncated or corrupt recording is an InputError naming the file and byte offset
+// before OpenNI reads it. The stream ends after the depth stream's recorded frame count (OpenNI's
+// repeat stays on, see the .cc: the source never asks for the replay).
 //
 // Each frame pairs a depth frame with the latest colour frame read before it (a recording written by
 // OniWriter stores frame N's colour just before its depth, with the same timestamp; a frame that comes
