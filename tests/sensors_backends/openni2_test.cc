@@ -260,6 +260,31 @@ TEST(OniWriter, RejectsFramesThatBreakTheFormat) {
   EXPECT_THROW(OniWriter(dir / "no/such/folder/x.oni"), wf::InputError);
 }
 
+std::string Line(const std::string& out, const std::string& key) {
+  const size_t at = out.find(key);
+  return at == std::string::npos ? std::string() : out.substr(at, out.find('\n', at) - at);
+}
+
+// Real Kinect frames (TUM fr1/xyz) as .oni: OpenNI hands back the same statistics as the log itself
+// (its depth is in 1/5000 m, whole millimetres in the .oni: no pixel changes between valid and missing).
+TEST(OpenNi2Cli, SharedTumLogAsOniKeepsItsStatistics) {
+  WF_REQUIRE_SHARED_DATA("tum_fr1_xyz");
+  const auto tum = (wftest::SharedDataDir() / "tum_fr1_xyz").string();
+  const auto oni = (wftest::FreshTempDir("oni_fr1") / "fr1_xyz.oni").string();
+  auto r = wftest::RunWayfinder({"sensors", "record", "--source", "tum:" + tum, "--format", "oni",
+                                 "--out", oni});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto played = wftest::RunWayfinder({"sensors", "info", "oni:" + oni});
+  const auto direct = wftest::RunWayfinder({"sensors", "info", "tum:" + tum});
+  ASSERT_EQ(played.exit_code, 0) << played.err;
+  ASSERT_EQ(direct.exit_code, 0) << direct.err;
+  for (const char* key : {"intrinsics", "rate", "missing", "depth "}) {
+    EXPECT_FALSE(Line(played.out, key).empty()) << played.out;
+    EXPECT_EQ(Line(played.out, key), Line(direct.out, key));
+  }
+  EXPECT_NE(played.out.find("frames      32 read"), std::string::npos) << played.out;
+}
+
 TEST(OpenNi2Cli, RecordAsOniThenInspect) {
   const auto dir = wftest::FreshTempDir("oni_cli");
   PatternSource s(3, 320, 240);
@@ -275,6 +300,9 @@ TEST(OpenNi2Cli, RecordAsOniThenInspect) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("320x240"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("frames      3 read"), std::string::npos) << r.out;
+  const auto from_tum = wftest::RunWayfinder({"sensors", "info", "tum:" + (dir / "tum").string()});
+  ASSERT_EQ(from_tum.exit_code, 0) << from_tum.err;
+  EXPECT_EQ(Line(r.out, "rate"), Line(from_tum.out, "rate"));
   r = wftest::RunWayfinder({"sensors", "info", oni});  // a bare FILE.oni is a recording too
   ASSERT_EQ(r.exit_code, 0) << r.err;
   r = wftest::RunWayfinder({"sensors", "info", "oni:" + (dir / "missing.oni").string()});
