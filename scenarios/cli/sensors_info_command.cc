@@ -15,7 +15,7 @@ namespace {
 class SensorsInfoCommand : public Command {
  public:
   void Configure(CLI::App& app) override {
-    app.add_option("source", source_, "sim:WORLD.xml:CAMERA | tum:DIR | fakenect:DIR | kinect[:N]")
+    app.add_option("source", source_, "sim:WORLD.xml:CAMERA | tum:DIR | fakenect:DIR | kinect[:N] | oni:FILE")
         ->required();
     app.add_option("--frames", frames_, "read at most this many frames")->capture_default_str();
   }
