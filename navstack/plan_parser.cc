@@ -383,6 +383,13 @@ void PlanParseOptions::Validate() const {
   if (!(max_deskew_deg >= 0.0 && max_deskew_deg <= 30.0)) {
     throw wf::InputError("plan.max_deskew_deg = " + std::to_string(max_deskew_deg) + ": must be in [0, 30]");
   }
+  if (!(min_ocr_confidence >= 0.0f && min_ocr_confidence <= 100.0f)) {
+    throw wf::InputError("plan.min_ocr_confidence = " + std::to_string(min_ocr_confidence) + ": must be in [0, 100]");
+  }
+  if (!(sure_ocr_confidence >= min_ocr_confidence && sure_ocr_confidence <= 100.0f)) {
+    throw wf::InputError("plan.sure_ocr_confidence = " + std::to_string(sure_ocr_confidence) +
+                         ": must be in [min_ocr_confidence, 100]");
+  }
   ocr.Validate();
 }
 
@@ -528,6 +535,10 @@ PlanParse PlanParser::Parse(const cv::Mat& image) {
     std::string best_room, best_landmark;
     int best_score = -1;
     bool best_exact = false;
+    // A valid reading tesseract is sure of ends the search early: more variants (the plain crop, the
+    // other rotation of vertical text) would only cost OCR time (landmark words rarely have one
+    // character per box, so they never reach score 3).
+    auto sure = [&] { return best_score >= 2 && best.confidence >= options_.sure_ocr_confidence; };
     const std::vector<int> codes = g.vertical ? std::vector<int>{cv::ROTATE_90_CLOCKWISE, cv::ROTATE_90_COUNTERCLOCKWISE}
                                               : std::vector<int>{-1};
     for (int code : codes) {
@@ -545,9 +556,9 @@ PlanParse PlanParser::Parse(const cv::Mat& image) {
         if (score > best_score || (score == best_score && r.confidence > best.confidence)) {
           best = r, best_room = room, best_landmark = lm, best_score = score, best_exact = exact;
         }
-        if (best_score == 3 || (thicken && !thickened)) break;  // the plain crop would be the same
+        if (best_score == 3 || sure() || (thicken && !thickened)) break;  // the plain crop would be the same
       }
-      if (best_score == 3) break;
+      if (best_score == 3 || sure()) break;
     }
     Read rd{g, {}};
     rd.t.confidence = best.confidence;

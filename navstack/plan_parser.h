@@ -33,7 +33,8 @@ struct PlanParseOptions {
   int max_char_px = 120;
   double max_deskew_deg = 8.0;   // rotations beyond this are left alone
   bool rectify_sheet = true;     // a photographed sheet (bright quad on a darker background) is warped flat
-  float min_ocr_confidence = 40.0f;
+  float min_ocr_confidence = 40.0f;   // [0, 100]: below it a reading counts only when exact
+  float sure_ocr_confidence = 90.0f;  // [min_ocr_confidence, 100]: a valid reading this sure ends the search
   OcrOptions ocr;
   void Validate() const;  // throws wf::InputError naming the field, e.g. plan.min_char_px
 };
