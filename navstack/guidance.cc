@@ -3,6 +3,7 @@
 #include <chrono>
 #include <algorithm>
 #include <cmath>
+#include <functional>
 
 #include "common/error.h"
 
@@ -48,6 +49,17 @@ void GuidanceOptions::Validate() const {
   if (!(corridor_gate_m >= 0)) fail("corridor_gate_m", corridor_gate_m, ">= 0");
   if (!(obstacle_met_m > 0 && obstacle_met_m <= 10)) fail("obstacle_met_m", obstacle_met_m, "in (0, 10]");
   if (!(stuck_s > 0 && stuck_s <= 600)) fail("stuck_s", stuck_s, "in (0, 600]");
+  if (!(stuck_recover_s > 0 && stuck_recover_s <= stuck_s)) fail("stuck_recover_s", stuck_recover_s, "in (0, stuck_s]");
+  if (!(stuck_move_m > 0 && stuck_move_m <= 5)) fail("stuck_move_m", stuck_move_m, "in (0, 5]");
+  if (!(recover_s > 0 && recover_s <= 30)) fail("recover_s", recover_s, "in (0, 30]");
+  if (!(wall_margin_m >= 0 && wall_margin_m <= 1)) fail("wall_margin_m", wall_margin_m, "in [0, 1]");
+  if (!(wall_look_m > 0 && wall_look_m <= 10)) fail("wall_look_m", wall_look_m, "in (0, 10]");
+  if (!(memory_s >= 0 && memory_s <= 30)) fail("memory_s", memory_s, "in [0, 30]");
+  if (!(lane_look_m > 0 && lane_look_m <= 10)) fail("lane_look_m", lane_look_m, "in (0, 10]");
+  if (!(pass_margin_m >= 0 && pass_margin_m <= 2)) fail("pass_margin_m", pass_margin_m, "in [0, 2]");
+  if (!(arrive_slack_m >= 0 && arrive_slack_m <= 2)) fail("arrive_slack_m", arrive_slack_m, "in [0, 2]");
+  if (!(caution_m >= 0 && caution_m <= 10)) fail("caution_m", caution_m, "in [0, 10]");
+  if (!(door_check_m >= 0 && door_check_m <= 10)) fail("door_check_m", door_check_m, "in [0, 10]");
   model.Validate();
   prediction.Validate();
 }
@@ -60,8 +72,83 @@ Guidance::Guidance(std::vector<GuidanceGoal> goals, std::vector<GuidanceLandmark
 }
 
 namespace {
+
 double Heading(const Eigen::Vector2d& v) { return std::atan2(v.y(), v.x()); }
+Eigen::Vector2d Unit(double heading_rad) { return {std::cos(heading_rad), std::sin(heading_rad)}; }
+Eigen::Vector2d LeftOf(const Eigen::Vector2d& u) { return {-u.y(), u.x()}; }
+
+// The point of segment a-b nearest p.
+Eigen::Vector2d Nearest(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& p) {
+  const Eigen::Vector2d ab = b - a;
+  const double t = ab.squaredNorm() > 1e-12 ? std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
+  return a + t * ab;
+}
+
 }  // namespace
+
+
+void Guidance::Remember(const std::vector<PerceivedObstacle>& obstacles, std::chrono::nanoseconds now) {
+  // One entry per 0.2 m cell of the world plane (the latest sighting wins), so that a wall seen on
+  // many frames is one set of circles and memory stays bounded by the area seen.
+  const auto expired = [&](const Seen& s) {
+    return std::chrono::duration<double>(now - s.time).count() > options_.memory_s;
+  };
+  memory_.erase(std::remove_if(memory_.begin(), memory_.end(), expired), memory_.end());
+  for (const PerceivedObstacle& o : obstacles) {
+    const bool wall = o.component_extent_m > options_.max_object_extent_m;
+    Seen seen{o.circle, wall, now};
+    bool merged = false;
+    for (Seen& m : memory_) {
+      const double d = (m.circle.position_m - o.circle.position_m).norm();
+      if (wall || m.wall) {
+        if (wall == m.wall && d < 0.2) { m = seen; merged = true; break; }
+        continue;
+      }
+      // Objects: the faces of one object seen from different places overlap; they become one circle
+      // round both (while it stays object-sized), so that an object is one term of the prediction.
+      if (d < m.circle.radius_m + o.circle.radius_m) {
+        const double r = 0.5 * (d + m.circle.radius_m + o.circle.radius_m);
+        if (d < 1e-9 || r <= std::max(m.circle.radius_m, o.circle.radius_m)) {
+          if (o.circle.radius_m >= m.circle.radius_m) m.circle = o.circle;
+        } else if (r <= 0.5 * options_.max_object_extent_m) {
+          const Eigen::Vector2d u = (o.circle.position_m - m.circle.position_m) / d;
+          m.circle.position_m = m.circle.position_m + (r - m.circle.radius_m) * u;
+          m.circle.radius_m = r;
+        } else {
+          m.circle = o.circle;
+        }
+        m.time = now;
+        merged = true;
+        break;
+      }
+    }
+    if (!merged) memory_.push_back(seen);
+  }
+}
+
+double Guidance::KeepOffWalls(const Eigen::Vector2d& p, double heading_rad,
+                              const std::vector<Obstacle>& passing) const {
+  // Along the cued line: for every remembered circle beside it (not dead ahead: that is an object
+  // in the way, or the wall a turn is made at) that the body would pass closer than the margin, the
+  // shortfall; the cue turns away by the larger shortfall on each side, the two sides netted.
+  const Eigen::Vector2d u = Unit(heading_rad), n = LeftOf(u);
+  double from_left = 0, from_right = 0;
+  for (const Seen& m : memory_) {
+    const Eigen::Vector2d r = m.circle.position_m - p;
+    const double along = r.dot(u), lateral = r.dot(n);
+    if (along < -0.3 || along > options_.wall_look_m) continue;
+    if (std::abs(lateral) < 0.5 * m.circle.radius_m) continue;
+    bool passed_object = false;
+    for (const Obstacle& o : passing) passed_object |= (o.position_m - m.circle.position_m).norm() < o.radius_m;
+    if (passed_object && along > 0.3) continue;  // ahead: the pass point already keeps it off
+    const double gap = std::abs(lateral) - m.circle.radius_m - options_.body_radius_m;
+    const double need = options_.wall_margin_m - gap;
+    if (need <= 0) continue;
+    (lateral > 0 ? from_left : from_right) = std::max(lateral > 0 ? from_left : from_right, need);
+  }
+  const double net = std::clamp(from_right - from_left, -0.6, 0.6);  // > 0: turn left
+  return WrapAngle(heading_rad + std::atan2(net, 1.0));
+}
 
 GuidanceStep Guidance::Update(const PoseEstimate& pose, const std::vector<PerceivedObstacle>& obstacles,
                               std::chrono::nanoseconds now) {
@@ -80,17 +167,20 @@ GuidanceStep Guidance::Update(const PoseEstimate& pose, const std::vector<Percei
     step.goal_m = goals_[goal_].position_m;
     return step;
   }
+  Remember(obstacles, now);
   // The first frame: begin at the end of the route leg nearest the walker (the route starts at the
-  // start label's node, which may be behind the walker or inside a room); near-ties go to the later leg.
+  // start label's node, which may be behind the walker or inside a room); near-ties go to the later
+  // leg. A walker away from that leg (the leg starts at a door in a wall, say) walks from where they
+  // are, not back onto a line that hugs the wall.
   if (!started_) {
     started_ = true;
     double best = 1e18;
     for (size_t i = 0; i + 1 < goals_.size(); ++i) {
-      const Eigen::Vector2d a = goals_[i].position_m, ab = goals_[i + 1].position_m - a;
-      const double t = ab.squaredNorm() > 0 ? std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
-      const double d = (a + t * ab - p).norm();
+      const double d = (Nearest(goals_[i].position_m, goals_[i + 1].position_m, p) - p).norm();
       if (d <= best + 0.3) { best = std::min(best, d); goal_ = i + 1; }
     }
+    leg_start_m_ = goal_ > 0 ? goals_[goal_ - 1].position_m : p;
+    if (goal_ > 0 && (Nearest(leg_start_m_, goals_[goal_].position_m, p) - p).norm() > 0.5) leg_start_m_ = p;
     best_since_ = now;
   }
   // Advance through reached instant goals.
@@ -105,6 +195,7 @@ GuidanceStep Guidance::Update(const PoseEstimate& pose, const std::vector<Percei
   };
   while (goal_ + 1 < goals_.size() && (goals_[goal_].position_m - p).norm() < reach(goal_)) {
     const double turn = turn_at(goal_);
+    leg_start_m_ = goals_[goal_].position_m;
     ++goal_;
     step.events.push_back(Announce(Outcome::kInstantGoalReached, goals_[goal_].what));
     if (turn > options_.sharp_turn_deg * M_PI / 180.0) {
@@ -112,17 +203,33 @@ GuidanceStep Guidance::Update(const PoseEstimate& pose, const std::vector<Percei
       halt_since_ = now;
     }
     best_goal_distance_m_ = 1e18;
+    pass_object_m_.reset();
+    recover_until_.reset();
+    door_closed_frames_ = 0;
   }
   const GuidanceGoal& goal = goals_[goal_];
   const double d_goal = (goal.position_m - p).norm();
+  const bool last_goal = goal_ + 1 == goals_.size();
   step.goal_index = static_cast<int>(goal_);
   step.goal_m = goal.position_m;
-  if (goal_ + 1 == goals_.size() && d_goal < options_.arrive_m) {
-    arrived_ = true;
-    const std::string& what = goal.what;
-    step.events.push_back(Announce(Outcome::kArrived, what.rfind("arrive at ", 0) == 0 ? what.substr(10) : what));
+  // Arrival: stop inside arrive_m; announce once the walker stands still close enough. A walker who
+  // stopped beyond (a late reaction carried them past) is guided back.
+  if (last_goal && !settling_ && d_goal < options_.arrive_m) settling_ = true;
+  if (settling_) {
     step.request.stop = true;
-    return step;
+    if (speed_mps < 0.05) {
+      if (d_goal < options_.arrive_m + options_.arrive_slack_m) {
+        arrived_ = true;
+        const std::string& what = goal.what;
+        step.events.push_back(
+            Announce(Outcome::kArrived, what.rfind("arrive at ", 0) == 0 ? what.substr(10) : what));
+        return step;
+      }
+      settling_ = false;
+      step.request.stop = false;
+    } else {
+      return step;
+    }
   }
   // Landmarks passed: progress along the route is the goal's along distance minus what is left.
   const double along_m = goal.along_m - d_goal;
@@ -146,54 +253,185 @@ GuidanceStep Guidance::Update(const PoseEstimate& pose, const std::vector<Percei
     step.request.stop = true;
     return step;
   }
-  // Pure pursuit: the walker is steered to a carrot `carrot_m` ahead of its projection on the current
-  // leg (previous goal -> goal), so that sideways drift is corrected, not only the bearing to the goal.
-  Eigen::Vector2d target = goal.position_m;
-  if (goal_ > 0) {
-    const Eigen::Vector2d a = goals_[goal_ - 1].position_m, ab = goal.position_m - a;
-    const double len = ab.norm();
-    if (len > 1e-6) {
-      const double t = std::clamp((p - a).dot(ab) / len, 0.0, len);
-      target = t + options_.carrot_m >= len ? goal.position_m : Eigen::Vector2d(a + (t + options_.carrot_m) / len * ab);
+  // A door ahead that is walled up: seen from in front of it, its centre and both sides of it are
+  // covered by wall (an open door leaves at least its middle free). Held for a third of a second.
+  if (goal.what.rfind("door of", 0) == 0 && d_goal < options_.door_check_m && goal_ + 1 < goals_.size()) {
+    const Eigen::Vector2d axis = (goals_[goal_ + 1].position_m - goal.position_m).normalized();
+    const Eigen::Vector2d across = LeftOf(axis);
+    const double bearing = std::abs(WrapAngle(Heading(goal.position_m - p) - pose.heading_rad));
+    auto covered = [&](const Eigen::Vector2d& q) {
+      for (const PerceivedObstacle& o : obstacles) {
+        if ((o.circle.position_m - q).norm() < o.circle.radius_m) return true;
+      }
+      return false;
+    };
+    const bool closed = bearing < 20.0 * M_PI / 180.0 && covered(goal.position_m) &&
+                        covered(goal.position_m + 0.2 * across) && covered(goal.position_m - 0.2 * across);
+    door_closed_frames_ = closed ? door_closed_frames_ + 1 : 0;
+    if (door_closed_frames_ >= 10) {
+      failed_ = true;
+      step.events.push_back(Announce(Outcome::kNoRoute, "The " + goal.what + " is closed."));
+      step.request.stop = true;
+      return step;
     }
   }
-  const double d_target = (target - p).norm();
-  // Obstacles in the way: near the segment from the walker to the goal.
-  const Eigen::Vector2d dir = (goal.position_m - p) / std::max(d_goal, 1e-9);
+  // Pure pursuit: the walker is steered to a carrot `carrot_m` ahead of its projection on the current
+  // leg (leg start -> goal), so that sideways drift is corrected, not only the bearing to the goal.
+  Eigen::Vector2d target = goal.position_m;
+  const Eigen::Vector2d a = leg_start_m_, ab = goal.position_m - a;
+  const double len = ab.norm();
+  if (len > 1e-6) {
+    const double t = std::clamp((p - a).dot(ab) / len, 0.0, len);
+    target = t + options_.carrot_m >= len ? goal.position_m : Eigen::Vector2d(a + (t + options_.carrot_m) / len * ab);
+  }
+  // Objects in the way (walls are long components; the route keeps to the corridor, so only objects
+  // are steered round): remembered ones near the segment from the walker to the goal.
+  const Eigen::Vector2d dir = (goal.position_m - p) / std::max(d_goal, 1e-9), left = LeftOf(dir);
+  // Remembered objects are grouped (circles touching or overlapping: the faces of one object, cut
+  // into pieces, seen from several places) into one circle round each group. A piece whose centre
+  // lies inside a remembered wall circle is that wall, seen in part.
+  std::vector<Obstacle> objects, others;
+  {
+    std::vector<const Obstacle*> pieces;
+    for (const Seen& m : memory_) {
+      if (m.wall) { others.push_back(m.circle); continue; }
+      bool in_wall = false;
+      for (const Seen& w : memory_) {
+        in_wall |= w.wall && (w.circle.position_m - m.circle.position_m).norm() < w.circle.radius_m;
+      }
+      if (in_wall) others.push_back(m.circle); else pieces.push_back(&m.circle);
+    }
+    const int n = static_cast<int>(pieces.size());
+    std::vector<int> group(n);
+    for (int i = 0; i < n; ++i) group[i] = i;
+    std::function<int(int)> root = [&](int i) { return group[i] == i ? i : group[i] = root(group[i]); };
+    for (int i = 0; i < n; ++i) {
+      for (int j = i + 1; j < n; ++j) {
+        if ((pieces[i]->position_m - pieces[j]->position_m).norm() < pieces[i]->radius_m + pieces[j]->radius_m + 0.1) {
+          group[root(i)] = root(j);
+        }
+      }
+    }
+    for (int g = 0; g < n; ++g) {
+      if (root(g) != g) continue;
+      Eigen::Vector2d c = Eigen::Vector2d::Zero();
+      int count = 0;
+      for (int i = 0; i < n; ++i) {
+        if (root(i) == g) { c += pieces[i]->position_m; ++count; }
+      }
+      c /= count;
+      double r = 0;
+      for (int i = 0; i < n; ++i) {
+        if (root(i) == g) r = std::max(r, (pieces[i]->position_m - c).norm() + pieces[i]->radius_m);
+      }
+      objects.push_back({c, r});
+    }
+  }
+  // In the way means reaching into the body's sweep along the leg (the route's line, which keeps to
+  // the middle of the corridor), not along the walker's own line: a walker who has moved over to
+  // pass an object would otherwise find the wall beside them in the way.
+  const Eigen::Vector2d leg_dir = len > 1e-6 ? Eigen::Vector2d(ab / len) : dir;
   std::vector<Obstacle> in_way;
-  double nearest_m = 1e18, nearest_lateral = 0;
-  for (const PerceivedObstacle& o : obstacles) {
-    const Eigen::Vector2d r = o.circle.position_m - p;
-    const double along = r.dot(dir), lateral = dir.x() * r.y() - dir.y() * r.x();
-    if (along <= 0 || along > d_goal) continue;
-    // Walls are long components; the route keeps to the corridor, so only objects are steered round.
-    if (o.component_extent_m > options_.max_object_extent_m) continue;
-    if (std::abs(lateral) > o.circle.radius_m + options_.body_radius_m + options_.corridor_gate_m) continue;
-    in_way.push_back(o.circle);
-    if (o.distance_m < nearest_m) { nearest_m = o.distance_m; nearest_lateral = lateral; }
+  std::optional<Obstacle> ahead;
+  double ahead_along = 1e18;
+  for (const Obstacle& o : objects) {
+    const Eigen::Vector2d r = o.position_m - p;
+    const double along = r.dot(dir);
+    const double off_leg = std::abs((o.position_m - a).dot(LeftOf(leg_dir)));
+    if (along <= -0.3 || along > d_goal || off_leg > o.radius_m + options_.body_radius_m + options_.corridor_gate_m) {
+      others.push_back(o);
+      continue;
+    }
+    in_way.push_back(o);
+    if (along > 0 && along < ahead_along) { ahead_along = along; ahead = o; }
   }
   step.obstacles_in_way = static_cast<int>(in_way.size());
+  // The side round the nearest object ahead: the wider free gap between it and what lies beside it.
+  std::optional<Eigen::Vector2d> pass_point;
+  if (ahead) {
+    const Eigen::Vector2d rc = ahead->position_m - p;
+    const double oa = rc.dot(dir), ol = rc.dot(left), orad = ahead->radius_m;
+    double gap[2] = {3.0, 3.0};  // [0] right, [1] left
+    auto narrow = [&](const Obstacle& w) {
+      const Eigen::Vector2d r = w.position_m - p;
+      const double wa = r.dot(dir), wl = r.dot(left);
+      if (std::abs(wa - oa) > orad + w.radius_m + 0.2) return;
+      const double g = std::abs(wl - ol) - w.radius_m - orad;
+      double& side_gap = gap[wl > ol ? 1 : 0];
+      side_gap = std::min(side_gap, g);
+    };
+    for (const Obstacle& w : others) narrow(w);
+    for (const Obstacle& w : in_way) {
+      if ((w.position_m - ahead->position_m).norm() > 1e-9) narrow(w);
+    }
+    int side = gap[1] >= gap[0] ? 1 : -1;
+    if (pass_object_m_ && (*pass_object_m_ - ahead->position_m).norm() < 0.6 && pass_side_ != 0) {
+      const double kept = gap[pass_side_ > 0 ? 1 : 0], other = gap[pass_side_ > 0 ? 0 : 1];
+      side = other > kept + 0.25 ? -pass_side_ : pass_side_;
+    }
+    pass_object_m_ = ahead->position_m;
+    pass_side_ = side;
+    const double g = gap[side > 0 ? 1 : 0];
+    const double off = orad + std::clamp(0.5 * g, options_.body_radius_m + 0.05,
+                                         options_.body_radius_m + options_.pass_margin_m);
+    pass_point = ahead->position_m + side * off * left;
+    // The walker moves over to the pass lane early: the aim is a point `lane_look_m` ahead on the
+    // line through the pass point along the way to the goal. The belt is silent for small errors, so
+    // a far aim would leave the shift until too late.
+    if (oa - orad > 0.3) {
+      const double lane = (*pass_point - p).dot(left);
+      const double look = std::min(options_.lane_look_m, oa);
+      pass_point = p + look * dir + lane * left;
+    }
+  }
   const auto t0 = std::chrono::steady_clock::now();
   WalkerState start;
   start.position_m = p;
   start.heading_rad = pose.heading_rad;
   start.speed_mps = speed_mps;
   double cue_heading = Heading(target - p);
-  (void)d_target;
   if (!in_way.empty()) {
-    const PathPrediction pred = PredictPath(model_, start, goal.position_m, in_way, options_.prediction);
+    // The pass point is aimed at until the walker is abreast of the object; then the goal, with the
+    // object still in the prediction.
+    const bool via = pass_point.has_value();
+    const PathPrediction pred =
+        PredictPath(model_, start, via ? *pass_point : goal.position_m, in_way, options_.prediction);
     cue_heading = pred.cue_heading_rad;
     step.predicted = true;
   }
   step.prediction_ms = std::chrono::steady_clock::now() - t0;
-  if (!in_way.empty() && nearest_m < options_.obstacle_met_m &&
+  if (ahead && ahead_along - ahead->radius_m < options_.obstacle_met_m &&
       (!last_obstacle_message_ || duration<double>(now - *last_obstacle_message_).count() > 5.0)) {
     last_obstacle_message_ = now;
-    // Keep to the side away from the obstacle's centre.
-    step.events.push_back(Announce(Outcome::kObstacleMet, nearest_lateral > 0 ? "right" : "left"));
+    step.events.push_back(Announce(Outcome::kObstacleMet, pass_side_ > 0 ? "left" : "right"));
   }
+  // Stuck: moved less than stuck_move_m over the window (a halt or a turn on the spot does not
+  // count). The walker is steered back toward the leg, or back along it when on it, and the other
+  // side of the object ahead is tried.
+  if (halting_ || turning_) track_.clear();
+  track_.emplace_back(now, p);
+  while (track_.size() > 1 && duration<double>(now - track_[1].first).count() >= options_.stuck_recover_s) {
+    track_.erase(track_.begin());
+  }
+  if (!recover_until_ && duration<double>(now - track_.front().first).count() >= options_.stuck_recover_s &&
+      (p - track_.front().second).norm() < options_.stuck_move_m) {
+    recover_until_ = now + std::chrono::duration_cast<std::chrono::nanoseconds>(duration<double>(options_.recover_s));
+    const Eigen::Vector2d q = Nearest(leg_start_m_, goal.position_m, p);
+    recover_target_m_ = (q - p).norm() > 0.35 ? Eigen::Vector2d(q + 0.3 * leg_dir) : Eigen::Vector2d(q - 1.0 * leg_dir);
+    if (pass_side_ != 0) pass_side_ = -pass_side_;
+    track_.clear();
+  }
+  if (recover_until_) {
+    if (now >= *recover_until_ || (recover_target_m_ - p).norm() < 0.3) {
+      recover_until_.reset();
+    } else {
+      cue_heading = Heading(recover_target_m_ - p);
+    }
+  }
+  cue_heading = KeepOffWalls(p, cue_heading, in_way);
   step.cue_heading_rad = cue_heading;
   step.request.heading_error_rad = WrapAngle(cue_heading - pose.heading_rad);
+  step.request.caution = last_goal && d_goal < options_.caution_m;
   if (halting_) {
     const bool still = speed_mps < 0.05;
     if (duration<double>(now - halt_since_).count() >= options_.halt_s && still) {

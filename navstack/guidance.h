@@ -8,6 +8,24 @@
 // that goal (walls beside the corridor are not in the way and are left out). At sharp turns the walker
 // is stopped first, then cued onto the new leg.
 //
+// Around an object in the way the walker is sent past the side with more room: the free gap between
+// the object and whatever else was perceived beside it (walls, other objects) is measured on both
+// sides, and the prediction runs to a pass point in the middle of the wider gap (kept for that object
+// unless the other side becomes clearly wider). Walls are kept off: where the cued line would pass a
+// perceived wall or object closer than `wall_margin_m`, the cue is turned away from it. What was seen
+// in the last `memory_s` is remembered in the world frame, so that a wall or an object beside the
+// walker, outside the camera's view, still counts.
+//
+// Progress: a walker that has moved less than `stuck_move_m` in `stuck_recover_s` (not while halted
+// at a turn) is steered back: first toward the route leg (or back along it when already on it), and
+// the side chosen round the object ahead is switched. With no progress toward the goal for `stuck_s`
+// the run ends with kCannotContinue. A door on the route that is perceived closed (a wall across its
+// gap, seen from in front of it) ends the route with kNoRoute.
+//
+// Arrival: inside `arrive_m` of the destination the walker is stopped; only once they stand still
+// within `arrive_m + arrive_slack_m` is the arrival announced. A walker who overshot (a late reaction)
+// is cued back. Within `caution_m` of the destination the cues ask the walker to slow down.
+//
 // Frames: world plane, metres, headings counter-clockwise from +x. Not thread-safe.
 #pragma once
 
@@ -70,11 +88,22 @@ struct GuidanceOptions {
   double turn_done_deg = 25.0;    // (0, 90]: ... until the heading error is below this
   double halt_lead_m = 0.15;      // [0, 3]: a sharp turn counts as reached this much earlier
   double body_radius_m = 0.25;    // >= 0
-  double corridor_gate_m = 0.35;  // >= 0: obstacles this far beyond body + own radius from the line
-                                  // to the goal are not in the way
+  double corridor_gate_m = 0.1;   // >= 0: objects this far beyond body + own radius from the
+                                  // current route leg's line are not in the way
   double max_object_extent_m = 1.2;  // > 0: perceived components longer than this are walls
   double obstacle_met_m = 2.0;    // (0, 10]: announce an obstacle in the way this close
   double stuck_s = 20.0;          // (0, 600]: no progress to the goal this long -> cannot continue
+  double stuck_recover_s = 3.0;   // (0, stuck_s]: moved less than stuck_move_m this long -> steer back
+  double stuck_move_m = 0.3;      // (0, 5]
+  double recover_s = 2.5;         // (0, 30]: how long the walker is steered back
+  double wall_margin_m = 0.2;     // [0, 1]: wanted gap between body and walls beside the cued line
+  double wall_look_m = 1.8;       // (0, 10]: walls this far ahead along the cued line are kept off
+  double memory_s = 3.0;          // [0, 30]: perceived obstacles are remembered this long
+  double lane_look_m = 0.8;       // (0, 10]: look-ahead toward the pass lane round an object
+  double pass_margin_m = 0.35;    // [0, 2]: most extra room kept between body and the object passed
+  double arrive_slack_m = 0.25;   // [0, 2]: a stopped walker this far beyond arrive_m has arrived
+  double caution_m = 2.5;         // [0, 10]: cues ask to slow down this close to the destination
+  double door_check_m = 2.5;      // [0, 10]: a door this close ahead is checked for being closed
   FajenWarrenOptions model;       // the walker as the stack predicts them
   PredictionOptions prediction;
   void Validate() const;          // throws wf::InputError naming the field (guidance.*)
@@ -104,6 +133,10 @@ class Guidance {
   const std::vector<GuidanceGoal>& goals() const { return goals_; }
 
  private:
+  void Remember(const std::vector<PerceivedObstacle>& obstacles, std::chrono::nanoseconds now);
+  // `heading_rad` turned away from remembered walls and objects the body would pass too close.
+  double KeepOffWalls(const Eigen::Vector2d& p, double heading_rad, const std::vector<Obstacle>& passing) const;
+
   std::vector<GuidanceGoal> goals_;
   std::vector<GuidanceLandmark> landmarks_;
   GuidanceOptions options_;
@@ -119,6 +152,24 @@ class Guidance {
   double best_goal_distance_m_ = 1e18;
   std::chrono::nanoseconds best_since_{0};
   std::optional<std::chrono::nanoseconds> last_obstacle_message_;
+  // Where the current leg starts: the previous goal, or the walker's start when away from the route.
+  Eigen::Vector2d leg_start_m_ = Eigen::Vector2d::Zero();
+  // Remembered obstacles (world frame), one per 0.2 m cell, the latest sighting.
+  struct Seen {
+    Obstacle circle;
+    bool wall = false;
+    std::chrono::nanoseconds time{0};
+  };
+  std::vector<Seen> memory_;
+  // The side chosen round the object ahead (+1 left of the line to the goal, -1 right).
+  std::optional<Eigen::Vector2d> pass_object_m_;
+  int pass_side_ = 0;
+  // Progress window and recovery.
+  std::vector<std::pair<std::chrono::nanoseconds, Eigen::Vector2d>> track_;
+  std::optional<std::chrono::nanoseconds> recover_until_;
+  Eigen::Vector2d recover_target_m_ = Eigen::Vector2d::Zero();
+  bool settling_ = false;
+  int door_closed_frames_ = 0;
 };
 
 }  // namespace navstack
