@@ -55,6 +55,7 @@ void GuidanceOptions::Validate() const {
   if (!(wall_margin_m >= 0 && wall_margin_m <= 1)) fail("wall_margin_m", wall_margin_m, "in [0, 1]");
   if (!(wall_look_m > 0 && wall_look_m <= 10)) fail("wall_look_m", wall_look_m, "in (0, 10]");
   if (!(memory_s >= 0 && memory_s <= 30)) fail("memory_s", memory_s, "in [0, 30]");
+  if (!(cue_smoothing_s >= 0 && cue_smoothing_s <= 5)) fail("cue_smoothing_s", cue_smoothing_s, "in [0, 5]");
   if (!(lane_look_m > 0 && lane_look_m <= 10)) fail("lane_look_m", lane_look_m, "in (0, 10]");
   if (!(pass_margin_m >= 0 && pass_margin_m <= 2)) fail("pass_margin_m", pass_margin_m, "in [0, 2]");
   if (!(arrive_slack_m >= 0 && arrive_slack_m <= 2)) fail("arrive_slack_m", arrive_slack_m, "in [0, 2]");
@@ -180,7 +181,14 @@ GuidanceStep Guidance::Update(const PoseEstimate& pose, const std::vector<Percei
       if (d <= best + 0.3) { best = std::min(best, d); goal_ = i + 1; }
     }
     leg_start_m_ = goal_ > 0 ? goals_[goal_ - 1].position_m : p;
-    if (goal_ > 0 && (Nearest(leg_start_m_, goals_[goal_].position_m, p) - p).norm() > 0.5) leg_start_m_ = p;
+    // A walker behind the leg's start and well off its line (starting in the corridor beside the
+    // door the route leaves by) walks from where they are; one beside the leg keeps to it.
+    const Eigen::Vector2d leg = goals_[goal_].position_m - leg_start_m_;
+    if (goal_ > 0 && leg.norm() > 1e-6 && (p - leg_start_m_).dot(leg) < 0 &&
+        std::abs((p - leg_start_m_).dot(LeftOf(leg.normalized()))) < 0.5 * (p - leg_start_m_).norm() &&
+        (Nearest(leg_start_m_, goals_[goal_].position_m, p) - p).norm() > 0.5) {
+      leg_start_m_ = p;
+    }
     best_since_ = now;
   }
   // Advance through reached instant goals.
@@ -203,6 +211,7 @@ GuidanceStep Guidance::Update(const PoseEstimate& pose, const std::vector<Percei
       halt_since_ = now;
     }
     best_goal_distance_m_ = 1e18;
+    cue_filter_rad_.reset();
     pass_object_m_.reset();
     recover_until_.reset();
     door_closed_frames_ = 0;
@@ -420,6 +429,7 @@ GuidanceStep Guidance::Update(const PoseEstimate& pose, const std::vector<Percei
     recover_target_m_ = (q - p).norm() > 0.35 ? Eigen::Vector2d(q + 0.3 * leg_dir) : Eigen::Vector2d(q - 1.0 * leg_dir);
     if (pass_side_ != 0) pass_side_ = -pass_side_;
     track_.clear();
+    cue_filter_rad_.reset();
   }
   if (recover_until_) {
     if (now >= *recover_until_ || (recover_target_m_ - p).norm() < 0.3) {
@@ -429,6 +439,15 @@ GuidanceStep Guidance::Update(const PoseEstimate& pose, const std::vector<Percei
     }
   }
   cue_heading = KeepOffWalls(p, cue_heading, in_way);
+  // A low-pass on the cue: an object or a wall piece that comes and goes from one frame to the next
+  // must not jerk the belt (the policy holds each command for a while). Reset at each new leg.
+  if (cue_filter_rad_ && last_cue_time_ && options_.cue_smoothing_s > 0) {
+    const double dt = duration<double>(now - *last_cue_time_).count();
+    const double alpha = 1.0 - std::exp(-std::max(dt, 0.0) / options_.cue_smoothing_s);
+    cue_heading = WrapAngle(*cue_filter_rad_ + alpha * WrapAngle(cue_heading - *cue_filter_rad_));
+  }
+  cue_filter_rad_ = cue_heading;
+  last_cue_time_ = now;
   step.cue_heading_rad = cue_heading;
   step.request.heading_error_rad = WrapAngle(cue_heading - pose.heading_rad);
   step.request.caution = last_goal && d_goal < options_.caution_m;

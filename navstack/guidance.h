@@ -99,6 +99,7 @@ struct GuidanceOptions {
   double wall_margin_m = 0.2;     // [0, 1]: wanted gap between body and walls beside the cued line
   double wall_look_m = 1.8;       // (0, 10]: walls this far ahead along the cued line are kept off
   double memory_s = 3.0;          // [0, 30]: perceived obstacles are remembered this long
+  double cue_smoothing_s = 0.3;   // [0, 5]: time constant of the low-pass on the cued heading
   double lane_look_m = 0.8;       // (0, 10]: look-ahead toward the pass lane round an object
   double pass_margin_m = 0.35;    // [0, 2]: most extra room kept between body and the object passed
   double arrive_slack_m = 0.25;   // [0, 2]: a stopped walker this far beyond arrive_m has arrived
@@ -169,6 +170,8 @@ class Guidance {
   std::optional<std::chrono::nanoseconds> recover_until_;
   Eigen::Vector2d recover_target_m_ = Eigen::Vector2d::Zero();
   bool settling_ = false;
+  std::optional<double> cue_filter_rad_;
+  std::optional<std::chrono::nanoseconds> last_cue_time_;
   int door_closed_frames_ = 0;
 };
 
