@@ -56,6 +56,7 @@ void GuidanceOptions::Validate() const {
   if (!(wall_look_m > 0 && wall_look_m <= 10)) fail("wall_look_m", wall_look_m, "in (0, 10]");
   if (!(memory_s >= 0 && memory_s <= 30)) fail("memory_s", memory_s, "in [0, 30]");
   if (!(cue_smoothing_s >= 0 && cue_smoothing_s <= 5)) fail("cue_smoothing_s", cue_smoothing_s, "in [0, 5]");
+  if (!(max_lane_m >= 0 && max_lane_m <= 5)) fail("max_lane_m", max_lane_m, "in [0, 5]");
   if (!(lane_look_m > 0 && lane_look_m <= 10)) fail("lane_look_m", lane_look_m, "in (0, 10]");
   if (!(pass_margin_m >= 0 && pass_margin_m <= 2)) fail("pass_margin_m", pass_margin_m, "in [0, 2]");
   if (!(arrive_slack_m >= 0 && arrive_slack_m <= 2)) fail("arrive_slack_m", arrive_slack_m, "in [0, 2]");
@@ -105,20 +106,10 @@ void Guidance::Remember(const std::vector<PerceivedObstacle>& obstacles, std::ch
         if (wall == m.wall && d < 0.2) { m = seen; merged = true; break; }
         continue;
       }
-      // Objects: the faces of one object seen from different places overlap; they become one circle
-      // round both (while it stays object-sized), so that an object is one term of the prediction.
-      if (d < m.circle.radius_m + o.circle.radius_m) {
-        const double r = 0.5 * (d + m.circle.radius_m + o.circle.radius_m);
-        if (d < 1e-9 || r <= std::max(m.circle.radius_m, o.circle.radius_m)) {
-          if (o.circle.radius_m >= m.circle.radius_m) m.circle = o.circle;
-        } else if (r <= 0.5 * options_.max_object_extent_m) {
-          const Eigen::Vector2d u = (o.circle.position_m - m.circle.position_m) / d;
-          m.circle.position_m = m.circle.position_m + (r - m.circle.radius_m) * u;
-          m.circle.radius_m = r;
-        } else {
-          m.circle = o.circle;
-        }
-        m.time = now;
+      // Objects: a new sighting overlapping a remembered one replaces it (the latest view of that
+      // face wins; growing a union would inflate the object).
+      if (m.time != now && d < m.circle.radius_m + o.circle.radius_m) {
+        m = seen;
         merged = true;
         break;
       }
@@ -127,8 +118,8 @@ void Guidance::Remember(const std::vector<PerceivedObstacle>& obstacles, std::ch
   }
 }
 
-double Guidance::KeepOffWalls(const Eigen::Vector2d& p, double heading_rad,
-                              const std::vector<Obstacle>& passing) const {
+double Guidance::KeepOffWalls(const Eigen::Vector2d& p, double heading_rad, const std::vector<Obstacle>& passing,
+                              double margin_m) const {
   // Along the cued line: for every remembered circle beside it (not dead ahead: that is an object
   // in the way, or the wall a turn is made at) that the body would pass closer than the margin, the
   // shortfall; the cue turns away by the larger shortfall on each side, the two sides netted.
@@ -143,7 +134,7 @@ double Guidance::KeepOffWalls(const Eigen::Vector2d& p, double heading_rad,
     for (const Obstacle& o : passing) passed_object |= (o.position_m - m.circle.position_m).norm() < o.radius_m;
     if (passed_object && along > 0.3) continue;  // ahead: the pass point already keeps it off
     const double gap = std::abs(lateral) - m.circle.radius_m - options_.body_radius_m;
-    const double need = options_.wall_margin_m - gap;
+    const double need = margin_m - gap;
     if (need <= 0) continue;
     (lateral > 0 ? from_left : from_right) = std::max(lateral > 0 ? from_left : from_right, need);
   }
@@ -181,14 +172,7 @@ GuidanceStep Guidance::Update(const PoseEstimate& pose, const std::vector<Percei
       if (d <= best + 0.3) { best = std::min(best, d); goal_ = i + 1; }
     }
     leg_start_m_ = goal_ > 0 ? goals_[goal_ - 1].position_m : p;
-    // A walker behind the leg's start and well off its line (starting in the corridor beside the
-    // door the route leaves by) walks from where they are; one beside the leg keeps to it.
-    const Eigen::Vector2d leg = goals_[goal_].position_m - leg_start_m_;
-    if (goal_ > 0 && leg.norm() > 1e-6 && (p - leg_start_m_).dot(leg) < 0 &&
-        std::abs((p - leg_start_m_).dot(LeftOf(leg.normalized()))) < 0.5 * (p - leg_start_m_).norm() &&
-        (Nearest(leg_start_m_, goals_[goal_].position_m, p) - p).norm() > 0.5) {
-      leg_start_m_ = p;
-    }
+    if (goal_ > 0 && (Nearest(leg_start_m_, goals_[goal_].position_m, p) - p).norm() > 0.5) leg_start_m_ = p;
     best_since_ = now;
   }
   // Advance through reached instant goals.
@@ -229,6 +213,7 @@ GuidanceStep Guidance::Update(const PoseEstimate& pose, const std::vector<Percei
     if (speed_mps < 0.05) {
       if (d_goal < options_.arrive_m + options_.arrive_slack_m) {
         arrived_ = true;
+        outcome_ = Outcome::kArrived;
         const std::string& what = goal.what;
         step.events.push_back(
             Announce(Outcome::kArrived, what.rfind("arrive at ", 0) == 0 ? what.substr(10) : what));
@@ -258,6 +243,7 @@ GuidanceStep Guidance::Update(const PoseEstimate& pose, const std::vector<Percei
     best_since_ = now;
   } else if (!halting_ && duration<double>(now - best_since_).count() > options_.stuck_s) {
     failed_ = true;
+    outcome_ = Outcome::kCannotContinue;
     step.events.push_back(Announce(Outcome::kCannotContinue, "no progress towards " + goal.what));
     step.request.stop = true;
     return step;
@@ -279,6 +265,7 @@ GuidanceStep Guidance::Update(const PoseEstimate& pose, const std::vector<Percei
     door_closed_frames_ = closed ? door_closed_frames_ + 1 : 0;
     if (door_closed_frames_ >= 10) {
       failed_ = true;
+      outcome_ = Outcome::kNoRoute;
       step.events.push_back(Announce(Outcome::kNoRoute, "The " + goal.what + " is closed."));
       step.request.stop = true;
       return step;
@@ -352,7 +339,8 @@ GuidanceStep Guidance::Update(const PoseEstimate& pose, const std::vector<Percei
       continue;
     }
     in_way.push_back(o);
-    if (along > 0 && along < ahead_along) { ahead_along = along; ahead = o; }
+    // Passed round only when in front of the body (a door jamb beside the walker is not).
+    if (along - o.radius_m > 0.3 && along < ahead_along) { ahead_along = along; ahead = o; }
   }
   step.obstacles_in_way = static_cast<int>(in_way.size());
   // The side round the nearest object ahead: the wider free gap between it and what lies beside it.
@@ -360,7 +348,7 @@ GuidanceStep Guidance::Update(const PoseEstimate& pose, const std::vector<Percei
   if (ahead) {
     const Eigen::Vector2d rc = ahead->position_m - p;
     const double oa = rc.dot(dir), ol = rc.dot(left), orad = ahead->radius_m;
-    double gap[2] = {3.0, 3.0};  // [0] right, [1] left
+    double gap[2] = {0.6, 0.6};  // [0] right, [1] left; a side where nothing was seen: just wide enough
     auto narrow = [&](const Obstacle& w) {
       const Eigen::Vector2d r = w.position_m - p;
       const double wa = r.dot(dir), wl = r.dot(left);
@@ -373,10 +361,16 @@ GuidanceStep Guidance::Update(const PoseEstimate& pose, const std::vector<Percei
     for (const Obstacle& w : in_way) {
       if ((w.position_m - ahead->position_m).norm() > 1e-9) narrow(w);
     }
+    // The leg runs down the middle of the corridor: an object off it leaves more room on the leg's
+    // side, which is taken when the body fits there; an object on the leg goes to the wider gap.
+    const double fits = 2.0 * options_.body_radius_m + 0.05;
+    const double off_leg = (ahead->position_m - a).dot(LeftOf(leg_dir));  // > 0: object left of the leg
+    const int leg_side = off_leg > 0 ? -1 : 1;
     int side = gap[1] >= gap[0] ? 1 : -1;
-    if (pass_object_m_ && (*pass_object_m_ - ahead->position_m).norm() < 0.6 && pass_side_ != 0) {
+    if (std::abs(off_leg) > 0.1 && gap[leg_side > 0 ? 1 : 0] >= fits) side = leg_side;
+    if (pass_object_m_ && (*pass_object_m_ - ahead->position_m).norm() < 1.0 && pass_side_ != 0) {
       const double kept = gap[pass_side_ > 0 ? 1 : 0], other = gap[pass_side_ > 0 ? 0 : 1];
-      side = other > kept + 0.25 ? -pass_side_ : pass_side_;
+      side = other > kept + 0.4 ? -pass_side_ : pass_side_;
     }
     pass_object_m_ = ahead->position_m;
     pass_side_ = side;
@@ -387,6 +381,12 @@ GuidanceStep Guidance::Update(const PoseEstimate& pose, const std::vector<Percei
     // The walker moves over to the pass lane early: the aim is a point `lane_look_m` ahead on the
     // line through the pass point along the way to the goal. The belt is silent for small errors, so
     // a far aim would leave the shift until too late.
+    // The lane keeps within `max_lane_m` of the leg (an object seen merged with a wall looks big).
+    const Eigen::Vector2d leg_left = LeftOf(leg_dir);
+    const double lane_off_leg = (*pass_point - a).dot(leg_left);
+    if (std::abs(lane_off_leg) > options_.max_lane_m) {
+      *pass_point -= (lane_off_leg - std::copysign(options_.max_lane_m, lane_off_leg)) * leg_left;
+    }
     if (oa - orad > 0.3) {
       const double lane = (*pass_point - p).dot(left);
       const double look = std::min(options_.lane_look_m, oa);
@@ -400,12 +400,12 @@ GuidanceStep Guidance::Update(const PoseEstimate& pose, const std::vector<Percei
   start.speed_mps = speed_mps;
   double cue_heading = Heading(target - p);
   if (!in_way.empty()) {
-    // The pass point is aimed at until the walker is abreast of the object; then the goal, with the
-    // object still in the prediction.
-    const bool via = pass_point.has_value();
-    const PathPrediction pred =
-        PredictPath(model_, start, via ? *pass_point : goal.position_m, in_way, options_.prediction);
-    cue_heading = pred.cue_heading_rad;
+    // The predicted walk to the goal among the objects in the way. While an object is ahead, the
+    // walker is cued straight at the pass lane instead: the prediction's first metre turns too
+    // gently for a belt that stays silent below its deadband, and the side is already chosen.
+    const PathPrediction pred = PredictPath(model_, start, pass_point ? *pass_point : goal.position_m, in_way,
+                                            options_.prediction);
+    cue_heading = pass_point ? Heading(*pass_point - p) : pred.cue_heading_rad;
     step.predicted = true;
   }
   step.prediction_ms = std::chrono::steady_clock::now() - t0;
@@ -438,7 +438,7 @@ GuidanceStep Guidance::Update(const PoseEstimate& pose, const std::vector<Percei
       cue_heading = Heading(recover_target_m_ - p);
     }
   }
-  cue_heading = KeepOffWalls(p, cue_heading, in_way);
+  cue_heading = KeepOffWalls(p, cue_heading, in_way, options_.wall_margin_m);
   // A low-pass on the cue: an object or a wall piece that comes and goes from one frame to the next
   // must not jerk the belt (the policy holds each command for a while). Reset at each new leg.
   if (cue_filter_rad_ && last_cue_time_ && options_.cue_smoothing_s > 0) {

@@ -88,7 +88,7 @@ struct GuidanceOptions {
   double turn_done_deg = 25.0;    // (0, 90]: ... until the heading error is below this
   double halt_lead_m = 0.15;      // [0, 3]: a sharp turn counts as reached this much earlier
   double body_radius_m = 0.25;    // >= 0
-  double corridor_gate_m = 0.1;   // >= 0: objects this far beyond body + own radius from the
+  double corridor_gate_m = 0.0;   // >= 0: objects this far beyond body + own radius from the
                                   // current route leg's line are not in the way
   double max_object_extent_m = 1.2;  // > 0: perceived components longer than this are walls
   double obstacle_met_m = 2.0;    // (0, 10]: announce an obstacle in the way this close
@@ -100,7 +100,8 @@ struct GuidanceOptions {
   double wall_look_m = 1.8;       // (0, 10]: walls this far ahead along the cued line are kept off
   double memory_s = 3.0;          // [0, 30]: perceived obstacles are remembered this long
   double cue_smoothing_s = 0.3;   // [0, 5]: time constant of the low-pass on the cued heading
-  double lane_look_m = 0.8;       // (0, 10]: look-ahead toward the pass lane round an object
+  double lane_look_m = 1.5;       // (0, 10]: look-ahead toward the pass lane round an object
+  double max_lane_m = 0.6;        // [0, 5]: the pass lane keeps this close to the route leg
   double pass_margin_m = 0.35;    // [0, 2]: most extra room kept between body and the object passed
   double arrive_slack_m = 0.25;   // [0, 2]: a stopped walker this far beyond arrive_m has arrived
   double caution_m = 2.5;         // [0, 10]: cues ask to slow down this close to the destination
@@ -131,12 +132,16 @@ class Guidance {
   bool arrived() const { return arrived_; }
   bool failed() const { return failed_; }
   bool finished() const { return arrived_ || failed_; }
+  // How the route ended: kArrived, kCannotContinue or kNoRoute (a door found closed); nullopt while
+  // it runs.
+  std::optional<Outcome> outcome() const { return outcome_; }
   const std::vector<GuidanceGoal>& goals() const { return goals_; }
 
  private:
   void Remember(const std::vector<PerceivedObstacle>& obstacles, std::chrono::nanoseconds now);
   // `heading_rad` turned away from remembered walls and objects the body would pass too close.
-  double KeepOffWalls(const Eigen::Vector2d& p, double heading_rad, const std::vector<Obstacle>& passing) const;
+  double KeepOffWalls(const Eigen::Vector2d& p, double heading_rad, const std::vector<Obstacle>& passing,
+                      double margin_m) const;
 
   std::vector<GuidanceGoal> goals_;
   std::vector<GuidanceLandmark> landmarks_;
@@ -146,6 +151,7 @@ class Guidance {
   bool started_ = false;
   size_t next_landmark_ = 0;
   bool arrived_ = false, failed_ = false;
+  std::optional<Outcome> outcome_;
   bool halting_ = false;
   bool turning_ = false;
   std::chrono::nanoseconds halt_since_{0};

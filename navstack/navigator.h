@@ -76,6 +76,8 @@ class Navigator {
 
   bool finished() const { return !guidance_ || guidance_->finished(); }
   bool arrived() const { return guidance_ && guidance_->arrived(); }
+  // The typed end of the route (guidance.h): nullopt while it runs or when none was started.
+  std::optional<Outcome> outcome() const { return guidance_ ? guidance_->outcome() : std::nullopt; }
   const Route& route() const { return route_; }
   const std::vector<GuidanceGoal>& goals_m() const;
   // Events since the last call (they are also spoken).

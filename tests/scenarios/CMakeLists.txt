@@ -3,14 +3,16 @@
 # needs ../shared/data and it is absent) is a skip. Worlds are cached under the build tree.
 file(GLOB scenario_files CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/scenarios/*.yaml")
 # Scenarios whose pass criteria do not hold yet. They are listed by ctest as disabled, not hidden:
-#  - one_obstacle, two_obstacles: on the detour the walker ends pinned against a wall beside the
-#    obstacle;
-#  - long_route: the same detour failure after the merge of the second parser (its route legs changed);
-#  - high_perception_error: stops 1.04 m from the goal, just outside the 1 m radius;
-#  - unreachable: the second parser now reads the walled-up room, routes to it through the plan's
-#    (drawn) door, and the walker "arrives" within the goal radius through the wall; the scenario must
-#    place its goal farther behind the wall.
-set(known_failing one_obstacle two_obstacles long_route high_perception_error unreachable)
+#  - one_obstacle: the walker passes the cylinder on the wider side (north) but only just: it clips
+#    the obstacle, and the swerve starts a wall-to-wall weave (11 collisions > 6);
+#  - long_route: the parsed route's corner goals cut through the elevator/stairs block (its G2 -> G3
+#    leg runs into a wall); the walker is steered back but no leg leads round, and after 20 s the
+#    stack says it cannot continue;
+#  - unreachable: seal_doors draws the wall on the plan and adds it to the truth, but the door stays
+#    in the truth, so FromTruth cuts its opening again: the built world is not walled up and the
+#    walker walks in. The stack detects a door walled up in front of it (guidance.h, kNoRoute), so
+#    once the world is sealed the run ends with a spoken "No route. The door of 605 is closed."
+set(known_failing one_obstacle long_route unreachable)
 foreach(file ${scenario_files})
   get_filename_component(name "${file}" NAME_WE)
   add_test(NAME scenario_${name}

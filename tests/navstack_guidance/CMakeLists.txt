@@ -1,0 +1,3 @@
+wayfinder_test(NAME navstack_guidance_test
+  SOURCES guidance_test.cc
+  LIBS wayfinder::navstack)

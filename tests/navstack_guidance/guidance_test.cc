@@ -1,0 +1,181 @@
+#include "navstack/guidance.h"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <vector>
+
+#include "common/error.h"
+
+namespace navstack {
+namespace {
+
+using std::chrono::milliseconds;
+using std::chrono::nanoseconds;
+
+constexpr double kDeg = M_PI / 180.0;
+
+PoseEstimate At(double x, double y, double heading_rad = 0.0) {
+  PoseEstimate p;
+  p.position_m = {x, y};
+  p.heading_rad = heading_rad;
+  p.valid = true;
+  return p;
+}
+
+PerceivedObstacle Circle(double x, double y, double r, double extent_m) {
+  PerceivedObstacle o;
+  o.circle = {{x, y}, r};
+  o.component_extent_m = extent_m;
+  return o;
+}
+
+// A straight corridor along +x, walls at y = +-wall_y (pieces every 0.2 m, seen as long components),
+// and one object.
+std::vector<PerceivedObstacle> Corridor(double left_wall_y, double right_wall_y, const PerceivedObstacle& object) {
+  std::vector<PerceivedObstacle> out{object};
+  for (double x = 0.5; x < 8.0; x += 0.2) {
+    out.push_back(Circle(x, left_wall_y, 0.1, 5.0));
+    out.push_back(Circle(x, right_wall_y, 0.1, 5.0));
+  }
+  return out;
+}
+
+std::vector<GuidanceGoal> StraightRoute() {
+  return {{{-1.0, 0.0}, "start", 0.0}, {{10.0, 0.0}, "arrive at 605", 11.0}};
+}
+
+bool Has(const GuidanceStep& s, Outcome o) {
+  for (const GuidanceEvent& e : s.events) {
+    if (e.outcome == o) return true;
+  }
+  return false;
+}
+
+TEST(Guidance, PassesAnObjectBesideAWallOnTheSideWithMoreRoom) {
+  // The object sits right of the line (y = -0.3); the right wall is close to it (0.15 m gap), the
+  // left one far: the walker is sent left.
+  Guidance g(StraightRoute(), {});
+  const auto obstacles = Corridor(0.85, -0.85, Circle(3.0, -0.3, 0.3, 0.6));
+  GuidanceStep s = g.Update(At(0, 0), obstacles, nanoseconds(0));
+  EXPECT_GE(s.obstacles_in_way, 1);
+  EXPECT_TRUE(s.predicted);
+  EXPECT_GT(s.cue_heading_rad, 3 * kDeg);
+  // Mirrored: the object left of the line goes round on the right.
+  Guidance h(StraightRoute(), {});
+  s = h.Update(At(0, 0), Corridor(0.85, -0.85, Circle(3.0, 0.3, 0.3, 0.6)), nanoseconds(0));
+  EXPECT_LT(s.cue_heading_rad, -3 * kDeg);
+}
+
+TEST(Guidance, AnObjectOnTheLineGoesToTheWiderGap) {
+  // Centred object, the left wall much closer than the right one: right.
+  Guidance g(StraightRoute(), {});
+  const GuidanceStep s = g.Update(At(0, 0), Corridor(0.75, -1.6, Circle(3.0, 0.0, 0.3, 0.6)), nanoseconds(0));
+  EXPECT_LT(s.cue_heading_rad, -3 * kDeg);
+}
+
+TEST(Guidance, WallsAreNotInTheWay) {
+  Guidance g(StraightRoute(), {});
+  const GuidanceStep s = g.Update(At(0, 0), Corridor(0.85, -0.85, Circle(30.0, 5.0, 0.1, 0.2)), nanoseconds(0));
+  EXPECT_EQ(s.obstacles_in_way, 0);
+  EXPECT_FALSE(s.predicted);
+  EXPECT_NEAR(s.cue_heading_rad, 0.0, 2 * kDeg);
+}
+
+TEST(Guidance, NoProgressEndsWithCannotContinue) {
+  GuidanceOptions o;
+  o.stuck_s = 6.0;
+  Guidance g(StraightRoute(), {}, o);
+  bool failed = false;
+  double failed_at_s = 0;
+  for (int i = 0; i <= 300 && !failed; ++i) {  // 10 s at 30 Hz, standing still
+    const nanoseconds t = std::chrono::duration_cast<nanoseconds>(milliseconds(i * 1000 / 30));
+    const GuidanceStep s = g.Update(At(0, 0), {}, t);
+    if (Has(s, Outcome::kCannotContinue)) {
+      failed = true;
+      failed_at_s = i / 30.0;
+      EXPECT_TRUE(s.request.stop);
+    }
+  }
+  EXPECT_TRUE(failed);
+  EXPECT_TRUE(g.failed());
+  EXPECT_EQ(g.outcome(), Outcome::kCannotContinue);
+  EXPECT_NEAR(failed_at_s, 6.0, 0.1);
+}
+
+TEST(Guidance, AWalkerStandingStillIsSteeredBackBeforeGivingUp) {
+  // Pinned 0.6 m off the leg: after stuck_recover_s the cue points back toward the leg (right).
+  Guidance g(StraightRoute(), {});
+  GuidanceStep s;
+  for (int i = 0; i <= 120; ++i) {  // 4 s
+    s = g.Update(At(2.0, 0.6), {}, std::chrono::duration_cast<nanoseconds>(milliseconds(i * 1000 / 30)));
+  }
+  EXPECT_FALSE(g.failed());
+  EXPECT_LT(s.cue_heading_rad, -30 * kDeg);
+}
+
+TEST(Guidance, ArrivesOnlyWhenStandingStillNearTheGoal) {
+  Guidance g(StraightRoute(), {});
+  // Walking through the arrival circle: stopped, not yet arrived.
+  GuidanceStep s = g.Update(At(9.3, 0), {}, nanoseconds(0));
+  s = g.Update(At(9.5, 0), {}, milliseconds(100));
+  EXPECT_TRUE(s.request.stop);
+  EXPECT_FALSE(g.arrived());
+  // Still, within arrive_m + slack: arrived.
+  s = g.Update(At(9.6, 0), {}, milliseconds(200));
+  s = g.Update(At(9.6, 0), {}, milliseconds(300));
+  EXPECT_TRUE(g.arrived());
+  EXPECT_EQ(g.outcome(), Outcome::kArrived);
+  EXPECT_TRUE(Has(s, Outcome::kArrived));
+  EXPECT_EQ(s.events.back().message, "You have arrived at 605");
+}
+
+TEST(Guidance, AnOvershootingWalkerIsCuedBack) {
+  Guidance g(StraightRoute(), {});
+  GuidanceStep s = g.Update(At(9.3, 0), {}, nanoseconds(0));
+  s = g.Update(At(9.5, 0), {}, milliseconds(100));  // inside arrive_m: stop
+  s = g.Update(At(11.2, 0), {}, milliseconds(1500));  // carried 1.2 m past by a late reaction
+  s = g.Update(At(11.2, 0), {}, milliseconds(1600));  // and now standing
+  EXPECT_FALSE(g.arrived());
+  EXPECT_FALSE(s.request.stop);
+  EXPECT_GT(std::abs(s.cue_heading_rad), 150 * kDeg);  // back toward x = 10
+}
+
+TEST(Guidance, AWalledUpDoorIsNoRoute) {
+  // Route: in front of the door, the door at (2, 0), the room beyond (+x). A wall across the door.
+  std::vector<GuidanceGoal> goals{{{-1.0, 0.0}, "in front of the door of 605", 0.0},
+                                  {{2.0, 0.0}, "door of 605", 3.0},
+                                  {{4.0, 0.0}, "arrive at 605", 5.0}};
+  Guidance g(goals, {});
+  std::vector<PerceivedObstacle> wall;
+  for (double y = -1.0; y <= 1.0; y += 0.2) wall.push_back(Circle(2.0, y, 0.15, 3.0));
+  bool no_route = false;
+  for (int i = 0; i < 20 && !no_route; ++i) {
+    const GuidanceStep s = g.Update(At(0.5, 0), wall, milliseconds(i * 33));
+    no_route = Has(s, Outcome::kNoRoute);
+  }
+  EXPECT_TRUE(no_route);
+  EXPECT_TRUE(g.failed());
+  EXPECT_EQ(g.outcome(), Outcome::kNoRoute);
+  // An open door (the same wall with a 0.9 m gap) is not.
+  Guidance open(goals, {});
+  std::vector<PerceivedObstacle> jambs;
+  for (double y = -1.0; y <= 1.0; y += 0.2) {
+    if (std::abs(y) > 0.5) jambs.push_back(Circle(2.0, y, 0.15, 3.0));
+  }
+  for (int i = 0; i < 20; ++i) open.Update(At(0.5, 0), jambs, milliseconds(i * 33));
+  EXPECT_FALSE(open.failed());
+}
+
+TEST(Guidance, OptionsAreValidated) {
+  GuidanceOptions o;
+  o.stuck_recover_s = 30.0;  // > stuck_s
+  EXPECT_THROW(o.Validate(), wf::InputError);
+  o = {};
+  o.wall_margin_m = -0.1;
+  EXPECT_THROW(o.Validate(), wf::InputError);
+}
+
+}  // namespace
+}  // namespace navstack
