@@ -3,24 +3,28 @@
 //
 // Typed outcomes (route started, instant goal reached, landmark passed, obstacle met, arrived, no
 // route, cannot continue) are mapped in ONE place, `Announce`, to a belt pattern and a message. The
-// heading to cue comes from the Fajen-Warren prediction (fajen_warren.h, PredictPath) of the walker's
-// path to the current instant goal among the perceived obstacles that lie near the straight line to
-// that goal (walls beside the corridor are not in the way and are left out). At sharp turns the walker
-// is stopped first, then cued onto the new leg.
+// heading to cue comes from pure pursuit along the current leg and, with objects in the way, from the
+// Fajen-Warren prediction (fajen_warren.h, PredictPath) of the walker's path among them. An object is
+// in the way when it reaches into the body's sweep along the leg (walls, long components, and pieces
+// lying inside a remembered wall are not). At sharp turns the walker is stopped first, then cued onto
+// the new leg. The first leg starts where the walker is when they are away from the route.
 //
-// Around an object in the way the walker is sent past the side with more room: the free gap between
-// the object and whatever else was perceived beside it (walls, other objects) is measured on both
-// sides, and the prediction runs to a pass point in the middle of the wider gap (kept for that object
-// unless the other side becomes clearly wider). Walls are kept off: where the cued line would pass a
-// perceived wall or object closer than `wall_margin_m`, the cue is turned away from it. What was seen
-// in the last `memory_s` is remembered in the world frame, so that a wall or an object beside the
-// walker, outside the camera's view, still counts.
+// Around an object in front of the walker the side is chosen from the free gaps between it and what
+// was perceived beside it (walls, other objects): the side the leg lies on (the corridor's middle)
+// when the body fits there, else the wider gap; the choice is kept for that object unless the other
+// side becomes clearly wider. The walker is cued straight at a pass lane through the middle of that
+// gap, `lane_look_m` ahead, so that the move over starts early (the belt is silent for small errors).
+// Walls are kept off: where the cued line would pass a perceived wall or object closer than
+// `wall_margin_m`, the cue is turned away from it. What was seen in the last `memory_s` is remembered
+// in the world frame, so that a wall or an object beside the walker, outside the camera's view,
+// still counts. The cue is low-passed (`cue_smoothing_s`) so that pieces that come and go from one
+// frame to the next do not jerk the belt.
 //
 // Progress: a walker that has moved less than `stuck_move_m` in `stuck_recover_s` (not while halted
 // at a turn) is steered back: first toward the route leg (or back along it when already on it), and
 // the side chosen round the object ahead is switched. With no progress toward the goal for `stuck_s`
 // the run ends with kCannotContinue. A door on the route that is perceived closed (a wall across its
-// gap, seen from in front of it) ends the route with kNoRoute.
+// gap, seen from in front of it) ends the route with kNoRoute. `outcome()` gives the typed end.
 //
 // Arrival: inside `arrive_m` of the destination the walker is stopped; only once they stand still
 // within `arrive_m + arrive_slack_m` is the arrival announced. A walker who overshot (a late reaction)
