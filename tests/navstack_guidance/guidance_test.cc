@@ -107,8 +107,8 @@ TEST(Guidance, NoProgressEndsWithCannotContinue) {
 TEST(Guidance, AWalkerStandingStillIsSteeredBackBeforeGivingUp) {
   // Pinned 0.6 m off the leg: after stuck_recover_s the cue points back toward the leg (right).
   Guidance g(StraightRoute(), {});
-  GuidanceStep s;
-  for (int i = 0; i <= 120; ++i) {  // 4 s
+  GuidanceStep s = g.Update(At(0.0, 0.0), {}, nanoseconds(0));  // set off on the leg
+  for (int i = 1; i <= 120; ++i) {  // 4 s
     s = g.Update(At(2.0, 0.6), {}, std::chrono::duration_cast<nanoseconds>(milliseconds(i * 1000 / 30)));
   }
   EXPECT_FALSE(g.failed());
