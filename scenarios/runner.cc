@@ -329,10 +329,33 @@ Prepared Prepare(const Scenario& sc, const std::filesystem::path& cache_dir) {
       if (!room) throw wf::InputError(sc.file.string() + ": world.generate.seal_doors: room \"" + label + "\" is not on the plan");
       const worlds::Door* door = t.FindDoor(room->door_id);
       if (!door) continue;
+      // The plan shows a wall where the door was: its swing arc is painted out (the walls it
+      // crossed drawn again), the gap closed. The door leaves the truth, so the built world has no
+      // opening there either.
+      const auto pt = [](const Eigen::Vector2d& v) { return cv::Point2d(v.x(), v.y()); };
+      const int ink_px = std::max(1, static_cast<int>(std::lround(thickness)));
+      cv::circle(p.plan_image, pt(door->hinge_px), static_cast<int>(std::ceil(door->width_px + 3)),
+                 cv::Scalar(255, 255, 255), -1);
       t.walls.push_back({door->hinge_px, door->latch_px, thickness});
-      cv::line(p.plan_image, cv::Point2d(door->hinge_px.x(), door->hinge_px.y()),
-               cv::Point2d(door->latch_px.x(), door->latch_px.y()), cv::Scalar(20, 20, 20),
-               std::max(1, static_cast<int>(std::lround(thickness))));
+      const Eigen::Vector2d hinge = door->hinge_px;
+      const double reach = door->width_px + 3 + thickness;
+      for (const worlds::WallSegment& w : t.walls) {
+        const Eigen::Vector2d d = w.p1_px - w.p0_px;
+        const double u = std::clamp((hinge - w.p0_px).dot(d) / std::max(1e-9, d.squaredNorm()), 0.0, 1.0);
+        if ((w.p0_px + u * d - hinge).norm() <= reach) {
+          cv::line(p.plan_image, pt(w.p0_px), pt(w.p1_px), cv::Scalar(25, 25, 25), ink_px);
+        }
+      }
+      const int sealed_id = door->id;
+      t.doors.erase(std::remove_if(t.doors.begin(), t.doors.end(),
+                                   [&](const worlds::Door& x) { return x.id == sealed_id; }),
+                    t.doors.end());
+      for (worlds::Room& r : t.rooms) {
+        if (r.door_id == sealed_id) r.door_id = -1;
+      }
+      for (worlds::Landmark& l : t.landmarks) {
+        if (l.door_id == sealed_id) l.door_id = -1;
+      }
     }
     p.scale_m_per_px = t.scale_m_per_px;
     p.image_height = t.image_height;
@@ -771,6 +794,7 @@ Metrics RunScenario(const Scenario& sc, const RunOptions& ro) {
       if (interrupted) { m.outcome = "interrupted"; log(Seconds(avatar.time()), "interrupted", "stopped by SIGINT"); }
       else if (time_limit) { m.outcome = "time_limit"; log(Seconds(avatar.time()), "time_limit", "the time limit was reached"); }
       else if (arrived_at) m.outcome = "arrived";
+      else if (nav.outcome() == navstack::Outcome::kNoRoute) m.outcome = "no_route";
       else m.outcome = "cannot_continue";
       m.completed = !interrupted && !time_limit;
     }

@@ -5,14 +5,11 @@ file(GLOB scenario_files CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/scenarios/*.ya
 # Scenarios whose pass criteria do not hold yet. They are listed by ctest as disabled, not hidden:
 #  - one_obstacle: the walker passes the cylinder on the wider side (north) but only just: it clips
 #    the obstacle, and the swerve starts a wall-to-wall weave (11 collisions > 6);
-#  - long_route: the parsed route's corner goals cut through the elevator/stairs block (its G2 -> G3
-#    leg runs into a wall); the walker is steered back but no leg leads round, and after 20 s the
-#    stack says it cannot continue;
-#  - unreachable: seal_doors draws the wall on the plan and adds it to the truth, but the door stays
-#    in the truth, so FromTruth cuts its opening again: the built world is not walled up and the
-#    walker walks in. The stack detects a door walled up in front of it (guidance.h, kNoRoute), so
-#    once the world is sealed the run ends with a spoken "No route. The door of 605 is closed."
-set(known_failing one_obstacle long_route unreachable)
+#  - long_route: the parser's hallway graph runs through the elevator and stairwell block (rooms
+#    marked by landmark words, not numbers, count as hallway space), so instant goals G3-G6 lie in
+#    the stairwell; the walker meets the block's walls (13 collisions) and the stack says it cannot
+#    continue.
+set(known_failing one_obstacle long_route)
 foreach(file ${scenario_files})
   get_filename_component(name "${file}" NAME_WE)
   add_test(NAME scenario_${name}
