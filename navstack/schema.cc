@@ -10,6 +10,7 @@
 
 #include "common/atomic_file.h"
 #include "common/error.h"
+#include "common/strict_json.h"
 
 namespace navstack {
 namespace {
@@ -23,55 +24,6 @@ std::string Lower(std::string s) {
 
 json Px(const Eigen::Vector2d& p) { return json::array({p.x(), p.y()}); }
 json OptPx(const std::optional<Eigen::Vector2d>& p) { return p ? Px(*p) : json(nullptr); }
-
-// Strict reading: every object's keys are checked against the expected set; errors name the field.
-class Reader {
- public:
-  explicit Reader(std::string source) : source_(std::move(source)) {}
-  [[noreturn]] void Fail(const std::string& field, const std::string& what) const {
-    throw wf::InputError(source_ + ": " + field + ": " + what);
-  }
-  void Keys(const json& j, const std::string& field, std::initializer_list<const char*> keys) const {
-    if (!j.is_object()) Fail(field, "expected an object");
-    for (const auto& [k, v] : j.items()) {
-      if (std::none_of(keys.begin(), keys.end(), [&](const char* e) { return k == e; })) {
-        Fail(field + "." + k, "unknown key");
-      }
-    }
-    for (const char* k : keys) {
-      if (!j.contains(k)) Fail(field + "." + k, "missing");
-    }
-  }
-  double Number(const json& j, const std::string& field) const {
-    if (!j.is_number()) Fail(field, "expected a number");
-    return j.get<double>();
-  }
-  int Int(const json& j, const std::string& field) const {
-    if (!j.is_number_integer()) Fail(field, "expected an integer");
-    return j.get<int>();
-  }
-  std::string String(const json& j, const std::string& field) const {
-    if (!j.is_string()) Fail(field, "expected a string");
-    return j.get<std::string>();
-  }
-  Eigen::Vector2d Point(const json& j, const std::string& field) const {
-    if (!j.is_array() || j.size() != 2 || !j[0].is_number() || !j[1].is_number()) {
-      Fail(field, "expected [x, y] in pixels");
-    }
-    return {j[0].get<double>(), j[1].get<double>()};
-  }
-  std::optional<Eigen::Vector2d> OptPoint(const json& j, const std::string& field) const {
-    if (j.is_null()) return std::nullopt;
-    return Point(j, field);
-  }
-  const json& Array(const json& j, const std::string& field) const {
-    if (!j.is_array()) Fail(field, "expected an array");
-    return j;
-  }
-
- private:
-  std::string source_;
-};
 
 }  // namespace
 
@@ -201,7 +153,7 @@ Schema SchemaFromJson(const std::string& text, const std::string& source) {
   } catch (const json::parse_error& e) {
     throw wf::InputError(source + ": not valid JSON (" + std::string(e.what()) + ")");
   }
-  const Reader r(source);
+  const wf::StrictJson r(source);
   r.Keys(j, "schema", {"image", "scale_m_per_px", "rooms", "landmarks", "graph"});
   Schema::Parts p;
   r.Keys(j["image"], "image", {"width", "height"});

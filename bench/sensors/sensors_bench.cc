@@ -37,37 +37,11 @@ sensors::RgbdFrame Scene() {
   return f;
 }
 
-void BM_KinectModel(benchmark::State& state) {
-  sensors::KinectModelOptions o;
-  o.motion_blur_px = static_cast<int>(state.range(0));
+// Applies the model to a fresh copy of `clean` per iteration, in buffers the frame owns, as a source
+// hands them out (the copy, ~0.1 ms, is counted); the model then swaps buffers instead of allocating.
+void ApplyModelLoop(benchmark::State& state, const sensors::KinectModelOptions& o, const sensors::RgbdFrame& clean) {
   sensors::KinectModel model(o);
   std::mt19937 rng(1);
-  const sensors::RgbdFrame clean = Scene();
-  sensors::RgbdFrame f = clean;
-  for (auto _ : state) {
-    // A fresh clean frame in buffers the frame owns, as a source hands them out (the copy, ~0.1 ms, is
-    // counted); the model then swaps buffers instead of allocating.
-    clean.depth_m.copyTo(f.depth_m);
-    clean.rgb.copyTo(f.rgb);
-    model.Apply(f, rng);
-    benchmark::DoNotOptimize(f.depth_m.data);
-  }
-  state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()),
-                                             benchmark::Counter::kIsRate);
-}
-BENCHMARK(BM_KinectModel)->Arg(0)->Arg(9)->ArgName("blur_px")->Unit(benchmark::kMillisecond)
-    ->MinTime(2.0)->UseRealTime();
-
-// The split of BM_KinectModel: depth alone (arg 0) and RGB alone (arg 1), same scene and copies.
-void BM_KinectModelPart(benchmark::State& state) {
-  sensors::KinectModel model(sensors::KinectModelOptions{});
-  std::mt19937 rng(1);
-  sensors::RgbdFrame clean = Scene();
-  if (state.range(0) == 0) {
-    clean.rgb = cv::Mat();
-  } else {
-    clean.depth_m = cv::Mat();
-  }
   sensors::RgbdFrame f = clean;
   for (auto _ : state) {
     clean.depth_m.copyTo(f.depth_m);
@@ -76,6 +50,27 @@ void BM_KinectModelPart(benchmark::State& state) {
     benchmark::DoNotOptimize(f.depth_m.data);
     benchmark::DoNotOptimize(f.rgb.data);
   }
+}
+
+void BM_KinectModel(benchmark::State& state) {
+  sensors::KinectModelOptions o;
+  o.motion_blur_px = static_cast<int>(state.range(0));
+  ApplyModelLoop(state, o, Scene());
+  state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()),
+                                             benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_KinectModel)->Arg(0)->Arg(9)->ArgName("blur_px")->Unit(benchmark::kMillisecond)
+    ->MinTime(2.0)->UseRealTime();
+
+// The split of BM_KinectModel: depth alone (arg 0) and RGB alone (arg 1), same scene and copies.
+void BM_KinectModelPart(benchmark::State& state) {
+  sensors::RgbdFrame clean = Scene();
+  if (state.range(0) == 0) {
+    clean.rgb = cv::Mat();
+  } else {
+    clean.depth_m = cv::Mat();
+  }
+  ApplyModelLoop(state, sensors::KinectModelOptions{}, clean);
 }
 BENCHMARK(BM_KinectModelPart)->Arg(0)->Arg(1)->ArgName("rgb")->Unit(benchmark::kMillisecond)
     ->MinTime(2.0);

@@ -20,13 +20,6 @@
 namespace scenarios {
 namespace {
 
-std::string ReadAll(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 std::filesystem::path Write(const std::string& name, const std::string& text) {
   const std::filesystem::path p = wftest::FreshTempDir("scenario_yaml") / name;
   std::ofstream(p) << text;
@@ -126,15 +119,15 @@ TEST(RunCli, StartInsideAWallExitsTwo) {
 
 void ExpectIncomplete(const std::filesystem::path& out, const std::string& outcome) {
   ASSERT_TRUE(std::filesystem::exists(out / "metrics.json"));
-  const nlohmann::json j = nlohmann::json::parse(ReadAll(out / "metrics.json"));
+  const nlohmann::json j = nlohmann::json::parse(wftest::ReadFile(out / "metrics.json"));
   EXPECT_FALSE(j["completed"].get<bool>());
   EXPECT_FALSE(j["passed"].get<bool>());
   EXPECT_EQ(j["outcome"], outcome);
   EXPECT_EQ(j["localization"]["mode"], "oracle");
   EXPECT_GT(j["frames"].get<int>(), 0);
-  const std::string csv = ReadAll(out / "trajectory.csv");
+  const std::string csv = wftest::ReadFile(out / "trajectory.csv");
   EXPECT_GT(std::count(csv.begin(), csv.end(), '\n'), 2);
-  EXPECT_NE(ReadAll(out / "events.log").find("route_started"), std::string::npos);
+  EXPECT_NE(wftest::ReadFile(out / "events.log").find("route_started"), std::string::npos);
 }
 
 TEST(RunCli, TimeLimitLeavesIncompleteMetricsAndLogs) {
