@@ -38,24 +38,15 @@ void RouteOptions::Validate() const {
   }
 }
 
-/* Dijkstra from the start node; the path is then walked once to pick the instant goals (doors, turns
- * of more than the threshold, the destination) and the landmarks whose nodes hang off the path. */
-Route PlanRoute(const Schema& s, const std::string& from, const std::string& to,
-                const RouteOptions& options) {
-  options.Validate();
+namespace {
+
+/* Dijkstra from the start node a to b; the path is then walked once to pick the instant goals (doors,
+ * turns of more than the threshold, the destination) and the landmarks whose nodes hang off the path.
+ * `from` names the start in messages. */
+Route RouteBetween(const Schema& s, int a, int b, const std::string& from, const std::string& to,
+                   const RouteOptions& options) {
   Route r;
   r.scale_m_per_px = s.scale_m_per_px();
-  const int a = s.FindNode(from), b = s.FindNode(to);
-  if (a < 0) {
-    r.status = RouteStatus::kUnknownFrom;
-    r.message = "unknown label \"" + from + "\" (" + Suggest(s, from) + ")";
-    return r;
-  }
-  if (b < 0) {
-    r.status = RouteStatus::kUnknownTo;
-    r.message = "unknown label \"" + to + "\" (" + Suggest(s, to) + ")";
-    return r;
-  }
   const int n = static_cast<int>(s.nodes().size());
   std::vector<double> dist(n, std::numeric_limits<double>::infinity());
   std::vector<int> prev(n, -1);
@@ -171,6 +162,46 @@ Route PlanRoute(const Schema& s, const std::string& from, const std::string& to,
     }
   }
   return r;
+}
+
+Route Unknown(RouteStatus status, const Schema& s, const std::string& label) {
+  Route r;
+  r.scale_m_per_px = s.scale_m_per_px();
+  r.status = status;
+  r.message = "unknown label \"" + label + "\" (" + Suggest(s, label) + ")";
+  return r;
+}
+
+}  // namespace
+
+Route PlanRoute(const Schema& s, const std::string& from, const std::string& to,
+                const RouteOptions& options) {
+  options.Validate();
+  const int a = s.FindNode(from), b = s.FindNode(to);
+  if (a < 0) return Unknown(RouteStatus::kUnknownFrom, s, from);
+  if (b < 0) return Unknown(RouteStatus::kUnknownTo, s, to);
+  return RouteBetween(s, a, b, from, to, options);
+}
+
+Route PlanRouteFromPoint(const Schema& s, const Eigen::Vector2d& from_px, const std::string& to,
+                         const RouteOptions& options) {
+  options.Validate();
+  const int b = s.FindNode(to);
+  if (b < 0) return Unknown(RouteStatus::kUnknownTo, s, to);
+  int a = -1;
+  for (const SchemaNode& node : s.nodes()) {
+    if (node.kind == NodeKind::kHallway &&
+        (a < 0 || (node.px - from_px).squaredNorm() < (s.nodes()[a].px - from_px).squaredNorm())) {
+      a = node.id;
+    }
+  }
+  if (a < 0) {
+    Route r;
+    r.scale_m_per_px = s.scale_m_per_px();
+    r.message = "no route to \"" + to + "\": the plan has no hallway to start from";
+    return r;
+  }
+  return RouteBetween(s, a, b, "here", to, options);
 }
 
 std::string FormatRoute(const Route& r) {

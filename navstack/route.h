@@ -53,6 +53,10 @@ struct RouteOptions {
 Route PlanRoute(const Schema& schema, const std::string& from, const std::string& to,
                 const RouteOptions& options = {});
 
+// Route from a point of the plan (pixels: where the walker stands, e.g. a corridor) to the room or
+// landmark labelled `to`: it starts at the hallway way point nearest the point. Thread-safe (const).
+Route PlanRouteFromPoint(const Schema& schema, const Eigen::Vector2d& from_px, const std::string& to,
+                         const RouteOptions& options = {});
 // The route as lines a user reads: goals and landmarks, with distances (metres when a scale is known).
 std::string FormatRoute(const Route& route);
 

@@ -148,6 +148,26 @@ TEST(Route, HandSchemaGivesKnownGoalsLandmarksAndDistances) {
   EXPECT_NE(navstack::FormatRoute(r).find("11.0 m"), std::string::npos);
 }
 
+TEST(Route, FromAPointStartsAtTheNearestHallwayWayPoint) {
+  const navstack::Schema s = HandSchema();
+  // Standing in the corridor near h2 (0, 50), closer to room B's door than A's: no "leave A".
+  const navstack::Route r = navstack::PlanRouteFromPoint(s, {3, 46}, "B");
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_EQ(r.node_path, (std::vector<int>{3, 4, 5, 6}));
+  EXPECT_DOUBLE_EQ(r.length_px, 60);
+  ASSERT_EQ(r.goals.size(), 2u);  // door of B, arrive
+  EXPECT_EQ(r.goals[0].what, "door of B");
+  EXPECT_EQ(r.goals[1].what, "arrive at B");
+  EXPECT_EQ(navstack::PlanRouteFromPoint(s, {3, 46}, "Q").status, navstack::RouteStatus::kUnknownTo);
+  // The CLI takes the point as --from-px.
+  const auto dir = wftest::FreshTempDir("route_from_px");
+  navstack::WriteSchema(dir / "s.json", s);
+  const auto cli = wftest::RunWayfinder({"plan", "route", (dir / "s.json").string(), "--from-px", "3,46", "--to", "B"});
+  EXPECT_EQ(cli.exit_code, 0) << cli.err;
+  EXPECT_NE(cli.out.find("1. door of B in 5.0 m"), std::string::npos) << cli.out;
+  EXPECT_EQ(wftest::RunWayfinder({"plan", "route", (dir / "s.json").string(), "--to", "B"}).exit_code, 2);
+}
+
 TEST(Route, UnknownLabelsAndDisconnectedRoomsAreTypedResults) {
   const navstack::Schema s = HandSchema();
   const navstack::Route r = navstack::PlanRoute(s, "Q", "B");
