@@ -12,6 +12,14 @@
 namespace sensors {
 namespace {
 
+// The model with no random dropouts or specks: the missing readings a test sees are the geometric ones.
+KinectModelOptions WithoutRandomHoles() {
+  KinectModelOptions o;
+  o.dropout_probability = 0;
+  o.speck_probability = 0;
+  return o;
+}
+
 RgbdFrame Wall(double z_m) {
   RgbdFrame f;
   f.intrinsics = CameraIntrinsics::FromVerticalFov(640, 480, 0.8);
@@ -73,10 +81,8 @@ class WallNoise : public ::testing::TestWithParam<double> {};
 
 TEST_P(WallNoise, AxialNoiseMatchesTheConfiguredModel) {
   const double z = GetParam();
-  KinectModelOptions o;
+  KinectModelOptions o = WithoutRandomHoles();
   o.max_range_m = 4.5;  // so the 4 m wall is inside the range
-  o.dropout_probability = 0;
-  o.speck_probability = 0;
   o.disparity_step_px = 0;  // noise alone
   KinectModel model(o);
   std::mt19937 rng(11);
@@ -131,9 +137,7 @@ int MissingRun(const cv::Mat& depth, int row, int from, int step) {
 }
 
 TEST(KinectModel, ProjectorShadowFallsLeftOfForegroundWithProjectorAtPlusX) {
-  KinectModelOptions o;
-  o.dropout_probability = 0;
-  o.speck_probability = 0;
+  KinectModelOptions o = WithoutRandomHoles();
   o.edge_jitter_probability = 0;
   KinectModel model(o);
   std::mt19937 rng(3);
@@ -228,9 +232,7 @@ TEST(KinectModel, SameSeedSameOutputAndInputUntouched) {
 // Widths and heights that are not a multiple of the model's vector width, a foreground box reaching the
 // last column: the same statistics as a 640x480 frame, and the right-most columns still read.
 TEST(KinectModel, OddSizedFramesKeepTheModel) {
-  KinectModelOptions o;
-  o.dropout_probability = 0;
-  o.speck_probability = 0;
+  KinectModelOptions o = WithoutRandomHoles();
   o.edge_jitter_probability = 0;
   o.disparity_step_px = 0;
   KinectModel model(o);
@@ -267,9 +269,7 @@ TEST(KinectModel, OddSizedFramesKeepTheModel) {
 // Beside a vertical step (2 m left, 3 m right, no shadow on that side), an edge pixel takes each of its
 // four neighbours with probability edge_jitter_probability / 4, so one across the step 1/8 of the time.
 TEST(KinectModel, LateralJitterTakesARandomNeighbour) {
-  KinectModelOptions o;
-  o.dropout_probability = 0;
-  o.speck_probability = 0;
+  KinectModelOptions o = WithoutRandomHoles();
   o.edge_jitter_probability = 0.5;
   KinectModel model(o);
   std::mt19937 rng(8);
