@@ -5,6 +5,8 @@
 
 #include <cerrno>
 #include <cstring>
+#include <fstream>
+#include <iterator>
 #include <string>
 #include <system_error>
 
@@ -61,6 +63,12 @@ void EnsureWritableDirectory(const std::filesystem::path& dir) {
   if (::access(dir.c_str(), W_OK | X_OK) != 0) {
     throw InputError(dir.string() + ": output folder is not writable: " + ErrnoText());
   }
+}
+
+std::string ReadWholeFile(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path.string() + ": cannot be read");
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
 }
 
 }  // namespace wf

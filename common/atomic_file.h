@@ -1,4 +1,5 @@
-// Writing outputs so that a reader never sees a half-written file.
+// Whole-file I/O: writing outputs so that a reader never sees a half-written file, and reading a
+// file's bytes in one call.
 //
 // Every output that a user or a later stage reads (images, JSON, logs at their end) goes through
 // `WriteFileAtomically`: the bytes go to a temporary file beside the target, which is then renamed over
@@ -8,6 +9,7 @@
 
 #include <filesystem>
 #include <span>
+#include <string>
 #include <string_view>
 
 namespace wf {
@@ -21,5 +23,8 @@ void WriteFileAtomically(const std::filesystem::path& path, std::string_view tex
 // `InputError` naming the folder otherwise. Call it before expensive work so that a bad `--out` fails
 // fast.
 void EnsureWritableDirectory(const std::filesystem::path& dir);
+
+// The file's bytes. Throws `InputError` "<path>: cannot be read" when it cannot be opened.
+std::string ReadWholeFile(const std::filesystem::path& path);
 
 }  // namespace wf

@@ -14,13 +14,6 @@
 namespace scenarios {
 namespace {
 
-std::string ReadAll(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 std::string Escape(const std::string& s) {
   std::string o;
   for (char c : s) {
@@ -170,7 +163,7 @@ void WriteReportHtml(const std::filesystem::path& path, const ReportInput& in, c
   row("real-time factor", f(m.real_time_factor) + "x");
   row("stage wall time (s)", "render " + f(m.stages.render_s) + ", perception " + f(m.stages.perception_s) + ", prediction " +
                                  f(m.stages.prediction_s) + ", guidance " + f(m.stages.guidance_s) + ", physics " + f(m.stages.physics_s));
-  h << "</table>\n<h2>Trajectory</h2>\n<img alt=\"trajectory\" src=\"data:image/png;base64," << Base64(ReadAll(png)) << "\">\n";
+  h << "</table>\n<h2>Trajectory</h2>\n<img alt=\"trajectory\" src=\"data:image/png;base64," << Base64(wf::ReadWholeFile(png)) << "\">\n";
   // Plot: distance from route and cue error over time, as inline SVG.
   if (!in.samples.empty()) {
     const double T = std::max(1.0, in.samples.back().t_s);
@@ -195,7 +188,7 @@ void WriteReportHtml(const std::filesystem::path& path, const ReportInput& in, c
   for (const SpokenMessage& s : in.messages) {
     h << "<tr><td>" << f(std::chrono::duration<double>(s.time).count()) << "</td><td>" << Escape(s.text) << "</td><td>";
     if (!s.wav.empty() && std::filesystem::exists(s.wav)) {
-      h << "<audio controls src=\"data:audio/wav;base64," << Base64(ReadAll(s.wav)) << "\"></audio>";
+      h << "<audio controls src=\"data:audio/wav;base64," << Base64(wf::ReadWholeFile(s.wav)) << "\"></audio>";
     } else {
       h << "(no audio)";
     }

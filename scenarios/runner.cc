@@ -174,9 +174,11 @@ std::string Hex64(const std::string& s) {
 // world an older builder wrote into a long-lived cache such as ~/.cache/wayfinder/worlds.
 const std::string& BuilderIdentity() {
   static const std::string id = [] {
-    std::ifstream in("/proc/self/exe", std::ios::binary);
-    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    return bytes.empty() ? std::string("unknown") : Hex64(bytes);
+    try {
+      return Hex64(wf::ReadWholeFile("/proc/self/exe"));
+    } catch (const wf::InputError&) {
+      return std::string("unknown");
+    }
   }();
   return id;
 }
@@ -375,13 +377,8 @@ Prepared Prepare(const Scenario& sc, const std::filesystem::path& cache_dir) {
     p.image_height = p.plan_image.rows;
     bare = worlds::BuildingModel::FromPlanImage(sc.plan_image, sc.annotations, sc.scale_m_per_px, bopts);
     for (const worlds::RoomInfo& r : bare->rooms()) p.known_labels.push_back(r.label);
-    std::ifstream a(sc.annotations, std::ios::binary);
-    std::ostringstream ss;
-    ss << a.rdbuf();
-    std::ifstream im(sc.plan_image, std::ios::binary);
-    std::ostringstream si;
-    si << im.rdbuf();
-    key += "real|" + Hex64(si.str()) + "|" + Hex64(ss.str()) + "|" + std::to_string(sc.scale_m_per_px);
+    key += "real|" + Hex64(wf::ReadWholeFile(sc.plan_image)) + "|" + Hex64(wf::ReadWholeFile(sc.annotations)) + "|" +
+           std::to_string(sc.scale_m_per_px);
     p.world_source = "real plan " + sc.plan_image.filename().string();
   }
   worlds::OccupancyGridOptions gopts;
@@ -453,8 +450,7 @@ Prepared Prepare(const Scenario& sc, const std::filesystem::path& cache_dir) {
       spec.mesh_file = o.mesh;
       spec.mesh_scale = o.mesh_scale;
       spec.half_size_m = worlds::MeshHalfSize(worlds::LoadMeshFile(o.mesh, o.mesh_scale));
-      std::ifstream in(o.mesh, std::ios::binary);
-      key += "|mesh:" + Hex64(std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>()));
+      key += "|mesh:" + Hex64(wf::ReadWholeFile(o.mesh));
     } else {
       spec.shape = worlds::ObstacleSpec::Shape::kCylinder;
       spec.half_size_m = {o.radius_m, o.radius_m, 0.5 * o.height_m};
@@ -543,6 +539,12 @@ std::filesystem::path DefaultCacheDir() {
 Metrics RunScenario(const Scenario& sc, const RunOptions& ro) {
   const auto wall_start = Clock::now();
   WF_DEMAND(!ro.out_dir.empty());
+  // Checked here, before any work, for the sensor size the run will use (the scenario's or an override).
+  const int width = ro.width.value_or(sc.width), height = ro.height.value_or(sc.height);
+  if (sc.save_frames == "fakenect" && (width != 640 || height != 480)) {
+    throw wf::InputError(sc.file.string() + ": save_frames: fakenect records 640x480 frames only (sensors are " +
+                         std::to_string(width) + "x" + std::to_string(height) + ")");
+  }
   wf::EnsureWritableDirectory(ro.out_dir);
   auto say = [&](const std::string& s) { if (ro.progress) ro.progress(s); };
   say("preparing world");
@@ -552,8 +554,8 @@ Metrics RunScenario(const Scenario& sc, const RunOptions& ro) {
   Metrics m;
   m.scenario = sc.name;
   m.seed = sc.seed;
-  m.width = ro.width.value_or(sc.width);
-  m.height = ro.height.value_or(sc.height);
+  m.width = width;
+  m.height = height;
   m.rate_hz = sc.rate_hz;
   m.localization_mode = "oracle";
   m.sensor_model = sc.sensor_model;
@@ -657,10 +659,6 @@ Metrics RunScenario(const Scenario& sc, const RunOptions& ro) {
   }
   RecordingSource* recorder = nullptr;
   if (sc.save_frames != "off") {
-    if (sc.save_frames == "fakenect" && (m.width != 640 || m.height != 480)) {
-      throw wf::InputError(sc.file.string() + ": save_frames: fakenect records 640x480 only (sensors are " +
-                           std::to_string(m.width) + "x" + std::to_string(m.height) + ")");
-    }
     const std::filesystem::path dir = ro.out_dir / (sc.save_frames == "png" ? "frames" : sc.save_frames);
     auto r = std::make_unique<RecordingSource>(std::move(waist), sc.save_frames, dir);
     recorder = r.get();
@@ -868,10 +866,7 @@ Metrics RunScenario(const Scenario& sc, const RunOptions& ro) {
     for (const sim::Collision& c : avatar.collisions()) in.collisions_m.push_back(c.position_m);
     in.metrics = m;
     in.messages = speech.messages();
-    std::ifstream ev(ro.out_dir / "events.log");
-    std::ostringstream es;
-    es << ev.rdbuf();
-    in.events_log = es.str();
+    in.events_log = wf::ReadWholeFile(ro.out_dir / "events.log");
     in.title = sc.name + ": " + (sc.start_label.empty() ? "start" : sc.start_label) + " to " + sc.goal;
     WriteTrajectoryPng(ro.out_dir / "trajectory.png", in);
     WriteReportHtml(ro.out_dir / "report.html", in, ro.out_dir / "trajectory.png");

@@ -249,10 +249,6 @@ Scenario LoadScenario(const std::filesystem::path& file) {
   if (s.save_frames != "off" && s.save_frames != "png" && s.save_frames != "tum" && s.save_frames != "fakenect") {
     r.Fail("save_frames", s.save_frames + ": must be off, png, tum or fakenect (or true / false)");
   }
-  if (s.save_frames == "fakenect" && (s.width != 640 || s.height != 480)) {
-    r.Fail("save_frames", "fakenect records 640x480 frames only (sensors.width/height are " + std::to_string(s.width) +
-                              "x" + std::to_string(s.height) + ")");
-  }
   r.Get(root, "", "expect", s.expect);
   if (s.expect != "arrive" && s.expect != "no_route") r.Fail("expect", s.expect + ": must be arrive or no_route");
   s.max_time_s = s.time_limit_s;

@@ -15,12 +15,11 @@ class PlanRouteCommand : public Command {
  public:
   void Configure(CLI::App& app) override {
     app.add_option("schema", schema_, "schema.json written by `wayfinder plan parse`")->required();
-    auto* from = app.add_option("--from", from_, "start room label (or landmark)");
-    auto* from_px = app.add_option("--from-px", from_px_, "or a start point X,Y in plan pixels (a corridor): the route "
-                                                          "starts at the nearest hallway way point")
-                        ->delimiter(',')
-                        ->expected(2);
-    from->excludes(from_px);
+    app.add_option("--from", from_, "start room label (or landmark)");
+    app.add_option("--from-px", from_px_,
+                   "or a start point X,Y in plan pixels (a corridor): the route starts at the nearest hallway way point")
+        ->delimiter(',')
+        ->expected(2);
     app.add_option("--to", to_, "destination room label (or landmark)")->required();
     app.footer("Example: wayfinder plan route schema.json --from 1013 --to 1005\n"
                "         wayfinder plan route schema.json --from-px 1280,180 --to 615");

@@ -8,13 +8,6 @@
 
 namespace {
 
-std::string Slurp(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 TEST(WorldGenerateCli, SameSeedGivesByteIdenticalOutputs) {
   const auto a = wftest::FreshTempDir("a");
   const auto b = wftest::FreshTempDir("b");
@@ -26,16 +19,16 @@ TEST(WorldGenerateCli, SameSeedGivesByteIdenticalOutputs) {
   }
   for (const char* f : {"plan.png", "plan_truth.json", "world/world.xml", "world/occupancy.png",
                         "world/occupancy.json", "world/floor.png"}) {
-    const std::string first = Slurp(a / f);
+    const std::string first = wftest::ReadFile(a / f);
     ASSERT_FALSE(first.empty()) << f;
-    EXPECT_EQ(first, Slurp(b / f)) << f << " differs between two runs with the same seed";
+    EXPECT_EQ(first, wftest::ReadFile(b / f)) << f << " differs between two runs with the same seed";
   }
   const auto c = wftest::FreshTempDir("c");
   ASSERT_EQ(wftest::RunWayfinder({"world", "generate", "--seed", "12", "--layout", "T", "--rooms", "24",
                                   "--out", c.string()})
                 .exit_code,
             0);
-  EXPECT_NE(Slurp(a / "plan.png"), Slurp(c / "plan.png"));
+  EXPECT_NE(wftest::ReadFile(a / "plan.png"), wftest::ReadFile(c / "plan.png"));
 }
 
 TEST(WorldGenerateCli, SnapshotModeKeepsTheCleanPlanBesideIt) {
@@ -43,7 +36,7 @@ TEST(WorldGenerateCli, SnapshotModeKeepsTheCleanPlanBesideIt) {
   const auto r = wftest::RunWayfinder({"world", "generate", "--seed", "3", "--snapshot", "--out", dir.string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(std::filesystem::exists(dir / "plan_clean.png"));
-  const std::string truth = Slurp(dir / "plan_truth.json");
+  const std::string truth = wftest::ReadFile(dir / "plan_truth.json");
   EXPECT_NE(truth.find("\"H_snapshot_plan\": ["), std::string::npos);
   EXPECT_EQ(truth.find("\"H_snapshot_plan\": null"), std::string::npos);
 }

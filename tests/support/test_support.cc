@@ -9,6 +9,9 @@
 #include <fstream>
 #include <sstream>
 
+#include "common/atomic_file.h"
+#include "common/error.h"
+
 namespace wftest {
 namespace {
 
@@ -27,10 +30,11 @@ std::string ShellQuote(const std::string& s) {
 }  // namespace
 
 std::string ReadFile(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  try {
+    return wf::ReadWholeFile(p);
+  } catch (const wf::InputError&) {
+    return {};
+  }
 }
 
 std::filesystem::path SourceDir() { return WAYFINDER_SOURCE_DIR; }
