@@ -683,14 +683,23 @@ PlanParse PlanParser::Parse(const cv::Mat& image) {
   std::vector<Eigen::Vector2d> hall_probes;  // input pixels, hallway space in front of each door
   cv::Mat swing_hall(walls.size(), CV_8UC1, cv::Scalar(0));  // sectors of doors opening outwards
   std::map<int, Eigen::Vector2d> landmark_entry;  // read index -> entry, input pixels
+  // Rooms first, then landmark spaces: a landmark whose space is where rooms' doors open (a lift
+  // open to the corridor) is in the hallway and has no door of its own to find.
+  std::vector<char> entered(nfree, 0);  // free spaces in front of a room's door
+  std::vector<size_t> order;
   for (size_t i = 0; i < reads.size(); ++i) {
+    if (reads[i].t.kind == TextRead::Kind::kRoom) order.push_back(i);
+  }
+  for (size_t i = 0; i < reads.size(); ++i) {
+    if (space_landmark(reads[i])) order.push_back(i);
+  }
+  for (const size_t i : order) {
     const bool is_landmark = space_landmark(reads[i]);
-    if (reads[i].t.kind != TextRead::Kind::kRoom && !is_landmark) continue;
     SchemaRoom room;
     room.label = reads[i].t.text;
     room.label_px = reads[i].t.centre_px;
     const int c = room_comp[i];
-    if (c > 0 && (is_landmark ? rooms_in[c] == 0 && landmarks_in[c] == 1 : rooms_in[c] == 1)) {
+    if (c > 0 && (is_landmark ? rooms_in[c] == 0 && landmarks_in[c] == 1 && !entered[c] : rooms_in[c] == 1)) {
       const cv::Rect B(fstats.at<int>(c, 0), fstats.at<int>(c, 1), fstats.at<int>(c, 2), fstats.at<int>(c, 3));
       cv::Mat mine(B.size(), CV_8UC1), hallish(B.size(), CV_8UC1);
       std::vector<int> row_n(B.height, 0), col_n(B.width, 0);
@@ -830,6 +839,7 @@ PlanParse PlanParser::Parse(const cv::Mat& image) {
             const int l = free_labels.at<int>(q);
             if (l > 0 && l != c && rooms_in[l] == 0) {
               probe = cv::Point2d(q) + normal * 2.0;
+              if (!is_landmark) entered[l] = 1;
               break;
             }
           }
@@ -896,8 +906,16 @@ PlanParse PlanParser::Parse(const cv::Mat& image) {
   }
   // Doors that swing into the corridor: their swept sectors are walkable corridor space (opposite
   // doors would otherwise cut the corridor in two), and their thin leaf and arc lines are bridged.
+  // The closing is confined to the sectors' surroundings: elsewhere it would also close a thin wall
+  // between two hallway spaces (the corridor and a lift's open space behind it).
   hall |= swing_hall;
-  cv::morphologyEx(hall, hall, cv::MORPH_CLOSE, cv::getStructuringElement(cv::MORPH_RECT, {5, 5}));
+  {
+    const cv::Mat k5 = cv::getStructuringElement(cv::MORPH_RECT, {5, 5});
+    cv::Mat closed, near_swing;
+    cv::morphologyEx(hall, closed, cv::MORPH_CLOSE, k5);
+    cv::dilate(swing_hall, near_swing, k5);
+    hall |= closed & near_swing;
+  }
   cv::Mat hall_small;
   cv::resize(hall, hall_small, {}, 1.0 / f, 1.0 / f, cv::INTER_AREA);
   hall_small = hall_small >= 128;

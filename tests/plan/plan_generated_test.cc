@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <random>
 
 #include "navstack/plan_parser.h"
@@ -91,6 +93,72 @@ TEST_P(GeneratedPlan, RoomsReadDoorsAssociatedAndRouteAgrees) {
   EXPECT_GE(common.size(), 0.75 * theirs.size()) << a->label << " -> " << b->label << ": doors missed";
   EXPECT_NEAR(rp.length_px, rt.length_px, 0.08 * rt.length_px);
   EXPECT_EQ(rp.goals.back().label, b->label);
+}
+
+// Pixels of `r`'s path (node to node, every half pixel) that lie inside a truth wall's ink, shrunk by
+// a pixel so that a path grazing a wall face does not count.
+int PathPixelsInWalls(const navstack::Schema& schema, const navstack::Route& r,
+                      const worlds::PlanTruth& truth) {
+  int inside = 0;
+  for (size_t k = 1; k < r.node_path.size(); ++k) {
+    const Eigen::Vector2d a = schema.nodes()[r.node_path[k - 1]].px,
+                          b = schema.nodes()[r.node_path[k]].px;
+    const int n = static_cast<int>(std::ceil(2 * (b - a).norm())) + 1;
+    for (int i = 0; i <= n; ++i) {
+      const Eigen::Vector2d p = a + (b - a) * (static_cast<double>(i) / n);
+      for (const worlds::WallSegment& w : truth.walls) {
+        const Eigen::Vector2d u = w.p1_px - w.p0_px;
+        const double len = u.norm(), t = (p - w.p0_px).dot(u / len);
+        const double off = std::abs((p - w.p0_px).x() * u.y() - (p - w.p0_px).y() * u.x()) / len;
+        if (t > 1 && t < len - 1 && off < 0.5 * w.thickness_px - 1) {
+          ++inside;
+          break;
+        }
+      }
+    }
+  }
+  return inside;
+}
+
+// The loop floor of the long-route scenario: a lift open to the corridor behind a thin wall, and
+// the stairwell beside it. Routes from the EXIT to every room stay in the corridor: none crosses a
+// wall (a closing of the hallway mask once joined the lift's space to the corridor through its
+// wall) or runs through the lift; between rooms they are as long as the truth's within 4 % on
+// average (the skeleton bends into door recesses) and 20 % at worst.
+TEST(GeneratedPlanRoutes, StayOffWallsAndOutOfTheLiftAndStairs) {
+  worlds::PlanGeneratorOptions o;
+  o.seed = 2;
+  o.layout = "loop";
+  o.rooms = 20;
+  const worlds::GeneratedPlan plan = worlds::GeneratePlan(o);
+  navstack::PlanParser parser;
+  const navstack::PlanParse parse = parser.Parse(plan.image);
+  const navstack::Schema truth_schema = scenarios::TruthSchema(plan.truth);
+  int routes = 0, compared = 0;
+  double sum_error = 0, worst_error = 0;  // relative length error against the truth's route
+  std::vector<std::string> starts = {"EXIT"};
+  for (const worlds::Room& a : plan.truth.rooms) starts.push_back(a.label);
+  for (const std::string& from : starts) {
+    for (const worlds::Room& b : plan.truth.rooms) {
+      if (from == b.label || (from != "EXIT" && from > b.label)) continue;
+      const std::string what = from + " -> " + b.label;
+      const navstack::Route rp = navstack::PlanRoute(parse.schema, from, b.label);
+      ASSERT_TRUE(rp.ok()) << what << ": " << rp.message;
+      EXPECT_EQ(PathPixelsInWalls(parse.schema, rp, plan.truth), 0) << what;
+      if (from != "EXIT") {  // the truth's graph has no EXIT node
+        const navstack::Route rt = navstack::PlanRoute(truth_schema, from, b.label);
+        ASSERT_TRUE(rt.ok()) << what << ": " << rt.message;
+        const double e = std::abs(rp.length_px - rt.length_px) / rt.length_px;
+        sum_error += e, worst_error = std::max(worst_error, e), ++compared;
+      }
+      ++routes;
+    }
+  }
+  EXPECT_EQ(routes, 20 + 20 * 19 / 2);  // from the EXIT to each room, and between rooms
+  EXPECT_LT(sum_error / compared, 0.04) << "mean relative length error";
+  EXPECT_LT(worst_error, 0.20) << "worst relative length error";
+  std::printf("%d routes between rooms: length error mean %.3f, worst %.3f\n", compared,
+              sum_error / compared, worst_error);
 }
 
 INSTANTIATE_TEST_SUITE_P(Clean, GeneratedPlan,
