@@ -67,8 +67,12 @@ void GuidanceOptions::Validate() const {
 }
 
 Guidance::Guidance(std::vector<GuidanceGoal> goals, std::vector<GuidanceLandmark> landmarks,
-                   const GuidanceOptions& options)
-    : goals_(std::move(goals)), landmarks_(std::move(landmarks)), options_(options), model_(options.model) {
+                   const GuidanceOptions& options, std::optional<Eigen::Vector2d> route_start_m)
+    : goals_(std::move(goals)),
+      route_start_m_(route_start_m),
+      landmarks_(std::move(landmarks)),
+      options_(options),
+      model_(options.model) {
   options_.Validate();
   if (goals_.empty()) throw wf::InputError("guidance: a route needs at least one instant goal");
 }
@@ -167,6 +171,10 @@ GuidanceStep Guidance::Update(const PoseEstimate& pose, const std::vector<Percei
   if (!started_) {
     started_ = true;
     double best = 1e18;
+    if (route_start_m_) {
+      best = (Nearest(*route_start_m_, goals_[0].position_m, p) - p).norm();
+      goal_ = 0;
+    }
     for (size_t i = 0; i + 1 < goals_.size(); ++i) {
       const double d = (Nearest(goals_[i].position_m, goals_[i + 1].position_m, p) - p).norm();
       if (d <= best + 0.3) { best = std::min(best, d); goal_ = i + 1; }

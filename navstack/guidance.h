@@ -128,8 +128,10 @@ struct GuidanceStep {
 
 class Guidance {
  public:
+  // `route_start_m`: where the route begins (its start node, in metres), so that a walker on the leg
+  // into the first instant goal is guided to it; without it the first leg considered is goal 0 to 1.
   Guidance(std::vector<GuidanceGoal> goals, std::vector<GuidanceLandmark> landmarks,
-           const GuidanceOptions& options = {});
+           const GuidanceOptions& options = {}, std::optional<Eigen::Vector2d> route_start_m = std::nullopt);
   // One frame. `obstacles` as perceived now.
   GuidanceStep Update(const PoseEstimate& pose, const std::vector<PerceivedObstacle>& obstacles,
                       std::chrono::nanoseconds now);
@@ -148,6 +150,7 @@ class Guidance {
                       double margin_m) const;
 
   std::vector<GuidanceGoal> goals_;
+  std::optional<Eigen::Vector2d> route_start_m_;
   std::vector<GuidanceLandmark> landmarks_;
   GuidanceOptions options_;
   FajenWarrenModel model_;

@@ -105,7 +105,8 @@ const Route& Navigator::Start(const std::string& from, const std::string& to, st
     }
     landmarks.push_back(gl);
   }
-  guidance_.emplace(std::move(goals), std::move(landmarks), options_.guidance);
+  const Eigen::Vector2d route_start_m = registration_.ToWorld(schema_.nodes()[route_.node_path.front()].px);
+  guidance_.emplace(std::move(goals), std::move(landmarks), options_.guidance, route_start_m);
   char detail[256];
   std::snprintf(detail, sizeof(detail), "To %s, about %.0f metres, %zu instant goals. First: %s.", to.c_str(),
                 route_.length_px * m_per_px, route_.goals.size(), route_.goals.front().what.c_str());

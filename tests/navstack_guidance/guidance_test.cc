@@ -131,6 +131,21 @@ TEST(Guidance, ArrivesOnlyWhenStandingStillNearTheGoal) {
   EXPECT_EQ(s.events.back().message, "You have arrived at 605");
 }
 
+TEST(Guidance, AWalkerOnTheLegIntoTheFirstGoalIsGuidedToIt) {
+  // The route starts at an exit label 4 m behind the first turn; the walker stands on that leg.
+  const std::vector<GuidanceGoal> goals = {{{4.0, 0.0}, "turn left", 4.0}, {{4.0, 5.0}, "arrive at 605", 9.0}};
+  Guidance with_start(goals, {}, {}, Eigen::Vector2d(-0.5, 0.0));
+  GuidanceStep s = with_start.Update(At(1.0, 0.05), {}, nanoseconds(0));
+  EXPECT_EQ(s.goal_index, 0);
+  EXPECT_LT(std::abs(s.cue_heading_rad), 5 * kDeg);
+  // Without the route's start the first leg is goal 0 to 1: the walker would be cued across the
+  // corner, towards (4, 5), at about 59 degrees.
+  Guidance without(goals, {});
+  s = without.Update(At(1.0, 0.05), {}, nanoseconds(0));
+  EXPECT_EQ(s.goal_index, 1);
+  EXPECT_GT(s.cue_heading_rad, 45 * kDeg);
+}
+
 TEST(Guidance, AnOvershootingWalkerIsCuedBack) {
   Guidance g(StraightRoute(), {});
   GuidanceStep s = g.Update(At(9.3, 0), {}, nanoseconds(0));
