@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "common/error.h"
+#include "common/heap.h"
 #include "scenarios/cli/command.h"
 
 namespace wfcli {
@@ -36,6 +37,7 @@ const std::vector<CommandSpec>& RegisteredCommands() { return Registry(); }
 
 int main(int argc, char** argv) {
   using namespace wfcli;
+  wf::KeepFreedHeapMemory();  // images are allocated per frame and per plan pass: no page faults each time
   CLI::App app{"Wayfinder: indoor navigation aid for blind and visually impaired walkers, and the "
                "simulator that tests it."};
   app.set_version_flag("--version", std::string("wayfinder ") + WAYFINDER_VERSION);
