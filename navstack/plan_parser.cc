@@ -32,6 +32,34 @@ struct Group {
   bool vertical = false;
 };
 
+// cv::connectedComponentsWithStats, with the stats this file uses (box and area, CC_STAT_* columns;
+// no centroids) taken in one pass over the labels: OpenCV's own pass costs 3 to 6 times the labelling
+// on a 4-megapixel plan. Same labels (same algorithm); returns the number of labels, background included.
+int LabelComponents(const cv::Mat& binary, int connectivity, cv::Mat& labels, cv::Mat& stats) {
+  const int n = cv::connectedComponents(binary, labels, connectivity, CV_32S);
+  std::vector<int> x0(n, labels.cols), y0(n, labels.rows), x1(n, -1), y1(n, -1), area(n, 0);
+  for (int y = 0; y < labels.rows; ++y) {
+    const int* row = labels.ptr<int>(y);
+    for (int x = 0; x < labels.cols;) {
+      // Runs of one label: a plan's free space and strokes come in long runs.
+      const int l = row[x];
+      const int start = x;
+      while (x < labels.cols && row[x] == l) ++x;
+      area[l] += x - start;
+      x0[l] = std::min(x0[l], start), x1[l] = std::max(x1[l], x - 1);
+      y0[l] = std::min(y0[l], y), y1[l] = y;
+    }
+  }
+  stats.create(n, 5, CV_32S);
+  for (int l = 0; l < n; ++l) {
+    int* st = stats.ptr<int>(l);
+    st[cv::CC_STAT_LEFT] = x0[l], st[cv::CC_STAT_TOP] = y0[l];
+    st[cv::CC_STAT_WIDTH] = x1[l] - x0[l] + 1, st[cv::CC_STAT_HEIGHT] = y1[l] - y0[l] + 1;
+    st[cv::CC_STAT_AREA] = area[l];
+  }
+  return n;
+}
+
 cv::Mat ToGray(const cv::Mat& image) {
   cv::Mat gray;
   if (image.type() == CV_8UC1) {
@@ -299,8 +327,8 @@ cv::Mat PrepareCrop(const cv::Mat& gray, const Group& g, int rotate_code, bool t
     // So is a wall corner that the padding cuts.
     const cv::Rect core(cvRound((g.r.x - roi.x) * s), cvRound((g.r.y - roi.y) * s), cvRound(g.r.width * s),
                         cvRound(g.r.height * s));
-    cv::Mat lab, st, cen;
-    const int n = cv::connectedComponentsWithStats(255 - crop, lab, st, cen, 8, CV_32S);
+    cv::Mat lab, st;
+    const int n = LabelComponents(255 - crop, 8, lab, st);
     for (int k = 1; k < n; ++k) {
       const cv::Rect b(st.at<int>(k, 0), st.at<int>(k, 1), st.at<int>(k, 2), st.at<int>(k, 3));
       // Ink reaching the crop's edge from outside the characters' box is a wall or an arc passing by.
@@ -464,12 +492,12 @@ PlanParse PlanParser::Parse(const cv::Mat& image) {
   lap(out.timings.preprocess);
 
   // --- edges: Canny, connected edge pixels, one box each ------------------------------------------
-  cv::Mat edges, labels, stats, centroids;
+  cv::Mat edges, labels, stats;
   cv::Canny(gray, edges, 60, 160);
   // Components of edge pixels joined by the ink under them: Canny breaks a hairline stroke where its
   // contrast dips (a 2's diagonal), the ink threshold does not.
   const cv::Mat strokes = edges | ink;
-  const int ncomp = cv::connectedComponentsWithStats(strokes, labels, stats, centroids, 8, CV_32S);
+  const int ncomp = LabelComponents(strokes, 8, labels, stats);
   std::vector<cv::Rect> pieces;
   std::vector<Box> boxes;
   for (int i = 1; i < ncomp; ++i) {
@@ -620,8 +648,8 @@ PlanParse PlanParser::Parse(const cv::Mat& image) {
   // Free space keeps the text as small holes (erasing a group's box could cut a wall it touches);
   // a room is the free component that surrounds its number.
   const cv::Mat& walls = ink;
-  cv::Mat free_labels, fstats, fcent;
-  const int nfree = cv::connectedComponentsWithStats(walls == 0, free_labels, fstats, fcent, 4, CV_32S);
+  cv::Mat free_labels, fstats;
+  const int nfree = LabelComponents(walls == 0, 4, free_labels, fstats);
   auto surrounding = [&](const Group& g) {
     const int pad = static_cast<int>(0.3 * g.char_px) + 2;
     const cv::Rect r = (g.r + cv::Size(2 * pad, 2 * pad) - cv::Point(pad, pad)) & cv::Rect(0, 0, walls.cols, walls.rows);
@@ -735,8 +763,8 @@ PlanParse PlanParser::Parse(const cv::Mat& image) {
       };
       std::optional<Sector> chosen;
       auto consider = [&](const cv::Mat& m, const cv::Rect& ref, bool inside) {
-        cv::Mat sl, ss, sc;
-        const int ns = cv::connectedComponentsWithStats(m, sl, ss, sc, 4, CV_32S);
+        cv::Mat sl, ss;
+        const int ns = LabelComponents(m, 4, sl, ss);
         for (int k = 1; k < ns; ++k) {
           const int w = ss.at<int>(k, 2), h = ss.at<int>(k, 3), a = ss.at<int>(k, 4);
           const int x0 = ss.at<int>(k, 0), y0 = ss.at<int>(k, 1);
@@ -921,14 +949,22 @@ PlanParse PlanParser::Parse(const cv::Mat& image) {
   hall_small = hall_small >= 128;
   {
     // Fill small holes (furniture, stray marks) so that the skeleton does not loop around them.
-    cv::Mat hl, hs, hc;
-    const int nh = cv::connectedComponentsWithStats(hall_small == 0, hl, hs, hc, 4, CV_32S);
+    cv::Mat hl, hs;
+    const int nh = LabelComponents(hall_small == 0, 4, hl, hs);
     const double max_hole = std::pow(3.0 * std::max(char_px, 12.0) / f, 2);
+    std::vector<uchar> fill(nh, 0);
     for (int k = 1; k < nh; ++k) {
       const bool border = hs.at<int>(k, 0) == 0 || hs.at<int>(k, 1) == 0 ||
                           hs.at<int>(k, 0) + hs.at<int>(k, 2) == hall_small.cols ||
                           hs.at<int>(k, 1) + hs.at<int>(k, 3) == hall_small.rows;
-      if (!border && hs.at<int>(k, 4) < max_hole) hall_small.setTo(255, hl == k);
+      fill[k] = !border && hs.at<int>(k, 4) < max_hole;
+    }
+    for (int y = 0; y < hall_small.rows; ++y) {
+      const int* l = hl.ptr<int>(y);
+      uchar* h = hall_small.ptr<uchar>(y);
+      for (int x = 0; x < hall_small.cols; ++x) {
+        if (fill[l[x]]) h[x] = 255;
+      }
     }
   }
   const cv::Mat skel = ThinZhangSuen(hall_small);
