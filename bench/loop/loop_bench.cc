@@ -5,18 +5,12 @@
 // Run with OMP_THREAD_LIMIT=1 (tesseract) from the build folder: bench/loop_bench.
 #include <benchmark/benchmark.h>
 
-#include <cstdlib>
 #include <filesystem>
 
-#include "common/heap.h"
 #include "scenarios/runner.h"
 #include "scenarios/scenario.h"
 
 namespace {
-
-// The CLI's heap policy (common/heap.h), so that the figures are the program's. With
-// WAYFINDER_DEFAULT_HEAP=1 in the environment, glibc's defaults instead (for comparison).
-const bool kHeapKept = std::getenv("WAYFINDER_DEFAULT_HEAP") == nullptr && wf::KeepFreedHeapMemory();
 
 void BM_DefaultScenarioLoop(benchmark::State& state) {
   const scenarios::Scenario sc =

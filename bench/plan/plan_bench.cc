@@ -9,7 +9,6 @@
 #include <benchmark/benchmark.h>
 
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <vector>
 
@@ -17,15 +16,11 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "common/heap.h"
+#include "bench/heap_policy.h"
 #include "navstack/ocr.h"
 #include "navstack/plan_parser.h"
 
 namespace {
-
-// The CLI's heap policy (common/heap.h), so that the figures are the program's. With
-// WAYFINDER_DEFAULT_HEAP=1 in the environment, glibc's defaults instead (for comparison).
-const bool kHeapKept = std::getenv("WAYFINDER_DEFAULT_HEAP") == nullptr && wf::KeepFreedHeapMemory();
 
 const std::filesystem::path kPlan =
     std::filesystem::path(WAYFINDER_SOURCE_DIR) / "../shared/data/floorplans_cmuq/CS-corridor-labelled.png";
@@ -49,7 +44,7 @@ void BM_ParseCsCorridor(benchmark::State& state) {
     ++n;
   }
   if (n == 0) return;
-  state.counters["heap_kept"] = kHeapKept ? 1 : 0;
+  state.counters["heap_kept"] = BenchHeapKept() ? 1 : 0;
   state.counters["preprocess_ms"] = sum.preprocess.count() / n;
   state.counters["edges_ms"] = sum.edges.count() / n;
   state.counters["grouping_ms"] = sum.grouping.count() / n;

@@ -1,3 +1,1 @@
-add_executable(plan_generator_bench plan_generator_bench.cc)
-target_link_libraries(plan_generator_bench PRIVATE wayfinder::worlds opencv_imgcodecs benchmark::benchmark)
-set_target_properties(plan_generator_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bench")
+wayfinder_bench(NAME plan_generator_bench SOURCES plan_generator_bench.cc LIBS wayfinder::worlds opencv_imgcodecs)
