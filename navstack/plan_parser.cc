@@ -9,6 +9,7 @@
 #include <optional>
 #include <regex>
 #include <set>
+#include <utility>
 
 #include <opencv2/imgproc.hpp>
 
@@ -648,7 +649,7 @@ PlanParse PlanParser::Parse(const cv::Mat& image) {
   // Free space keeps the text as small holes (erasing a group's box could cut a wall it touches);
   // a room is the free component that surrounds its number.
   const cv::Mat& walls = ink;
-  cv::Mat free_labels, fstats;
+  cv::Mat free_labels = std::move(labels), fstats;  // the strokes' labels are done with: reuse the buffer
   const int nfree = LabelComponents(walls == 0, 4, free_labels, fstats);
   auto surrounding = [&](const Group& g) {
     const int pad = static_cast<int>(0.3 * g.char_px) + 2;
