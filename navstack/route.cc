@@ -1,5 +1,6 @@
 #include "navstack/route.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <functional>
@@ -31,6 +32,9 @@ std::string Distance(const Route& r, double px) {
 void RouteOptions::Validate() const {
   if (!(turn_baseline_px >= 0.0)) {
     throw wf::InputError("route.turn_baseline_px = " + std::to_string(turn_baseline_px) + ": must be >= 0");
+  }
+  if (!(end_margin_px >= 0.0)) {
+    throw wf::InputError("route.end_margin_px = " + std::to_string(end_margin_px) + ": must be >= 0");
   }
   if (!(turn_threshold_deg > 0.0 && turn_threshold_deg < 180.0)) {
     throw wf::InputError("route.turn_threshold_deg = " + std::to_string(turn_threshold_deg) +
@@ -84,6 +88,7 @@ Route RouteBetween(const Schema& s, int a, int b, const std::string& from, const
   const std::set<int> on_path(r.node_path.begin(), r.node_path.end());
   std::set<int> reported;
   std::set<std::string> reported_rooms;
+  std::vector<std::pair<PassedLandmark, int>> hanging;  // landmarks off the path, and their nodes
   double last_goal_along = 0.0;
   auto add_goal = [&](int id, const std::string& what) {
     InstantGoal g;
@@ -151,16 +156,44 @@ Route RouteBetween(const Schema& s, int a, int b, const std::string& from, const
                            (nodes[v].kind == NodeKind::kHallway && !nodes[v].label.empty());
         if (nodes[v].kind == NodeKind::kLandmark) {
           reported.insert(v);
-          r.landmarks.push_back({"landmark", nodes[v].label, dist[id]});
+          hanging.push_back({{"landmark", nodes[v].label, dist[id]}, v});
         } else if (entry && nodes[v].label != to_label && nodes[v].label != from_label &&
                    !reported_rooms.count(nodes[v].label)) {
           reported.insert(v);
           reported_rooms.insert(nodes[v].label);
-          r.landmarks.push_back({"door", nodes[v].label, dist[id]});
+          hanging.push_back({{"door", nodes[v].label, dist[id]}, v});
         }
       }
     }
   }
+  // A landmark hanging off a way point is passed only where it lies beside the hallway part of the
+  // path, more than end_margin_px inside its first and last way points: the skeleton node that a
+  // door's entry joins can be metres away, and the doors beside the start's (behind the walker),
+  // facing the destination's or beyond it would count too. It is passed where it projects onto the
+  // path.
+  size_t first = r.node_path.size(), last = 0;
+  for (size_t k = 0; k < r.node_path.size(); ++k) {
+    if (nodes[r.node_path[k]].kind == NodeKind::kHallway) first = std::min(first, k), last = k;
+  }
+  for (auto& [l, v] : hanging) {
+    double best = std::numeric_limits<double>::infinity();
+    for (size_t k = first + 1; k <= last && last < r.node_path.size(); ++k) {
+      const Eigen::Vector2d p0 = nodes[r.node_path[k - 1]].px, p1 = nodes[r.node_path[k]].px;
+      const Eigen::Vector2d u = p1 - p0;
+      const double t = u.squaredNorm() > 0 ? std::clamp((nodes[v].px - p0).dot(u) / u.squaredNorm(), 0.0, 1.0) : 0.0;
+      const double d = (nodes[v].px - (p0 + t * u)).norm();
+      if (d < best) {
+        best = d;
+        l.along_px = dist[r.node_path[k - 1]] + t * (dist[r.node_path[k]] - dist[r.node_path[k - 1]]);
+      }
+    }
+    const double m = options.end_margin_px;
+    if (first < last && l.along_px > dist[r.node_path[first]] + m && l.along_px < dist[r.node_path[last]] - m) {
+      r.landmarks.push_back(l);
+    }
+  }
+  std::stable_sort(r.landmarks.begin(), r.landmarks.end(),
+                   [](const PassedLandmark& x, const PassedLandmark& y) { return x.along_px < y.along_px; });
   return r;
 }
 

@@ -46,6 +46,9 @@ struct Route {
 struct RouteOptions {
   double turn_threshold_deg = 30.0;  // a hallway node is a goal where the route turns more than this
   double turn_baseline_px = 24.0;    // directions are taken this far along the route on either side
+  // A door or landmark beside the route is passed only this far inside the route's hallway part: not
+  // the doors next to the start's or facing the destination's (16 px: 0.8 m on a 0.05 m/px plan).
+  double end_margin_px = 16.0;
   void Validate() const;             // throws wf::InputError naming the field
 };
 

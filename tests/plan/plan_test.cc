@@ -107,7 +107,8 @@ TEST(PlanParse, RealCsCorridorHairlineNumbersFound) {
   EXPECT_LT(parse.candidate_regions, 55);
 }
 
-// room A --door-- h1 --- h2 (corner) --- h3 --door-- room B; a landmark hangs off h2, C's door off h1.
+// room A --door-- h1 --- h2 (corner) --- h3 --door-- room B; a landmark hangs off h2, and the doors
+// of C (2 m down the corridor) and D (facing A's) off h1.
 navstack::Schema HandSchema() {
   navstack::Schema::Parts p;
   p.image_width = 100;
@@ -115,16 +116,19 @@ navstack::Schema HandSchema() {
   p.scale_m_per_px = 0.1;
   p.rooms = {{"A", {0, 0}, Eigen::Vector2d(0, 10), Eigen::Vector2d(0, 20)},
              {"B", {60, 50}, Eigen::Vector2d(50, 50), Eigen::Vector2d(40, 50)},
-             {"C", {-20, 20}, Eigen::Vector2d(-10, 20), Eigen::Vector2d(0, 20)}};
+             {"C", {-20, 40}, Eigen::Vector2d(-10, 40), Eigen::Vector2d(0, 40)},
+             {"D", {-20, 20}, Eigen::Vector2d(-10, 20), Eigen::Vector2d(0, 20)}};
   const std::vector<std::tuple<NodeKind, std::string, Eigen::Vector2d>> n = {
       {NodeKind::kRoom, "A", {0, 0}},      {NodeKind::kDoor, "A", {0, 10}},  {NodeKind::kHallway, "A", {0, 20}},
       {NodeKind::kHallway, "", {0, 50}},   {NodeKind::kHallway, "B", {40, 50}}, {NodeKind::kDoor, "B", {50, 50}},
       {NodeKind::kRoom, "B", {60, 50}},    {NodeKind::kLandmark, "EXIT", {-5, 55}},
-      {NodeKind::kDoor, "C", {-10, 20}},   {NodeKind::kRoom, "C", {-20, 20}}};
+      {NodeKind::kDoor, "C", {-10, 40}},   {NodeKind::kRoom, "C", {-20, 40}},
+      {NodeKind::kDoor, "D", {-10, 20}},   {NodeKind::kRoom, "D", {-20, 20}}};
   for (size_t i = 0; i < n.size(); ++i) {
     p.nodes.push_back({static_cast<int>(i), std::get<0>(n[i]), std::get<1>(n[i]), std::get<2>(n[i])});
   }
-  p.edges = {{0, 1, 10}, {1, 2, 10}, {2, 3, 30}, {3, 4, 40}, {4, 5, 10}, {5, 6, 10}, {3, 7, 7}, {2, 8, 10}, {8, 9, 10}};
+  p.edges = {{0, 1, 10}, {1, 2, 10}, {2, 3, 30}, {3, 4, 40},   {4, 5, 10},   {5, 6, 10},
+             {3, 7, 7},  {2, 8, 22.4}, {8, 9, 10}, {2, 10, 10}, {10, 11, 10}};
   return navstack::Schema::Build(p);
 }
 
@@ -140,9 +144,10 @@ TEST(Route, HandSchemaGivesKnownGoalsLandmarksAndDistances) {
   EXPECT_EQ(r.goals[1].what, "turn left");  // heading down the image (+v), then +u: a left turn
   EXPECT_DOUBLE_EQ(r.goals[1].leg_px, 40);
   EXPECT_EQ(r.goals[3].what, "arrive at B");
+  // Passed where they lie along the corridor; D's door faces A's, where the walker starts: not passed.
   ASSERT_EQ(r.landmarks.size(), 2u);
-  EXPECT_EQ(r.landmarks[0].label, "C");  // C's door, at 20 px
-  EXPECT_DOUBLE_EQ(r.landmarks[0].along_px, 20);
+  EXPECT_EQ(r.landmarks[0].label, "C");  // C's door, 2 m down the corridor
+  EXPECT_DOUBLE_EQ(r.landmarks[0].along_px, 40);
   EXPECT_EQ(r.landmarks[1].label, "EXIT");
   EXPECT_DOUBLE_EQ(r.landmarks[1].along_px, 50);
   EXPECT_NE(navstack::FormatRoute(r).find("11.0 m"), std::string::npos);
