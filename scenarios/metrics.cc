@@ -53,10 +53,20 @@ std::string MetricsToJson(const Metrics& m) {
   j["stage_wall_s"] = {{"render", m.stages.render_s},         {"localization", m.stages.localization_s},
                        {"perception", m.stages.perception_s}, {"prediction", m.stages.prediction_s},
                        {"guidance", m.stages.guidance_s},     {"physics", m.stages.physics_s},
-                       {"other", m.stages.other_s}};
+                       {"other", m.stages.other_s},           {"head_camera", m.stages.head_camera_s},
+                       {"sign_reading", m.stages.sign_reading_s}};
   j["sensors"] = {{"width", m.width},   {"height", m.height},       {"rate_hz", m.rate_hz},
                   {"model", m.sensor_model}, {"recording", m.recording}};
   j["seed"] = m.seed;
+  j["door_signs"] = {{"head_camera", m.head_camera ? "on" : "off"},
+                     {"head_width", m.head_width},
+                     {"head_height", m.head_height},
+                     {"head_frames", m.head_frames},
+                     {"doors_met", m.doors_met},
+                     {"doors_checked", m.doors_checked},
+                     {"doors_matched", m.doors_matched},
+                     {"mismatches", m.door_sign_mismatches},
+                     {"signs_read", m.door_signs_read}};
   return j.dump(2) + "\n";
 }
 

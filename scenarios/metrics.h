@@ -21,6 +21,8 @@ namespace scenarios {
 struct StageTimes {
   double render_s = 0, localization_s = 0, perception_s = 0, prediction_s = 0, guidance_s = 0, physics_s = 0,
          other_s = 0;
+  double head_camera_s = 0;   // rendering the head camera's frames the stack asked for (door signs)
+  double sign_reading_s = 0;  // finding and reading sign plates in them (navstack::DoorSignReader)
 };
 
 struct Metrics {
@@ -55,6 +57,13 @@ struct Metrics {
   std::string sensor_model = "ideal";  // ideal | kinect_v1
   std::string recording;               // off | png | tum | fakenect: the waist stream as the stack saw it
   unsigned seed = 0;
+  // Door signs (navstack/door_sign.h): head frames rendered when the stack asked; door goals met on
+  // the route; doors with a verdict (a head frame was taken); doors whose sign read the goal's room;
+  // doors whose sign read another room (spoken as a warning); plates read near the door, all frames.
+  bool head_camera = false;
+  int head_width = 0, head_height = 0;
+  int head_frames = 0, doors_met = 0, doors_checked = 0, doors_matched = 0, door_sign_mismatches = 0,
+      door_signs_read = 0;
 };
 
 struct MeanStdMax {

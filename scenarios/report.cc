@@ -159,10 +159,20 @@ void WriteReportHtml(const std::filesystem::path& path, const ReportInput& in, c
   row("instant goals", std::to_string(m.instant_goals));
   row("frames", std::to_string(m.frames) + " at " + std::to_string(m.width) + "x" + std::to_string(m.height) + ", " + f(m.rate_hz, "%.0f") + " Hz, " + m.sensor_model + " depth" +
                     (m.recording == "off" ? std::string() : ", recorded as " + m.recording));
+  if (m.head_camera) {
+    row("door signs", std::to_string(m.doors_met) + " doors met, " + std::to_string(m.doors_checked) + " looked at, " +
+                          std::to_string(m.doors_matched) + " read right, " + std::to_string(m.door_sign_mismatches) +
+                          " wrong (" + std::to_string(m.door_signs_read) + " plates read)");
+    row("head camera", std::to_string(m.head_frames) + " frames at " + std::to_string(m.head_width) + "x" +
+                           std::to_string(m.head_height) + ", asked for near door goals");
+  } else {
+    row("head camera", "off");
+  }
   row("wall time (s)", f(m.wall_time_s));
   row("real-time factor", f(m.real_time_factor) + "x");
   row("stage wall time (s)", "render " + f(m.stages.render_s) + ", perception " + f(m.stages.perception_s) + ", prediction " +
-                                 f(m.stages.prediction_s) + ", guidance " + f(m.stages.guidance_s) + ", physics " + f(m.stages.physics_s));
+                                 f(m.stages.prediction_s) + ", guidance " + f(m.stages.guidance_s) + ", physics " + f(m.stages.physics_s) +
+                                 ", head camera " + f(m.stages.head_camera_s) + ", sign reading " + f(m.stages.sign_reading_s));
   h << "</table>\n<h2>Trajectory</h2>\n<img alt=\"trajectory\" src=\"data:image/png;base64," << Base64(wf::ReadWholeFile(png)) << "\">\n";
   // Plot: distance from route and cue error over time, as inline SVG.
   if (!in.samples.empty()) {

@@ -17,6 +17,7 @@
 #include "belt_model/cue_policy.h"
 #include "common/atomic_file.h"
 #include "common/error.h"
+#include "navstack/door_sign.h"
 #include "navstack/localization.h"
 #include "navstack/navigator.h"
 #include "navstack/plan_parser.h"
@@ -44,6 +45,9 @@ using std::chrono::nanoseconds;
 using Clock = std::chrono::steady_clock;
 constexpr double kDeg = M_PI / 180.0;
 constexpr double kBodyRadiusM = 0.25;
+// The head camera's size when the stack asks for a frame (door signs). A sign plate 1.5 m away is
+// ~40 px tall at 480 rows and ~20 px at 240, where OCR starts to miss digits on oblique plates.
+constexpr int kHeadWidth = 640, kHeadHeight = 480;
 
 double Seconds(nanoseconds t) { return duration<double>(t).count(); }
 
@@ -665,6 +669,26 @@ Metrics RunScenario(const Scenario& sc, const RunOptions& ro) {
     waist = std::move(r);
   }
   sensors::RgbdSource& source = *waist;
+  // The head camera, rendered only when the door-sign check asks; its own renderer unless the waist
+  // renders at the same size.
+  std::optional<navstack::DoorSignCheck> signs;
+  std::unique_ptr<sim::RgbdRenderer> head_renderer_owned;
+  sim::RgbdRenderer* head_renderer = nullptr;
+  m.head_camera = sc.head_camera;
+  if (sc.head_camera) {
+    signs.emplace();
+    m.head_width = kHeadWidth;
+    m.head_height = kHeadHeight;
+    if (m.width == kHeadWidth && m.height == kHeadHeight) {
+      head_renderer = renderer.get();
+    } else {
+      sim::RenderOptions head = render;
+      head.width = kHeadWidth;
+      head.height = kHeadHeight;
+      head_renderer_owned = sim::RgbdRenderer::Create(*model, head, egl);
+      head_renderer = head_renderer_owned.get();
+    }
+  }
   EspeakSpeech speech(ro.out_dir / "voice", ro.voice);
   if (!speech.error().empty()) log(0, "voice", speech.error() + ": messages are logged without audio");
   navstack::NavigatorOptions nopts;
@@ -741,6 +765,25 @@ Metrics RunScenario(const Scenario& sc, const RunOptions& ro) {
         std::optional<navstack::NavigatorStep> step = nav.Step();
         if (!step) break;
         flush_events();
+        if (signs) {
+          // Door signs: a head frame of this very sim state when the check asks, its verdict spoken.
+          const navstack::SignCheckStep ask = signs->Update(step->estimate, nav.goals_m(), step->guidance.goal_index, now);
+          std::vector<navstack::SignEvent> verdicts;
+          if (ask.event) verdicts.push_back(*ask.event);
+          if (ask.wants_frame) {
+            const auto t_head = Clock::now();
+            const sensors::RgbdFrame head = head_renderer->RenderCamera(*data, avatar.head_camera_id());
+            m.stages.head_camera_s += duration<double>(Clock::now() - t_head).count();
+            const double read_ms = signs->read_ms();
+            if (auto v = signs->Consume(head.rgb, head.intrinsics, step->estimate, now)) verdicts.push_back(*v);
+            m.stages.sign_reading_s += (signs->read_ms() - read_ms) / 1000;
+          }
+          for (const navstack::SignEvent& v : verdicts) {
+            if (v.outcome == navstack::SignOutcome::kSignMismatch) ++m.door_sign_mismatches;
+            speech.Say(v.message, now);
+            log(Seconds(now), navstack::SignOutcomeName(v.outcome), v.message);
+          }
+        }
         belt.Poll(now);
         const sim::AvatarPose truth = avatar.pose();
         // Per-frame truth-side measures.
@@ -799,6 +842,13 @@ Metrics RunScenario(const Scenario& sc, const RunOptions& ro) {
   }
   flush_events();
   if (recorder) recorder->Finish();
+  if (signs) {
+    m.head_frames = signs->frames();
+    m.doors_met = signs->doors_met();
+    m.doors_checked = signs->doors_checked();
+    m.doors_matched = signs->doors_matched();
+    m.door_signs_read = signs->signs_read();
+  }
 
   // Metrics.
   m.sim_time_s = Seconds(avatar.time());
@@ -844,7 +894,7 @@ Metrics RunScenario(const Scenario& sc, const RunOptions& ro) {
   m.passed = m.failed_criteria.empty();
   m.wall_time_s = duration<double>(Clock::now() - wall_start).count();
   const double loop_s = m.stages.render_s + m.stages.localization_s + m.stages.perception_s + m.stages.prediction_s +
-                        m.stages.guidance_s + m.stages.physics_s;
+                        m.stages.guidance_s + m.stages.physics_s + m.stages.head_camera_s + m.stages.sign_reading_s;
   m.real_time_factor = loop_s > 0 ? m.sim_time_s / loop_s : 0;
   m.stages.other_s = m.wall_time_s - loop_s;
   log(m.sim_time_s, "end", m.outcome + (m.passed ? ", pass" : ", FAIL"));
@@ -894,6 +944,15 @@ std::string FormatSummary(const Metrics& m, const std::filesystem::path& out) {
   std::snprintf(b, sizeof(b), "  %d frames at %dx%d, %.0f Hz; wall %.1f s, real-time factor %.2fx\n", m.frames, m.width,
                 m.height, m.rate_hz, m.wall_time_s, m.real_time_factor);
   s << b;
+  if (m.head_camera) {
+    const double n = std::max(1, m.head_frames);
+    std::snprintf(b, sizeof(b),
+                  "  door signs: %d doors met, %d looked at, %d read right, %d wrong; %d head frames at %dx%d "
+                  "(%.0f ms render + %.0f ms OCR each)\n",
+                  m.doors_met, m.doors_checked, m.doors_matched, m.door_sign_mismatches, m.head_frames, m.head_width,
+                  m.head_height, 1000 * m.stages.head_camera_s / n, 1000 * m.stages.sign_reading_s / n);
+    s << b;
+  }
   s << "  report: " << (out / "report.html").string() << "\n";
   return s.str();
 }

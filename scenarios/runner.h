@@ -2,6 +2,9 @@
 // parse the plan image into its own schema and route on it, then runs the closed loop in lockstep sim
 // time: render the waist RGB-D camera -> navstack::Navigator (oracle localisation, obstacle
 // perception, Fajen-Warren prediction, guidance, cue policy) -> SimBelt -> simulated walker -> physics.
+// Near a door goal navstack::DoorSignCheck asks for a head-camera RGB frame now and then (scenario
+// key sensors.head_camera, on by default): it is rendered at 640x480 from the same sim state and read
+// for the door's sign; the verdict is spoken and logged like the navigator's events.
 //
 // The plan's truth is used only here: to build the world, to place the walker and the obstacles, and
 // to score the run. The stack sees the plan image, the registration (plan pixels -> world, given by

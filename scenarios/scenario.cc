@@ -224,7 +224,7 @@ Scenario LoadScenario(const std::filesystem::path& file) {
     r.Get(b, "belt", "proportional_intensity", s.proportional_intensity);
   }
   if (const YAML::Node se = root["sensors"]) {
-    r.Keys(se, "sensors", {"width", "height", "rate_hz", "model", "near_mode"});
+    r.Keys(se, "sensors", {"width", "height", "rate_hz", "model", "near_mode", "head_camera"});
     r.Get(se, "sensors", "width", s.width);
     r.Get(se, "sensors", "height", s.height);
     r.Get(se, "sensors", "rate_hz", s.rate_hz);
@@ -237,6 +237,7 @@ Scenario LoadScenario(const std::filesystem::path& file) {
     }
     r.Get(se, "sensors", "near_mode", s.near_mode);
     if (s.near_mode && s.sensor_model != "kinect_v1") r.Fail("sensors.near_mode", "only with model: kinect_v1");
+    r.Get(se, "sensors", "head_camera", s.head_camera);  // on | off (YAML booleans)
   }
   r.Get(root, "", "localization", s.localization);
   if (s.localization != "oracle") r.Fail("localization", s.localization + ": only oracle is available");

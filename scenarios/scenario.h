@@ -13,7 +13,9 @@
 // walker:       speed_mps, perception_sigma_deg, latency_s, latency_jitter_s, miss_probability, cane
 // belt:         policy: nearest|funnelled, deadband_deg, min_on_time_s, update_rate_hz, hysteresis_deg,
 //               smoothing_s, proportional_intensity
-// sensors:      width, height, rate_hz, model: ideal | kinect_v1, near_mode (kinect_v1 only)
+// sensors:      width, height, rate_hz, model: ideal | kinect_v1, near_mode (kinect_v1 only),
+//               head_camera: on | off (default on: near a door goal the stack asks for head-camera RGB
+//               frames, 640x480, and reads the door's sign; navstack/door_sign.h)
 // localization: oracle
 // time_limit_s, seed, expect: arrive | no_route
 // save_frames:  off (false) | png (true: frames/NNNNNN_rgb.png, _depth.png in mm) | tum (a TUM RGB-D log
@@ -84,6 +86,7 @@ struct Scenario {
   double rate_hz = 30.0;
   std::string sensor_model = "ideal";  // ideal (the renderer's exact depth) | kinect_v1 (sensors::KinectModel)
   bool near_mode = false;              // kinect_v1: readings from 0.5 m instead of 0.8 m
+  bool head_camera = true;             // render the head camera when the stack asks (door signs)
   std::string localization = "oracle";
   double time_limit_s = 120.0;
   unsigned seed = 1;

@@ -1,0 +1,294 @@
+#include "navstack/door_sign.h"
+
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <cmath>
+#include <map>
+
+#include <opencv2/imgproc.hpp>
+
+#include "common/error.h"
+
+namespace navstack {
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+template <typename T>
+void RequireRange(T v, T lo, T hi, const std::string& field) {
+  if (!(v >= lo && v <= hi)) {
+    throw wf::InputError(field + " = " + std::to_string(v) + ": must be in [" + std::to_string(lo) + ", " +
+                         std::to_string(hi) + "]");
+  }
+}
+
+std::string Upper(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  return s;
+}
+
+// Corners of a convex quadrilateral as top-left, top-right, bottom-right, bottom-left.
+std::array<cv::Point2f, 4> OrderCorners(const std::vector<cv::Point>& quad) {
+  std::array<cv::Point2f, 4> out;
+  auto by = [&](auto key, bool max) {
+    return *std::max_element(quad.begin(), quad.end(), [&](const cv::Point& a, const cv::Point& b) {
+      return max ? key(a) < key(b) : key(a) > key(b);
+    });
+  };
+  out[0] = by([](const cv::Point& p) { return p.x + p.y; }, false);
+  out[2] = by([](const cv::Point& p) { return p.x + p.y; }, true);
+  out[1] = by([](const cv::Point& p) { return p.y - p.x; }, false);
+  out[3] = by([](const cv::Point& p) { return p.y - p.x; }, true);
+  return out;
+}
+
+double Dist(const cv::Point2f& a, const cv::Point2f& b) { return std::hypot(a.x - b.x, a.y - b.y); }
+
+}  // namespace
+
+void DoorSignReaderOptions::Validate() const {
+  RequireRange(min_plate_height_px, 6, 1000, "door_sign.reader.min_plate_height_px");
+  RequireRange(min_plate_aspect, 0.5, 5.0, "door_sign.reader.min_plate_aspect");
+  RequireRange(max_image_aspect, 1e-3, 10.0, "door_sign.reader.max_image_aspect");
+  RequireRange(min_image_aspect, 1e-3, max_image_aspect, "door_sign.reader.min_image_aspect");
+  RequireRange(read_height_px, 24, 256, "door_sign.reader.read_height_px");
+  RequireRange(max_plates, 1, 32, "door_sign.reader.max_plates");
+  RequireRange(min_confidence, 0.0f, 100.0f, "door_sign.reader.min_confidence");
+  ocr.Validate();
+}
+
+DoorSignReader::DoorSignReader(const DoorSignReaderOptions& options) : options_(options) {
+  options_.Validate();
+  text_ = std::make_unique<TextReader>(options_.ocr);
+}
+
+DoorSignReader::~DoorSignReader() = default;
+
+std::vector<SignReading> DoorSignReader::Read(const cv::Mat& rgb) {
+  WF_DEMAND(rgb.type() == CV_8UC3 && !rgb.empty());
+  cv::Mat gray;
+  cv::cvtColor(rgb, gray, cv::COLOR_RGB2GRAY);
+  // Dark pixels relative to their neighbourhood: the plate's border ring and its text, whatever the
+  // lighting. The ring's inside is a hole of the ring's component (RETR_CCOMP's second level).
+  cv::Mat dark;
+  cv::adaptiveThreshold(gray, dark, 255, cv::ADAPTIVE_THRESH_MEAN_C, cv::THRESH_BINARY_INV, 15, 12);
+  std::vector<std::vector<cv::Point>> contours;
+  std::vector<cv::Vec4i> hierarchy;
+  cv::findContours(dark, contours, hierarchy, cv::RETR_CCOMP, cv::CHAIN_APPROX_SIMPLE);
+
+  struct Candidate {
+    std::array<cv::Point2f, 4> corners;
+    cv::Rect box;
+    double area = 0;
+  };
+  std::vector<Candidate> candidates;
+  const double min_h = options_.min_plate_height_px;
+  for (size_t i = 0; i < contours.size(); ++i) {
+    if (hierarchy[i][3] < 0) continue;  // an outer boundary, not a hole
+    const cv::Rect box = cv::boundingRect(contours[i]);
+    if (box.height < min_h) continue;
+    const double aspect = static_cast<double>(box.width) / box.height;
+    if (aspect < options_.min_image_aspect || aspect > options_.max_image_aspect) continue;
+    std::vector<cv::Point> quad;
+    cv::approxPolyDP(contours[i], quad, 0.04 * cv::arcLength(contours[i], true), true);
+    if (quad.size() != 4 || !cv::isContourConvex(quad)) continue;
+    const double area = cv::contourArea(quad);
+    if (area < 0.6 * box.area()) continue;  // a plate seen from the side is a trapezoid, not a wedge
+    candidates.push_back({OrderCorners(quad), box, area});
+  }
+  std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) { return a.area > b.area; });
+  // A hole inside a bigger plate (the inside of a "0", a "6") is not a plate of its own.
+  std::vector<Candidate> plates;
+  for (const Candidate& c : candidates) {
+    const bool nested = std::any_of(plates.begin(), plates.end(), [&](const Candidate& p) {
+      return (p.box & c.box).area() > 0.8 * c.box.area();
+    });
+    if (!nested) plates.push_back(c);
+    if (static_cast<int>(plates.size()) == options_.max_plates) break;
+  }
+
+  std::vector<SignReading> out;
+  for (const Candidate& c : plates) {
+    const auto& q = c.corners;
+    const double h = 0.5 * (Dist(q[0], q[3]) + Dist(q[1], q[2]));
+    const double w = 0.5 * (Dist(q[0], q[1]) + Dist(q[3], q[2]));
+    // An oblique plate is narrower than it is: stretch it back to at least the plates' aspect.
+    const int H = options_.read_height_px;
+    const int W = static_cast<int>(std::lround(H * std::max(w / h, options_.min_plate_aspect)));
+    const std::array<cv::Point2f, 4> dst = {cv::Point2f(0, 0), cv::Point2f(W - 1.f, 0), cv::Point2f(W - 1.f, H - 1.f),
+                                            cv::Point2f(0, H - 1.f)};
+    cv::Mat plate;
+    cv::warpPerspective(gray, plate, cv::getPerspectiveTransform(q.data(), dst.data()), {W, H}, cv::INTER_LINEAR,
+                        cv::BORDER_REPLICATE);
+    // Crop what is left of the border, stretch the contrast, and give tesseract a light margin.
+    const int mx = std::max(2, W / 16), my = std::max(2, H / 12);
+    cv::Mat inner = plate(cv::Rect(mx, my, W - 2 * mx, H - 2 * my)).clone();
+    cv::normalize(inner, inner, 0, 255, cv::NORM_MINMAX);
+    cv::copyMakeBorder(inner, inner, H / 4, H / 4, H / 4, H / 4, cv::BORDER_CONSTANT, cv::Scalar(255));
+    const OcrResult r = text_->ReadLine(inner);
+    if (r.text.empty() || r.confidence < options_.min_confidence) continue;
+    out.push_back({r.text, r.confidence, c.box, h});
+  }
+  return out;
+}
+
+const char* SignOutcomeName(SignOutcome o) {
+  switch (o) {
+    case SignOutcome::kSignMatches: return "door_sign_matches";
+    case SignOutcome::kSignMismatch: return "door_sign_mismatch";
+    case SignOutcome::kSignUnreadable: return "door_sign_unreadable";
+  }
+  return "?";
+}
+
+SignEvent AnnounceSign(SignOutcome outcome, const std::string& expected, const std::string& read) {
+  SignEvent e{outcome, expected, read, ""};
+  switch (outcome) {
+    case SignOutcome::kSignMatches: e.message = "Door sign reads " + read; break;
+    case SignOutcome::kSignMismatch: e.message = "The sign here reads " + read + ", not " + expected; break;
+    case SignOutcome::kSignUnreadable: e.message = "I could not read the door sign"; break;
+  }
+  return e;
+}
+
+void DoorSignCheckOptions::Validate() const {
+  RequireRange(ask_within_m, 1e-6, 10.0, "door_sign.ask_within_m");
+  RequireRange(sign_offset_m, 0.0, 3.0, "door_sign.sign_offset_m");
+  RequireRange(max_bearing_deg, 1e-6, 180.0, "door_sign.max_bearing_deg");
+  RequireRange(max_oblique_deg, 1e-6, 90.0, "door_sign.max_oblique_deg");
+  RequireRange(max_frames_per_door, 1, 100, "door_sign.max_frames_per_door");
+  RequireRange(min_interval_s, 0.0, 10.0, "door_sign.min_interval_s");
+  RequireRange(plate_height_m, 1e-6, 2.0, "door_sign.plate_height_m");
+  RequireRange(max_sign_from_door_m, 1e-6, 10.0, "door_sign.max_sign_from_door_m");
+  RequireRange(min_mismatch_reads, 1, 100, "door_sign.min_mismatch_reads");
+  reader.Validate();
+}
+
+std::string DoorGoalRoom(const std::string& what) {
+  for (const std::string prefix : {"in front of the door of ", "door of "}) {
+    if (what.rfind(prefix, 0) == 0 && what.size() > prefix.size()) return what.substr(prefix.size());
+  }
+  return "";
+}
+
+DoorSignCheck::DoorSignCheck(const DoorSignCheckOptions& options) : options_(options) { options_.Validate(); }
+
+std::optional<SignEvent> DoorSignCheck::Settle(Door& door) {
+  door.done = true;
+  if (door.frames == 0) return std::nullopt;  // never looked: nothing to say
+  ++doors_checked_;
+  // The text read most often; a single misreading is not enough to warn the walker.
+  std::map<std::string, int> counts;
+  for (const std::string& t : door.other_texts) ++counts[t];
+  const auto best = std::max_element(counts.begin(), counts.end(),
+                                     [](const auto& a, const auto& b) { return a.second < b.second; });
+  if (best != counts.end() && best->second >= options_.min_mismatch_reads) {
+    return AnnounceSign(SignOutcome::kSignMismatch, door.room, best->first);
+  }
+  return AnnounceSign(SignOutcome::kSignUnreadable, door.room, "");
+}
+
+SignCheckStep DoorSignCheck::Update(const PoseEstimate& pose, const std::vector<GuidanceGoal>& goals, int goal_index,
+                                    std::chrono::nanoseconds now) {
+  SignCheckStep step;
+  const bool valid_goal = goal_index >= 0 && goal_index < static_cast<int>(goals.size());
+  const std::string room = valid_goal ? DoorGoalRoom(goals[goal_index].what) : "";
+  // The door's own place: for the approach goal in front of it, the door goal after it.
+  // The door's own place: for the approach goal in front of it, the door goal after it; the wall's
+  // normal runs from the approach goal to the door.
+  Eigen::Vector2d door_m = valid_goal ? goals[goal_index].position_m : Eigen::Vector2d::Zero();
+  std::optional<Eigen::Vector2d> into_m;
+  const auto normal = [&](const GuidanceGoal& approach, const GuidanceGoal& door) {
+    const Eigen::Vector2d d = door.position_m - approach.position_m;
+    if (d.norm() > 0.2) into_m = d.normalized();
+  };
+  if (!room.empty()) {
+    const int n = static_cast<int>(goals.size());
+    if (goals[goal_index].what.rfind("in front of", 0) == 0 && goal_index + 1 < n &&
+        goals[goal_index + 1].what == "door of " + room) {
+      door_m = goals[goal_index + 1].position_m;
+      normal(goals[goal_index], goals[goal_index + 1]);
+    } else if (goal_index > 0 && goals[goal_index - 1].what == "in front of the door of " + room) {
+      normal(goals[goal_index - 1], goals[goal_index]);
+    }
+  }
+  int index = -1;
+  if (!room.empty()) {
+    for (size_t i = 0; i < doors_.size(); ++i) {
+      if (doors_[i].room == room && (doors_[i].position_m - door_m).norm() < 1.0) index = static_cast<int>(i);
+    }
+    if (index < 0) {
+      doors_.push_back({room, door_m, into_m, 0, {}, false});
+      index = static_cast<int>(doors_.size()) - 1;
+    }
+  }
+  // The route moved on from a door without a verdict: settle it now.
+  if (current_ >= 0 && current_ != index && !doors_[current_].done) step.event = Settle(doors_[current_]);
+  current_ = index;
+  if (index < 0 || !pose.valid) return step;
+  Door& door = doors_[index];
+  if (door.done || door.frames >= options_.max_frames_per_door) return step;
+  if (!door.into_m && into_m) door.into_m = into_m;
+  const auto in_view = [&](const Eigen::Vector2d& place_m, bool check_oblique) {
+    const Eigen::Vector2d v = place_m - pose.position_m;
+    if (v.norm() > options_.ask_within_m || v.norm() < 1e-6) return false;
+    const double bearing = std::remainder(std::atan2(v.y(), v.x()) - pose.heading_rad, 2 * M_PI);
+    if (std::abs(bearing) > options_.max_bearing_deg * kDeg) return false;
+    return !check_oblique || v.normalized().dot(*door.into_m) >= std::cos(options_.max_oblique_deg * kDeg);
+  };
+  bool ask = false;
+  if (door.into_m) {
+    const Eigen::Vector2d along(-door.into_m->y(), door.into_m->x());
+    ask = in_view(door.position_m + options_.sign_offset_m * along, true) ||
+          in_view(door.position_m - options_.sign_offset_m * along, true);
+  } else {
+    ask = in_view(door.position_m, false);
+  }
+  if (!ask) return step;
+  if (last_ask_ && std::chrono::duration<double>(now - *last_ask_).count() < options_.min_interval_s) return step;
+  last_ask_ = now;
+  step.wants_frame = true;
+  return step;
+}
+
+std::optional<SignEvent> DoorSignCheck::Consume(const cv::Mat& rgb, const sensors::CameraIntrinsics& k,
+                                                const PoseEstimate& pose, std::chrono::nanoseconds) {
+  WF_DEMAND(rgb.cols == k.width && rgb.rows == k.height && k.fx > 0 && k.fy > 0);
+  if (current_ < 0 || doors_[current_].done) return std::nullopt;
+  Door& door = doors_[current_];
+  if (!reader_) reader_ = std::make_unique<DoorSignReader>(options_.reader);
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::vector<SignReading> readings = reader_->Read(rgb);
+  read_ms_ += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  ++frames_;
+  ++door.frames;
+  // Where each plate is: range from its known height, bearing from its centre column (x right).
+  const Eigen::Vector2d forward(std::cos(pose.heading_rad), std::sin(pose.heading_rad));
+  const Eigen::Vector2d right(forward.y(), -forward.x());
+  bool matched = false;
+  std::string matched_text;
+  for (const SignReading& r : readings) {
+    const double z_m = k.fy * options_.plate_height_m / std::max(1.0, r.plate_height_px);
+    const double x_m = (r.box_px.x + 0.5 * r.box_px.width - k.cx) / k.fx * z_m;
+    const Eigen::Vector2d at_m = pose.position_m + z_m * forward + x_m * right;
+    if ((at_m - door.position_m).norm() > options_.max_sign_from_door_m) continue;
+    ++signs_read_;
+    if (Upper(r.text) == Upper(door.room)) {
+      matched = true;
+      matched_text = r.text;
+    } else {
+      door.other_texts.push_back(r.text);
+    }
+  }
+  if (matched) {
+    door.done = true;
+    ++doors_checked_;
+    ++doors_matched_;
+    return AnnounceSign(SignOutcome::kSignMatches, door.room, matched_text);
+  }
+  if (door.frames >= options_.max_frames_per_door) return Settle(door);
+  return std::nullopt;
+}
+
+}  // namespace navstack

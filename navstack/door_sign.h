@@ -1,0 +1,164 @@
+// Door signs read from the head camera: where the route reaches a room's door, the stack asks for one
+// head-camera RGB frame now and then, finds the sign plates in it and reads their text, and tells the
+// walker whether the sign beside the door names the room they are looking for.
+//
+// `DoorSignReader` (pure image work): sign plates are light plates with a dark border and dark text
+// (worlds/sign_texture.h draws them; real door signs mostly look the same). A plate is found as a
+// light, convex, four-cornered hole in the dark-pixel mask (the border ring's inside); it is rectified
+// by a homography to an upright plate (a plate seen obliquely is foreshortened: it is stretched back
+// to at least `min_plate_aspect`), its border cropped, and its one line read by navstack::TextReader.
+//
+// `DoorSignCheck` (the policy): given the pose estimate and the route's instant goals, it asks for a
+// head frame (`Update`) when the current goal is a door goal ("door of 606", "in front of the door of
+// 606") and a sign beside that door could be legible: a place `sign_offset_m` to either side of the
+// door along its wall is within `ask_within_m`, within `max_bearing_deg` of the heading (in the head
+// camera's view) and seen no more obliquely than `max_oblique_deg` from the wall's normal. (Walking
+// along the corridor the signs are seen almost edge-on: frames come when the walker turns to the
+// door.) The wall's normal is the line from the approach goal to the door goal; without an approach
+// goal the door itself must lie within `max_bearing_deg`. At most `max_frames_per_door` frames per
+// door, at least `min_interval_s` apart. `Consume` takes the frame: of the plates read, only those whose estimated
+// place (range from the plate's known height in the image, bearing from its centre) is within
+// `max_sign_from_door_m` of the door count (a neighbouring door's sign does not). Verdict per door,
+// once: kSignMatches as soon as a counted plate reads the door's room; kSignMismatch ("The sign here
+// reads 605, not 606") when the frames are spent, or the route has moved past the door, and a counted
+// plate read something else; kSignUnreadable then when no counted plate was read at all.
+//
+// Messages come from one mapping, `AnnounceSign`, in the manner of navstack::Announce (guidance.h).
+// Frames: world plane metres, headings counter-clockwise from +x; the head camera looks level along
+// the heading (its image x axis to the walker's right). Not thread-safe (one TextReader inside).
+#pragma once
+
+#include <array>
+#include <chrono>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include "navstack/guidance.h"
+#include "navstack/localization.h"
+#include "navstack/ocr.h"
+#include "sensors/camera_intrinsics.h"
+
+namespace navstack {
+
+struct DoorSignReaderOptions {
+  int min_plate_height_px = 14;    // [6, 1000]: smaller plates (inner height) are not read
+  double min_plate_aspect = 1.5;   // [0.5, 5]: rectified plates are at least this wide per height
+  double max_image_aspect = 4.0;   // (0, 10]: candidates wider than this per height are not plates
+  double min_image_aspect = 0.35;  // (0, max): ... nor narrower (a plate seen almost edge-on)
+  int read_height_px = 64;         // [24, 256]: plates are rectified to this height for OCR
+  int max_plates = 4;              // [1, 32]: the largest candidates of a frame are read, no more
+  float min_confidence = 55.0f;    // [0, 100]: readings below this are dropped
+  OcrOptions ocr;
+  void Validate() const;           // throws wf::InputError naming the field (door_sign.reader.*)
+};
+
+struct SignReading {
+  std::string text;          // as read, whitespace removed
+  float confidence = 0.0f;   // tesseract's, 0..100
+  cv::Rect box_px;           // the plate's inner area (inside the border) in the image
+  double plate_height_px = 0.0;  // mean height of the plate's left and right edges, pixels
+};
+
+class DoorSignReader {
+ public:
+  // Creates its tesseract engine (~0.1 s): create one and reuse it. Throws wf::InputError for bad
+  // options, wf::EnvironmentError when tesseract cannot start.
+  explicit DoorSignReader(const DoorSignReaderOptions& options = {});
+  ~DoorSignReader();
+  DoorSignReader(const DoorSignReader&) = delete;
+  DoorSignReader& operator=(const DoorSignReader&) = delete;
+
+  // Plates read in `rgb` (CV_8UC3, either channel order), largest first; empty when none was read.
+  std::vector<SignReading> Read(const cv::Mat& rgb);
+  const DoorSignReaderOptions& options() const { return options_; }
+
+ private:
+  DoorSignReaderOptions options_;
+  std::unique_ptr<TextReader> text_;
+};
+
+enum class SignOutcome { kSignMatches, kSignMismatch, kSignUnreadable };
+const char* SignOutcomeName(SignOutcome outcome);  // "door_sign_matches", "door_sign_mismatch", ...
+
+struct SignEvent {
+  SignOutcome outcome = SignOutcome::kSignUnreadable;
+  std::string expected;  // the room the door goal names
+  std::string read;      // what the sign reads (empty when unreadable)
+  std::string message;   // what is spoken (never empty)
+};
+// The one mapping from sign outcomes to messages: "Door sign reads 606", "The sign here reads 605,
+// not 606", "I could not read the door sign".
+SignEvent AnnounceSign(SignOutcome outcome, const std::string& expected, const std::string& read);
+
+struct DoorSignCheckOptions {
+  double ask_within_m = 3.0;          // (0, 10]: frames are asked for this close to the door
+  double sign_offset_m = 0.75;        // [0, 3]: signs hang this far beside the door's centre
+                                      // (worlds: half a 0.9 m door + 0.12 m + half a plate)
+  double max_bearing_deg = 22.0;      // (0, 180]: a sign place this close to the heading is in view
+                                      // (the head camera's half view is 27.75 degrees at 4:3)
+  double max_oblique_deg = 55.0;      // (0, 90]: ... and not seen more obliquely than this
+  int max_frames_per_door = 6;        // [1, 100]
+  double min_interval_s = 0.25;       // [0, 10]: between two frames asked for
+  double plate_height_m = 0.19;       // (0, 2]: height of a plate's inside (worlds: 0.20 m plates
+                                      // with a 5 mm border)
+  double max_sign_from_door_m = 1.6;  // (0, 10]: plates estimated farther from the door are others'
+  int min_mismatch_reads = 2;         // [1, 100]: a wrong text must be read this often to be spoken
+  DoorSignReaderOptions reader;
+  void Validate() const;              // throws wf::InputError naming the field (door_sign.*)
+};
+
+struct SignCheckStep {
+  bool wants_frame = false;          // render (or grab) one head frame and pass it to Consume
+  std::optional<SignEvent> event;    // a verdict reached without a frame (route moved past the door)
+};
+
+class DoorSignCheck {
+ public:
+  explicit DoorSignCheck(const DoorSignCheckOptions& options = {});
+
+  // Each loop step, with the route's goals and the current goal's index (GuidanceStep::goal_index).
+  SignCheckStep Update(const PoseEstimate& pose, const std::vector<GuidanceGoal>& goals, int goal_index,
+                       std::chrono::nanoseconds now);
+  // The head frame asked for by the last Update, taken at `pose`. Returns the door's verdict when
+  // this frame settles it. `intrinsics` must match the frame's size (checked: WF_DEMAND).
+  std::optional<SignEvent> Consume(const cv::Mat& rgb, const sensors::CameraIntrinsics& intrinsics,
+                                   const PoseEstimate& pose, std::chrono::nanoseconds now);
+
+  int frames() const { return frames_; }            // head frames consumed
+  int signs_read() const { return signs_read_; }    // plates read near the door, over all frames
+  int doors_met() const { return static_cast<int>(doors_.size()); }  // door goals met so far
+  int doors_checked() const { return doors_checked_; }  // doors with a verdict
+  int doors_matched() const { return doors_matched_; }  // ... that read the expected room
+  // Milliseconds spent in DoorSignReader::Read, over all frames.
+  double read_ms() const { return read_ms_; }
+
+ private:
+  struct Door {
+    std::string room;
+    Eigen::Vector2d position_m = Eigen::Vector2d::Zero();
+    std::optional<Eigen::Vector2d> into_m;  // unit normal of the door's wall, from the corridor in
+    int frames = 0;
+    std::vector<std::string> other_texts;
+    bool done = false;
+  };
+  std::optional<SignEvent> Settle(Door& door);
+
+  DoorSignCheckOptions options_;
+  std::unique_ptr<DoorSignReader> reader_;  // created on the first frame
+  std::vector<Door> doors_;  // every door goal met so far
+  int current_ = -1;         // index into doors_ of the door being checked, -1 when none
+  std::optional<std::chrono::nanoseconds> last_ask_;
+  int frames_ = 0, signs_read_ = 0, doors_checked_ = 0, doors_matched_ = 0;
+  double read_ms_ = 0.0;
+};
+
+// The room a door goal names: "606" for "door of 606" and "in front of the door of 606"; empty for
+// other goals.
+std::string DoorGoalRoom(const std::string& what);
+
+}  // namespace navstack
