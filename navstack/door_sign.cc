@@ -70,13 +70,12 @@ std::vector<SignReading> DoorSignReader::Read(const cv::Mat& rgb) {
   cv::Mat gray;
   cv::cvtColor(rgb, gray, cv::COLOR_RGB2GRAY);
   // Dark pixels relative to their neighbourhood: the plate's border ring and its text, whatever the
-  // lighting. The ring's inside is a hole of the ring's component (RETR_CCOMP's second level).
-  cv::Mat dark;
+  // lighting. The ring's inside is a hole of the ring's component (RETR_CCOMP's second level). Where
+  // the wall beside an oblique plate is as dark as its border, the thin ring breaks: a second pass
+  // looks for the holes of the mask closed by one pixel.
+  cv::Mat dark, closed;
   cv::adaptiveThreshold(gray, dark, 255, cv::ADAPTIVE_THRESH_MEAN_C, cv::THRESH_BINARY_INV, 15, 12);
-  std::vector<std::vector<cv::Point>> contours;
-  std::vector<cv::Vec4i> hierarchy;
-  cv::findContours(dark, contours, hierarchy, cv::RETR_CCOMP, cv::CHAIN_APPROX_SIMPLE);
-
+  cv::morphologyEx(dark, closed, cv::MORPH_CLOSE, cv::getStructuringElement(cv::MORPH_RECT, {3, 3}));
   struct Candidate {
     std::array<cv::Point2f, 4> corners;
     cv::Rect box;
@@ -84,21 +83,31 @@ std::vector<SignReading> DoorSignReader::Read(const cv::Mat& rgb) {
   };
   std::vector<Candidate> candidates;
   const double min_h = options_.min_plate_height_px;
-  for (size_t i = 0; i < contours.size(); ++i) {
-    if (hierarchy[i][3] < 0) continue;  // an outer boundary, not a hole
-    const cv::Rect box = cv::boundingRect(contours[i]);
-    if (box.height < min_h) continue;
-    const double aspect = static_cast<double>(box.width) / box.height;
-    if (aspect < options_.min_image_aspect || aspect > options_.max_image_aspect) continue;
-    std::vector<cv::Point> quad;
-    cv::approxPolyDP(contours[i], quad, 0.04 * cv::arcLength(contours[i], true), true);
-    if (quad.size() != 4 || !cv::isContourConvex(quad)) continue;
-    const double area = cv::contourArea(quad);
-    if (area < 0.6 * box.area()) continue;  // a plate seen from the side is a trapezoid, not a wedge
-    candidates.push_back({OrderCorners(quad), box, area});
+  for (const cv::Mat& mask : {dark, closed}) {
+    std::vector<std::vector<cv::Point>> contours;
+    std::vector<cv::Vec4i> hierarchy;
+    cv::findContours(mask, contours, hierarchy, cv::RETR_CCOMP, cv::CHAIN_APPROX_SIMPLE);
+    for (size_t i = 0; i < contours.size(); ++i) {
+      if (hierarchy[i][3] < 0) continue;  // an outer boundary, not a hole
+      const cv::Rect box = cv::boundingRect(contours[i]);
+      if (box.height < min_h) continue;
+      const double aspect = static_cast<double>(box.width) / box.height;
+      if (aspect < options_.min_image_aspect || aspect > options_.max_image_aspect) continue;
+      // Text touching the border notches the hole: its hull is the plate's inside.
+      std::vector<cv::Point> hull, quad;
+      cv::convexHull(contours[i], hull);
+      const double hull_area = cv::contourArea(hull);
+      if (hull_area <= 0 || cv::contourArea(contours[i]) < 0.7 * hull_area) continue;
+      cv::approxPolyDP(hull, quad, 0.04 * cv::arcLength(hull, true), true);
+      if (quad.size() != 4 || !cv::isContourConvex(quad)) continue;
+      const double area = cv::contourArea(quad);
+      if (area < 0.6 * box.area()) continue;  // a plate seen from the side is a trapezoid, not a wedge
+      candidates.push_back({OrderCorners(quad), box, area});
+    }
   }
   std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) { return a.area > b.area; });
-  // A hole inside a bigger plate (the inside of a "0", a "6") is not a plate of its own.
+  // A hole inside a bigger plate (the inside of a "0", a "6") is not a plate of its own, nor is the
+  // second pass's copy of a plate.
   std::vector<Candidate> plates;
   for (const Candidate& c : candidates) {
     const bool nested = std::any_of(plates.begin(), plates.end(), [&](const Candidate& p) {
@@ -156,12 +165,14 @@ void DoorSignCheckOptions::Validate() const {
   RequireRange(ask_within_m, 1e-6, 10.0, "door_sign.ask_within_m");
   RequireRange(sign_offset_m, 0.0, 3.0, "door_sign.sign_offset_m");
   RequireRange(max_bearing_deg, 1e-6, 180.0, "door_sign.max_bearing_deg");
-  RequireRange(max_oblique_deg, 1e-6, 90.0, "door_sign.max_oblique_deg");
   RequireRange(max_frames_per_door, 1, 100, "door_sign.max_frames_per_door");
   RequireRange(min_interval_s, 0.0, 10.0, "door_sign.min_interval_s");
   RequireRange(plate_height_m, 1e-6, 2.0, "door_sign.plate_height_m");
   RequireRange(max_sign_from_door_m, 1e-6, 10.0, "door_sign.max_sign_from_door_m");
   RequireRange(min_mismatch_reads, 1, 100, "door_sign.min_mismatch_reads");
+  RequireRange(head_camera_height_m, 0.0, 3.0, "door_sign.head_camera_height_m");
+  RequireRange(sign_height_m, 0.0, 3.0, "door_sign.sign_height_m");
+  RequireRange(max_height_error_m, 0.0, 3.0, "door_sign.max_height_error_m");
   reader.Validate();
 }
 
@@ -230,20 +241,19 @@ SignCheckStep DoorSignCheck::Update(const PoseEstimate& pose, const std::vector<
   Door& door = doors_[index];
   if (door.done || door.frames >= options_.max_frames_per_door) return step;
   if (!door.into_m && into_m) door.into_m = into_m;
-  const auto in_view = [&](const Eigen::Vector2d& place_m, bool check_oblique) {
+  const auto in_view = [&](const Eigen::Vector2d& place_m) {
     const Eigen::Vector2d v = place_m - pose.position_m;
-    if (v.norm() > options_.ask_within_m || v.norm() < 1e-6) return false;
+    if (v.norm() > options_.ask_within_m) return false;
     const double bearing = std::remainder(std::atan2(v.y(), v.x()) - pose.heading_rad, 2 * M_PI);
-    if (std::abs(bearing) > options_.max_bearing_deg * kDeg) return false;
-    return !check_oblique || v.normalized().dot(*door.into_m) >= std::cos(options_.max_oblique_deg * kDeg);
+    return std::abs(bearing) <= options_.max_bearing_deg * kDeg;
   };
   bool ask = false;
   if (door.into_m) {
     const Eigen::Vector2d along(-door.into_m->y(), door.into_m->x());
-    ask = in_view(door.position_m + options_.sign_offset_m * along, true) ||
-          in_view(door.position_m - options_.sign_offset_m * along, true);
+    ask = in_view(door.position_m + options_.sign_offset_m * along) ||
+          in_view(door.position_m - options_.sign_offset_m * along);
   } else {
-    ask = in_view(door.position_m, false);
+    ask = in_view(door.position_m);
   }
   if (!ask) return step;
   if (last_ask_ && std::chrono::duration<double>(now - *last_ask_).count() < options_.min_interval_s) return step;
@@ -268,11 +278,17 @@ std::optional<SignEvent> DoorSignCheck::Consume(const cv::Mat& rgb, const sensor
   const Eigen::Vector2d right(forward.y(), -forward.x());
   bool matched = false;
   std::string matched_text;
+  last_plates_.clear();
   for (const SignReading& r : readings) {
     const double z_m = k.fy * options_.plate_height_m / std::max(1.0, r.plate_height_px);
     const double x_m = (r.box_px.x + 0.5 * r.box_px.width - k.cx) / k.fx * z_m;
+    const double height_m = options_.head_camera_height_m - (r.box_px.y + 0.5 * r.box_px.height - k.cy) / k.fy * z_m;
     const Eigen::Vector2d at_m = pose.position_m + z_m * forward + x_m * right;
-    if ((at_m - door.position_m).norm() > options_.max_sign_from_door_m) continue;
+    last_plates_.push_back({r, (at_m - door.position_m).norm(), height_m});
+    if (last_plates_.back().from_door_m > options_.max_sign_from_door_m ||
+        std::abs(height_m - options_.sign_height_m) > options_.max_height_error_m) {
+      continue;
+    }
     ++signs_read_;
     if (Upper(r.text) == Upper(door.room)) {
       matched = true;

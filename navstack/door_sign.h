@@ -10,15 +10,17 @@
 //
 // `DoorSignCheck` (the policy): given the pose estimate and the route's instant goals, it asks for a
 // head frame (`Update`) when the current goal is a door goal ("door of 606", "in front of the door of
-// 606") and a sign beside that door could be legible: a place `sign_offset_m` to either side of the
-// door along its wall is within `ask_within_m`, within `max_bearing_deg` of the heading (in the head
-// camera's view) and seen no more obliquely than `max_oblique_deg` from the wall's normal. (Walking
-// along the corridor the signs are seen almost edge-on: frames come when the walker turns to the
-// door.) The wall's normal is the line from the approach goal to the door goal; without an approach
-// goal the door itself must lie within `max_bearing_deg`. At most `max_frames_per_door` frames per
+// 606") and a sign beside that door could be in view: a place `sign_offset_m` to either side of the
+// door along its wall is within `ask_within_m` and within `max_bearing_deg` of the heading. Frames
+// come while the walker nears the door down the corridor (the sign ahead beside the path, seen
+// obliquely: plates 66 degrees from their face still read, door_sign_sim_test) and when they turn
+// to the door. The wall is taken as square to the line from the approach goal to the door goal (it
+// may lie 20 degrees off: no test of obliqueness rests on it); without an approach goal the door
+// itself must lie within `max_bearing_deg`. At most `max_frames_per_door` frames per
 // door, at least `min_interval_s` apart. `Consume` takes the frame: of the plates read, only those whose estimated
 // place (range from the plate's known height in the image, bearing from its centre) is within
-// `max_sign_from_door_m` of the door count (a neighbouring door's sign does not). Verdict per door,
+// `max_sign_from_door_m` of the door, and within `max_height_error_m` of `sign_height_m`, count (a
+// neighbouring door's sign, a landmark sign or a pattern on the floor does not). Verdict per door,
 // once: kSignMatches as soon as a counted plate reads the door's room; kSignMismatch ("The sign here
 // reads 605, not 606") when the frames are spent, or the route has moved past the door, and a counted
 // plate read something else; kSignUnreadable then when no counted plate was read at all.
@@ -52,7 +54,8 @@ struct DoorSignReaderOptions {
   double min_image_aspect = 0.35;  // (0, max): ... nor narrower (a plate seen almost edge-on)
   int read_height_px = 64;         // [24, 256]: plates are rectified to this height for OCR
   int max_plates = 4;              // [1, 32]: the largest candidates of a frame are read, no more
-  float min_confidence = 55.0f;    // [0, 100]: readings below this are dropped
+  float min_confidence = 80.0f;    // [0, 100]: readings below this are dropped (plates read 95+;
+                                   // floor tiles and wall marks that pass as plates read below 75)
   OcrOptions ocr;
   void Validate() const;           // throws wf::InputError naming the field (door_sign.reader.*)
 };
@@ -96,18 +99,21 @@ struct SignEvent {
 SignEvent AnnounceSign(SignOutcome outcome, const std::string& expected, const std::string& read);
 
 struct DoorSignCheckOptions {
-  double ask_within_m = 3.0;          // (0, 10]: frames are asked for this close to the door
+  double ask_within_m = 3.5;          // (0, 10]: frames are asked for this close to a sign's place
   double sign_offset_m = 0.75;        // [0, 3]: signs hang this far beside the door's centre
                                       // (worlds: half a 0.9 m door + 0.12 m + half a plate)
-  double max_bearing_deg = 22.0;      // (0, 180]: a sign place this close to the heading is in view
+  double max_bearing_deg = 24.0;      // (0, 180]: a sign place this close to the heading is in view
                                       // (the head camera's half view is 27.75 degrees at 4:3)
-  double max_oblique_deg = 55.0;      // (0, 90]: ... and not seen more obliquely than this
-  int max_frames_per_door = 6;        // [1, 100]
-  double min_interval_s = 0.25;       // [0, 10]: between two frames asked for
+  int max_frames_per_door = 10;       // [1, 100]
+  double min_interval_s = 0.2;        // [0, 10]: between two frames asked for
   double plate_height_m = 0.19;       // (0, 2]: height of a plate's inside (worlds: 0.20 m plates
                                       // with a 5 mm border)
   double max_sign_from_door_m = 1.6;  // (0, 10]: plates estimated farther from the door are others'
   int min_mismatch_reads = 2;         // [1, 100]: a wrong text must be read this often to be spoken
+  double head_camera_height_m = 1.6;  // [0, 3]: the head camera above the floor, looking level
+  double sign_height_m = 1.5;         // [0, 3]: door signs' centre above the floor (worlds: 1.5 m)
+  double max_height_error_m = 0.4;    // [0, 3]: plates estimated farther off that height are not
+                                      // door signs (landmark signs hang 0.5 m higher)
   DoorSignReaderOptions reader;
   void Validate() const;              // throws wf::InputError naming the field (door_sign.*)
 };
@@ -136,6 +142,14 @@ class DoorSignCheck {
   int doors_matched() const { return doors_matched_; }  // ... that read the expected room
   // Milliseconds spent in DoorSignReader::Read, over all frames.
   double read_ms() const { return read_ms_; }
+  // The plates read in the last frame consumed, with their estimated distance from the door (those
+  // beyond max_sign_from_door_m did not count), for the log.
+  struct PlateSeen {
+    SignReading reading;
+    double from_door_m = 0.0;
+    double height_m = 0.0;  // estimated height of its centre above the floor
+  };
+  const std::vector<PlateSeen>& last_plates() const { return last_plates_; }
 
  private:
   struct Door {
@@ -155,6 +169,7 @@ class DoorSignCheck {
   std::optional<std::chrono::nanoseconds> last_ask_;
   int frames_ = 0, signs_read_ = 0, doors_checked_ = 0, doors_matched_ = 0;
   double read_ms_ = 0.0;
+  std::vector<PlateSeen> last_plates_;
 };
 
 // The room a door goal names: "606" for "door of 606" and "in front of the door of 606"; empty for

@@ -777,6 +777,21 @@ Metrics RunScenario(const Scenario& sc, const RunOptions& ro) {
             const double read_ms = signs->read_ms();
             if (auto v = signs->Consume(head.rgb, head.intrinsics, step->estimate, now)) verdicts.push_back(*v);
             m.stages.sign_reading_s += (signs->read_ms() - read_ms) / 1000;
+            std::string seen;
+            for (const navstack::DoorSignCheck::PlateSeen& ps : signs->last_plates()) {
+              char b[128];
+              std::snprintf(b, sizeof(b), "%s\"%s\" (confidence %.0f, %.1f m from the door, %.1f m high)",
+                            seen.empty() ? "" : ", ", ps.reading.text.c_str(), ps.reading.confidence, ps.from_door_m,
+                            ps.height_m);
+              seen += b;
+            }
+            const std::string& goal_what = nav.goals_m()[step->guidance.goal_index].what;
+            log(Seconds(now), "head_frame", goal_what + ": " + (seen.empty() ? "no sign read" : "read " + seen));
+            if (sc.save_frames == "png") {
+              char name[40];
+              std::snprintf(name, sizeof(name), "head_%06d_rgb.png", m.frames);
+              sensors::WriteRgbPng(ro.out_dir / "frames" / name, head.rgb);
+            }
           }
           for (const navstack::SignEvent& v : verdicts) {
             if (v.outcome == navstack::SignOutcome::kSignMismatch) ++m.door_sign_mismatches;

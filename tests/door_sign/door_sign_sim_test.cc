@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 
 #include <opencv2/imgcodecs.hpp>
@@ -128,6 +129,52 @@ TEST_F(HeadCameraSigns, EveryRoomsSignReadsItsNumberAt320x240) {
   const int ok = ReadAll(320, 240, &tried);
   EXPECT_GE(tried, 8);
   EXPECT_EQ(ok, tried);
+}
+
+// Walking down the corridor toward a door: the sign on the wall beside the walker's path, seen
+// obliquely from `along_m` before it, 0.9 m out from its wall (a corridor's middle). Returns how many
+// of the doors' signs read their room.
+int ReadFromCorridor(const World& w, navstack::DoorSignReader& reader, double along_m, int* tried) {
+  sim::RenderOptions render;
+  sim::EglOptions egl;
+  egl.log_choice = false;
+  auto renderer = sim::RgbdRenderer::Create(*w.model, render, egl);
+  belt_model::BeltGeometry geometry;
+  sim::AvatarOptions options;
+  options.head_bob_m = 0.0;
+  int ok = 0;
+  *tried = 0;
+  for (const worlds::SignPlate& s : w.building.signs()) {
+    if (s.kind != "door") continue;
+    const Eigen::Vector2d facing = s.facing, along(-facing.y(), facing.x());
+    for (double side : {1.0, -1.0}) {
+      const Eigen::Vector2d p = s.centre_m.head<2>() + 0.9 * facing - side * along_m * along;
+      sim::MjDataPtr data = sim::MakeData(*w.model);
+      const Eigen::Vector2d dir = side * along;
+      sim::Avatar avatar(*w.model, *data, options, geometry, {}, 1, {p, std::atan2(dir.y(), dir.x())});
+      mj_forward(w.model.get(), data.get());
+      const sensors::RgbdFrame f = renderer->RenderCamera(*data, avatar.head_camera_id());
+      bool read = false;
+      for (const navstack::SignReading& x : reader.Read(f.rgb)) read |= x.text == s.text;
+      ok += read;
+      ++*tried;
+      if (const char* dir_env = std::getenv("WF_DOOR_SIGN_DIR")) {
+        cv::Mat bgr;
+        cv::cvtColor(f.rgb, bgr, cv::COLOR_RGB2BGR);
+        cv::imwrite(std::string(dir_env) + "/corridor_" + s.text + (side > 0 ? "a" : "b") + ".png", bgr);
+      }
+    }
+  }
+  return ok;
+}
+
+TEST_F(HeadCameraSigns, SignsSeenObliquelyFromTheCorridorAreMostlyRead) {
+  // 2 m before the sign and 0.9 m out: seen 66 degrees from its face, 24 degrees off the axis.
+  int tried = 0;
+  const int ok = ReadFromCorridor(*world_, *reader_, 2.0, &tried);
+  std::printf("read %d of %d door signs from 2.0 m along the corridor\n", ok, tried);
+  EXPECT_GE(tried, 16);
+  EXPECT_GE(ok, tried / 2);
 }
 
 TEST_F(HeadCameraSigns, TheCheckSaysTheDoorSignMatchesFromARenderedFrame) {

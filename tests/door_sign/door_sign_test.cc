@@ -190,10 +190,12 @@ TEST(DoorSignCheck, AsksOnlyNearADoorGoalAndSpeaksOnceWhenTheSignMatches) {
   // Far from the door, and near it but on a goal that is not a door: no frame.
   EXPECT_FALSE(check.Update(At(2, 0, 0), goals, 0, t).wants_frame);
   EXPECT_FALSE(check.Update(At(9, 0, 0), goals, 0, t += milliseconds(100)).wants_frame);
-  // On the approach goal, 3.5 m from the door: still too far.
+  // On the approach goal, 4.2 m from the place east of the door: still too far.
   EXPECT_FALSE(check.Update(At(6.8, 0, 0), goals, 1, t += milliseconds(100)).wants_frame);
-  // Walking along the corridor, 1.6 m from the door: the signs beside it are seen edge-on.
-  EXPECT_FALSE(check.Update(At(9.1, 0, 0), goals, 1, t += milliseconds(100)).wants_frame);
+  // 3.2 m from it, that place 19 degrees to the left, seen 66 degrees from its face: a frame.
+  EXPECT_TRUE(check.Update(At(7.8, 0, 5), goals, 1, t += milliseconds(100)).wants_frame);
+  // Walking on along the corridor, 1.6 m from the door: the signs beside it are out of view.
+  EXPECT_FALSE(check.Update(At(9.1, 0, 0), goals, 1, t += milliseconds(300)).wants_frame);
   EXPECT_FALSE(check.Update(At(9.6, 0, 0), goals, 1, t += milliseconds(300)).wants_frame);
   // At the approach goal, turning to the door: the place east of the door comes into view.
   EXPECT_TRUE(check.Update(At(10, 0, 40), goals, 1, t += milliseconds(300)).wants_frame);
