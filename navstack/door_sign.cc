@@ -167,6 +167,8 @@ void DoorSignCheckOptions::Validate() const {
   RequireRange(max_bearing_deg, 1e-6, 180.0, "door_sign.max_bearing_deg");
   RequireRange(max_frames_per_door, 1, 100, "door_sign.max_frames_per_door");
   RequireRange(min_interval_s, 0.0, 10.0, "door_sign.min_interval_s");
+  RequireRange(min_move_m, 0.0, 5.0, "door_sign.min_move_m");
+  RequireRange(min_turn_deg, 0.0, 180.0, "door_sign.min_turn_deg");
   RequireRange(plate_height_m, 1e-6, 2.0, "door_sign.plate_height_m");
   RequireRange(max_sign_from_door_m, 1e-6, 10.0, "door_sign.max_sign_from_door_m");
   RequireRange(min_mismatch_reads, 1, 100, "door_sign.min_mismatch_reads");
@@ -256,8 +258,14 @@ SignCheckStep DoorSignCheck::Update(const PoseEstimate& pose, const std::vector<
     ask = in_view(door.position_m);
   }
   if (!ask) return step;
-  if (last_ask_ && std::chrono::duration<double>(now - *last_ask_).count() < options_.min_interval_s) return step;
+  if (last_ask_) {
+    if (std::chrono::duration<double>(now - *last_ask_).count() < options_.min_interval_s) return step;
+    const double moved_m = (pose.position_m - last_ask_pose_.position_m).norm();
+    const double turned = std::abs(std::remainder(pose.heading_rad - last_ask_pose_.heading_rad, 2 * M_PI));
+    if (moved_m < options_.min_move_m && turned < options_.min_turn_deg * kDeg) return step;
+  }
   last_ask_ = now;
+  last_ask_pose_ = pose;
   step.wants_frame = true;
   return step;
 }

@@ -16,8 +16,8 @@
 // obliquely: plates 66 degrees from their face still read, door_sign_sim_test) and when they turn
 // to the door. The wall is taken as square to the line from the approach goal to the door goal (it
 // may lie 20 degrees off: no test of obliqueness rests on it); without an approach goal the door
-// itself must lie within `max_bearing_deg`. At most `max_frames_per_door` frames per
-// door, at least `min_interval_s` apart. `Consume` takes the frame: of the plates read, only those whose estimated
+// itself must lie within `max_bearing_deg`. At most `max_frames_per_door` frames per door, at least
+// `min_interval_s` apart and `min_move_m` or `min_turn_deg` from the pose of the last one. `Consume` takes the frame: of the plates read, only those whose estimated
 // place (range from the plate's known height in the image, bearing from its centre) is within
 // `max_sign_from_door_m` of the door, and within `max_height_error_m` of `sign_height_m`, count (a
 // neighbouring door's sign, a landmark sign or a pattern on the floor does not). Verdict per door,
@@ -106,6 +106,9 @@ struct DoorSignCheckOptions {
                                       // (the head camera's half view is 27.75 degrees at 4:3)
   int max_frames_per_door = 10;       // [1, 100]
   double min_interval_s = 0.2;        // [0, 10]: between two frames asked for
+  double min_move_m = 0.3;            // [0, 5]: ... and the walker moved this far since the last
+  double min_turn_deg = 10.0;         // [0, 180]: ... or turned this far (a standing walker's view
+                                      // does not change: frames are spread over the approach)
   double plate_height_m = 0.19;       // (0, 2]: height of a plate's inside (worlds: 0.20 m plates
                                       // with a 5 mm border)
   double max_sign_from_door_m = 1.6;  // (0, 10]: plates estimated farther from the door are others'
@@ -167,6 +170,7 @@ class DoorSignCheck {
   std::vector<Door> doors_;  // every door goal met so far
   int current_ = -1;         // index into doors_ of the door being checked, -1 when none
   std::optional<std::chrono::nanoseconds> last_ask_;
+  PoseEstimate last_ask_pose_;
   int frames_ = 0, signs_read_ = 0, doors_checked_ = 0, doors_matched_ = 0;
   double read_ms_ = 0.0;
   std::vector<PlateSeen> last_plates_;

@@ -227,10 +227,11 @@ TEST(DoorSignCheck, WarnsWhenTheSignNamesAnotherRoom) {
   o.max_frames_per_door = 3;
   DoorSignCheck check(o);
   const std::vector<GuidanceGoal> goals = Goals();
-  const PoseEstimate facing = At(10, 0, 75);
   milliseconds t{0};
   std::optional<SignEvent> e;
+  // Turning to the door: three views, 12 degrees apart.
   for (int i = 0; i < 3; ++i) {
+    const PoseEstimate facing = At(10, 0, 50 + 12 * i);
     ASSERT_TRUE(check.Update(facing, goals, 1, t += milliseconds(300)).wants_frame) << i;
     e = check.Consume(HeadFrame(facing, "605", {10.72, 1.28}), kHead, facing, t);
     if (i < 2) {
@@ -243,7 +244,7 @@ TEST(DoorSignCheck, WarnsWhenTheSignNamesAnotherRoom) {
   EXPECT_EQ(e->message, "The sign here reads 605, not 606");
   EXPECT_EQ(check.doors_checked(), 1);
   EXPECT_EQ(check.doors_matched(), 0);
-  EXPECT_FALSE(check.Update(facing, goals, 1, t += milliseconds(300)).wants_frame);
+  EXPECT_FALSE(check.Update(At(10, 0, 80), goals, 1, t += milliseconds(300)).wants_frame);
 }
 
 TEST(DoorSignCheck, ASignFarFromTheDoorIsAnotherDoorsAndABlankViewCannotBeRead) {
@@ -257,8 +258,11 @@ TEST(DoorSignCheck, ASignFarFromTheDoorIsAnotherDoorsAndABlankViewCannotBeRead) 
   ASSERT_TRUE(check.Update(facing, goals, 1, t += milliseconds(300)).wants_frame);
   EXPECT_FALSE(check.Consume(HeadFrame(facing, "605", {12.5, 4.0}), kHead, facing, t).has_value());
   EXPECT_EQ(check.signs_read(), 0);
-  ASSERT_TRUE(check.Update(facing, goals, 1, t += milliseconds(300)).wants_frame);
-  const std::optional<SignEvent> e = check.Consume(HeadFrame(facing, "", Eigen::Vector2d::Zero()), kHead, facing, t);
+  // Standing still and looking the same way: no new frame, however long.
+  EXPECT_FALSE(check.Update(facing, goals, 1, t += milliseconds(2000)).wants_frame);
+  const PoseEstimate turned = At(10, 0, 48);
+  ASSERT_TRUE(check.Update(turned, goals, 1, t += milliseconds(300)).wants_frame);
+  const std::optional<SignEvent> e = check.Consume(HeadFrame(turned, "", Eigen::Vector2d::Zero()), kHead, turned, t);
   ASSERT_TRUE(e.has_value());
   EXPECT_EQ(e->outcome, SignOutcome::kSignUnreadable);
   EXPECT_EQ(e->message, "I could not read the door sign");
