@@ -104,7 +104,7 @@ struct DoorSignCheckOptions {
                                       // (worlds: half a 0.9 m door + 0.12 m + half a plate)
   double max_bearing_deg = 24.0;      // (0, 180]: a sign place this close to the heading is in view
                                       // (the head camera's half view is 27.75 degrees at 4:3)
-  int max_frames_per_door = 10;       // [1, 100]
+  int max_frames_per_door = 16;       // [1, 100]: a frame costs ~25 ms (render 640x480 + OCR)
   double min_interval_s = 0.2;        // [0, 10]: between two frames asked for
   double min_move_m = 0.3;            // [0, 5]: ... and the walker moved this far since the last
   double min_turn_deg = 10.0;         // [0, 180]: ... or turned this far (a standing walker's view
