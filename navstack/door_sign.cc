@@ -72,10 +72,13 @@ std::vector<SignReading> DoorSignReader::Read(const cv::Mat& rgb) {
   // Dark pixels relative to their neighbourhood: the plate's border ring and its text, whatever the
   // lighting. The ring's inside is a hole of the ring's component (RETR_CCOMP's second level). Where
   // the wall beside an oblique plate is as dark as its border, the thin ring breaks: a second pass
-  // looks for the holes of the mask closed by one pixel.
-  cv::Mat dark, closed;
+  // looks for the holes of the mask closed by one pixel. Where the wall is as dark as the border
+  // (its far edge, seen obliquely, under a pixel wide), the plate's inside is found instead as a
+  // blob brighter than its wider neighbourhood, its text holes in it.
+  cv::Mat dark, closed, bright;
   cv::adaptiveThreshold(gray, dark, 255, cv::ADAPTIVE_THRESH_MEAN_C, cv::THRESH_BINARY_INV, 15, 12);
   cv::morphologyEx(dark, closed, cv::MORPH_CLOSE, cv::getStructuringElement(cv::MORPH_RECT, {3, 3}));
+  cv::adaptiveThreshold(gray, bright, 255, cv::ADAPTIVE_THRESH_MEAN_C, cv::THRESH_BINARY, 51, -25);
   struct Candidate {
     std::array<cv::Point2f, 4> corners;
     cv::Rect box;
@@ -83,12 +86,13 @@ std::vector<SignReading> DoorSignReader::Read(const cv::Mat& rgb) {
   };
   std::vector<Candidate> candidates;
   const double min_h = options_.min_plate_height_px;
-  for (const cv::Mat& mask : {dark, closed}) {
+  for (const cv::Mat& mask : {dark, closed, bright}) {
+    const bool holes = mask.data != bright.data;
     std::vector<std::vector<cv::Point>> contours;
     std::vector<cv::Vec4i> hierarchy;
     cv::findContours(mask, contours, hierarchy, cv::RETR_CCOMP, cv::CHAIN_APPROX_SIMPLE);
     for (size_t i = 0; i < contours.size(); ++i) {
-      if (hierarchy[i][3] < 0) continue;  // an outer boundary, not a hole
+      if (holes != (hierarchy[i][3] >= 0)) continue;  // holes of the dark masks, blobs of the bright
       const cv::Rect box = cv::boundingRect(contours[i]);
       if (box.height < min_h) continue;
       const double aspect = static_cast<double>(box.width) / box.height;

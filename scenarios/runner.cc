@@ -45,8 +45,9 @@ using std::chrono::nanoseconds;
 using Clock = std::chrono::steady_clock;
 constexpr double kDeg = M_PI / 180.0;
 constexpr double kBodyRadiusM = 0.25;
-// The head camera's size when the stack asks for a frame (door signs). A sign plate 1.5 m away is
-// ~40 px tall at 480 rows and ~20 px at 240, where OCR starts to miss digits on oblique plates.
+// The head camera's size when the stack asks for a frame (door signs). Signs faced from 1.5 m read at
+// 320x240 too, but seen obliquely down the corridor (2 m before them, 66 degrees from their face)
+// 19 of 20 read at 640x480 and 6 of 20 at 320x240 (door_sign_sim_test); a frame costs ~25 ms.
 constexpr int kHeadWidth = 640, kHeadHeight = 480;
 
 double Seconds(nanoseconds t) { return duration<double>(t).count(); }
