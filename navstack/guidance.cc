@@ -59,6 +59,8 @@ void GuidanceOptions::Validate() const {
   if (!(max_lane_m >= 0 && max_lane_m <= 5)) fail("max_lane_m", max_lane_m, "in [0, 5]");
   if (!(lane_look_m > 0 && lane_look_m <= 10)) fail("lane_look_m", lane_look_m, "in (0, 10]");
   if (!(pass_margin_m >= 0 && pass_margin_m <= 2)) fail("pass_margin_m", pass_margin_m, "in [0, 2]");
+  if (!(reaction_s >= 0 && reaction_s <= 3)) fail("reaction_s", reaction_s, "in [0, 3]");
+  if (!(max_approach_deg > 0 && max_approach_deg <= 90)) fail("max_approach_deg", max_approach_deg, "in (0, 90]");
   if (!(arrive_slack_m >= 0 && arrive_slack_m <= 2)) fail("arrive_slack_m", arrive_slack_m, "in [0, 2]");
   if (!(caution_m >= 0 && caution_m <= 10)) fail("caution_m", caution_m, "in [0, 10]");
   if (!(door_check_m >= 0 && door_check_m <= 10)) fail("door_check_m", door_check_m, "in [0, 10]");
@@ -78,6 +80,15 @@ namespace {
 double Heading(const Eigen::Vector2d& v) { return std::atan2(v.y(), v.x()); }
 Eigen::Vector2d Unit(double heading_rad) { return {std::cos(heading_rad), std::sin(heading_rad)}; }
 Eigen::Vector2d LeftOf(const Eigen::Vector2d& u) { return {-u.y(), u.x()}; }
+
+// How far a remembered wall piece reaches off the wall's face. A piece is a circle round a 0.5 m
+// square of grid cells (obstacle_perception.h) whose centre lies on the face: its radius is the
+// piece's length along the wall, not its depth into the corridor, and would make every corridor
+// look 0.5 m narrower than it is. One grid cell is what it really reaches.
+constexpr double kWallDepthM = 0.1;
+double LateralRadius(const Obstacle& circle, bool wall) {
+  return wall ? std::min(circle.radius_m, kWallDepthM) : circle.radius_m;
+}
 
 // The point of segment a-b nearest p.
 Eigen::Vector2d Nearest(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& p) {
@@ -119,7 +130,7 @@ void Guidance::Remember(const std::vector<PerceivedObstacle>& obstacles, std::ch
 }
 
 double Guidance::KeepOffWalls(const Eigen::Vector2d& p, double heading_rad, const std::vector<Obstacle>& passing,
-                              double margin_m) const {
+                              double margin_m, double look_m, bool walls_along) const {
   // Along the cued line: for every remembered circle beside it (not dead ahead: that is an object
   // in the way, or the wall a turn is made at) that the body would pass closer than the margin, the
   // shortfall; the cue turns away by the larger shortfall on each side, the two sides netted.
@@ -128,12 +139,12 @@ double Guidance::KeepOffWalls(const Eigen::Vector2d& p, double heading_rad, cons
   for (const Seen& m : memory_) {
     const Eigen::Vector2d r = m.circle.position_m - p;
     const double along = r.dot(u), lateral = r.dot(n);
-    if (along < -0.3 || along > options_.wall_look_m) continue;
+    if (along < -0.3 || along > look_m) continue;
     if (std::abs(lateral) < 0.5 * m.circle.radius_m) continue;
     bool passed_object = false;
     for (const Obstacle& o : passing) passed_object |= (o.position_m - m.circle.position_m).norm() < o.radius_m;
     if (passed_object && along > 0.3) continue;  // ahead: the pass point already keeps it off
-    const double gap = std::abs(lateral) - m.circle.radius_m - options_.body_radius_m;
+    const double gap = std::abs(lateral) - LateralRadius(m.circle, m.wall && walls_along) - options_.body_radius_m;
     const double need = margin_m - gap;
     if (need <= 0) continue;
     (lateral > 0 ? from_left : from_right) = std::max(lateral > 0 ? from_left : from_right, need);
@@ -197,6 +208,7 @@ GuidanceStep Guidance::Update(const PoseEstimate& pose, const std::vector<Percei
     best_goal_distance_m_ = 1e18;
     cue_filter_rad_.reset();
     pass_object_m_.reset();
+    pass_lane_.reset();
     recover_until_.reset();
     door_closed_frames_ = 0;
   }
@@ -231,7 +243,15 @@ GuidanceStep Guidance::Update(const PoseEstimate& pose, const std::vector<Percei
     const GuidanceLandmark& l = landmarks_[next_landmark_++];
     std::string what = (l.kind == "door" ? "room " : "") + l.label;
     if (l.position_m) {
-      const Eigen::Vector2d dir = goal.position_m - p, to = *l.position_m - p;
+      // The side is judged against the route's direction where the landmark lies (the leg whose
+      // stretch of the route holds it), not the body's heading nor the line to a goal that may be
+      // short or off to the side (the first goal at a door in the wall).
+      Eigen::Vector2d dir = goal.position_m - leg_start_m_;
+      for (size_t i = 1; i < goals_.size(); ++i) {
+        const Eigen::Vector2d seg = goals_[i].position_m - goals_[i - 1].position_m;
+        if (goals_[i].along_m >= l.along_m && seg.norm() > 1e-6) { dir = seg; break; }
+      }
+      const Eigen::Vector2d to = *l.position_m - p;
       const double cross = dir.x() * to.y() - dir.y() * to.x();
       what += cross > 0 ? " on your left" : " on your right";
     }
@@ -271,15 +291,10 @@ GuidanceStep Guidance::Update(const PoseEstimate& pose, const std::vector<Percei
       return step;
     }
   }
-  // Pure pursuit: the walker is steered to a carrot `carrot_m` ahead of its projection on the current
-  // leg (leg start -> goal), so that sideways drift is corrected, not only the bearing to the goal.
-  Eigen::Vector2d target = goal.position_m;
+  // The current leg (leg start -> goal) and where the walker is along it.
   const Eigen::Vector2d a = leg_start_m_, ab = goal.position_m - a;
   const double len = ab.norm();
-  if (len > 1e-6) {
-    const double t = std::clamp((p - a).dot(ab) / len, 0.0, len);
-    target = t + options_.carrot_m >= len ? goal.position_m : Eigen::Vector2d(a + (t + options_.carrot_m) / len * ab);
-  }
+  const double t_along = len > 1e-6 ? std::clamp((p - a).dot(ab) / len, 0.0, len) : 0.0;
   // Objects in the way (walls are long components; the route keeps to the corridor, so only objects
   // are steered round): remembered ones near the segment from the walker to the goal.
   const Eigen::Vector2d dir = (goal.position_m - p) / std::max(d_goal, 1e-9), left = LeftOf(dir);
@@ -290,12 +305,14 @@ GuidanceStep Guidance::Update(const PoseEstimate& pose, const std::vector<Percei
   {
     std::vector<const Obstacle*> pieces;
     for (const Seen& m : memory_) {
-      if (m.wall) { others.push_back(m.circle); continue; }
+      // Walls enter the gaps beside an object with the depth they really have (LateralRadius).
+      const Obstacle thin{m.circle.position_m, LateralRadius(m.circle, true)};
+      if (m.wall) { others.push_back(thin); continue; }
       bool in_wall = false;
       for (const Seen& w : memory_) {
         in_wall |= w.wall && (w.circle.position_m - m.circle.position_m).norm() < w.circle.radius_m;
       }
-      if (in_wall) others.push_back(m.circle); else pieces.push_back(&m.circle);
+      if (in_wall) others.push_back(thin); else pieces.push_back(&m.circle);
     }
     const int n = static_cast<int>(pieces.size());
     std::vector<int> group(n);
@@ -327,6 +344,7 @@ GuidanceStep Guidance::Update(const PoseEstimate& pose, const std::vector<Percei
   // the middle of the corridor), not along the walker's own line: a walker who has moved over to
   // pass an object would otherwise find the wall beside them in the way.
   const Eigen::Vector2d leg_dir = len > 1e-6 ? Eigen::Vector2d(ab / len) : dir;
+  const Eigen::Vector2d leg_left = LeftOf(leg_dir);
   std::vector<Obstacle> in_way;
   std::optional<Obstacle> ahead;
   double ahead_along = 1e18;
@@ -344,18 +362,20 @@ GuidanceStep Guidance::Update(const PoseEstimate& pose, const std::vector<Percei
   }
   step.obstacles_in_way = static_cast<int>(in_way.size());
   // The side round the nearest object ahead: the wider free gap between it and what lies beside it.
-  std::optional<Eigen::Vector2d> pass_point;
   if (ahead) {
     const Eigen::Vector2d rc = ahead->position_m - p;
     const double oa = rc.dot(dir), ol = rc.dot(left), orad = ahead->radius_m;
-    double gap[2] = {0.6, 0.6};  // [0] right, [1] left; a side where nothing was seen: just wide enough
+    // [0] right, [1] left: the free width seen beside the object; a side where nothing was seen
+    // counts as just wide enough when choosing it, and as open when placing the lane in it.
+    double gap[2] = {0.6, 0.6}, seen_gap[2] = {1e9, 1e9};
     auto narrow = [&](const Obstacle& w) {
       const Eigen::Vector2d r = w.position_m - p;
       const double wa = r.dot(dir), wl = r.dot(left);
       if (std::abs(wa - oa) > orad + w.radius_m + 0.2) return;
       const double g = std::abs(wl - ol) - w.radius_m - orad;
-      double& side_gap = gap[wl > ol ? 1 : 0];
-      side_gap = std::min(side_gap, g);
+      const int i = wl > ol ? 1 : 0;
+      gap[i] = std::min(gap[i], g);
+      seen_gap[i] = std::min(seen_gap[i], g);
     };
     for (const Obstacle& w : others) narrow(w);
     for (const Obstacle& w : in_way) {
@@ -364,7 +384,7 @@ GuidanceStep Guidance::Update(const PoseEstimate& pose, const std::vector<Percei
     // The leg runs down the middle of the corridor: an object off it leaves more room on the leg's
     // side, which is taken when the body fits there; an object on the leg goes to the wider gap.
     const double fits = 2.0 * options_.body_radius_m + 0.05;
-    const double off_leg = (ahead->position_m - a).dot(LeftOf(leg_dir));  // > 0: object left of the leg
+    const double off_leg = (ahead->position_m - a).dot(leg_left);  // > 0: object left of the leg
     const int leg_side = off_leg > 0 ? -1 : 1;
     int side = gap[1] >= gap[0] ? 1 : -1;
     if (std::abs(off_leg) > 0.1 && gap[leg_side > 0 ? 1 : 0] >= fits) side = leg_side;
@@ -374,38 +394,52 @@ GuidanceStep Guidance::Update(const PoseEstimate& pose, const std::vector<Percei
     }
     pass_object_m_ = ahead->position_m;
     pass_side_ = side;
-    const double g = gap[side > 0 ? 1 : 0];
+    // The lane runs through the middle of the gap, at least 5 cm and at most pass_margin_m
+    // between body and object.
+    const double g = seen_gap[side > 0 ? 1 : 0];
     const double off = orad + std::clamp(0.5 * g, options_.body_radius_m + 0.05,
                                          options_.body_radius_m + options_.pass_margin_m);
-    pass_point = ahead->position_m + side * off * left;
-    // The walker moves over to the pass lane early: the aim is a point `lane_look_m` ahead on the
-    // line through the pass point along the way to the goal. The belt is silent for small errors, so
-    // a far aim would leave the shift until too late.
-    // The lane keeps within `max_lane_m` of the leg (an object seen merged with a wall looks big).
-    const Eigen::Vector2d leg_left = LeftOf(leg_dir);
-    const double lane_off_leg = (*pass_point - a).dot(leg_left);
-    if (std::abs(lane_off_leg) > options_.max_lane_m) {
-      *pass_point -= (lane_off_leg - std::copysign(options_.max_lane_m, lane_off_leg)) * leg_left;
-    }
-    if (oa - orad > 0.3) {
-      const double lane = (*pass_point - p).dot(left);
-      const double look = std::min(options_.lane_look_m, oa);
-      pass_point = p + look * dir + lane * left;
-    }
+    // The pass lane: parallel to the leg through the middle of the chosen gap, kept within
+    // `max_lane_m` of the leg (an object seen merged with a wall looks big).
+    const double lane_m = (ahead->position_m + side * off * left - a).dot(leg_left);
+    pass_lane_ = PassLane{ahead->position_m, orad, std::clamp(lane_m, -options_.max_lane_m, options_.max_lane_m)};
   }
+  // The lane is held until the body is past the object: turning back while beside it (it is then
+  // out of the camera's view, and no longer "ahead") would sweep the body's back half into it.
+  if (pass_lane_ && (p - pass_lane_->object_m).dot(leg_dir) > pass_lane_->radius_m + options_.body_radius_m + 0.2) {
+    pass_lane_.reset();
+  }
+  // Lane keeping. The walker feels a cue only after a reaction time and then turns by whole motor
+  // angles, so the sideways drift over `reaction_s` is anticipated: the lateral error is taken where
+  // the walker will be when a cue sent now takes effect. That is the damping that keeps a late,
+  // coarse correction from overshooting into a wall-to-wall weave. The cued line crosses toward the
+  // lane (the leg, or the pass lane round an object) at most `max_approach_deg` steeply; near the
+  // end of the leg the walker is steered at the goal itself.
+  const double drift_m = options_.reaction_s * speed_mps * Unit(pose.heading_rad).dot(leg_left);
+  const double lateral_error_m = (p - a).dot(leg_left) + drift_m - (pass_lane_ ? pass_lane_->offset_m : 0.0);
+  const bool lane_mode = len > 1e-6 && (pass_lane_ || t_along + options_.carrot_m < len);
   const auto t0 = std::chrono::steady_clock::now();
   WalkerState start;
   start.position_m = p;
   start.heading_rad = pose.heading_rad;
   start.speed_mps = speed_mps;
-  double cue_heading = Heading(target - p);
+  // Within carrot_m of the leg's end (doors, turns, the destination) the walker is steered at the
+  // goal from where they are: a metre of predicted drift would swing the bearing to a goal that close.
+  double cue_heading = Heading(goal.position_m - p);
+  if (lane_mode) {
+    const double look = pass_lane_ ? options_.lane_look_m : options_.carrot_m;
+    const double max_approach = options_.max_approach_deg * M_PI / 180.0;
+    cue_heading = Heading(leg_dir) + std::clamp(std::atan2(-lateral_error_m, look), -max_approach, max_approach);
+  }
   if (!in_way.empty()) {
-    // The predicted walk to the goal among the objects in the way. While an object is ahead, the
-    // walker is cued straight at the pass lane instead: the prediction's first metre turns too
-    // gently for a belt that stays silent below its deadband, and the side is already chosen.
-    const PathPrediction pred = PredictPath(model_, start, pass_point ? *pass_point : goal.position_m, in_way,
-                                            options_.prediction);
-    cue_heading = pass_point ? Heading(*pass_point - p) : pred.cue_heading_rad;
+    // The predicted walk to the goal among the objects in the way, cued when no pass lane is held
+    // (objects beside the walker). With a lane the walker is cued along it instead: the
+    // prediction's first metre turns too gently for a belt that stays silent below its deadband,
+    // and the side is already chosen.
+    const Eigen::Vector2d aim =
+        pass_lane_ ? Eigen::Vector2d(p + options_.lane_look_m * Unit(cue_heading)) : goal.position_m;
+    const PathPrediction pred = PredictPath(model_, start, aim, in_way, options_.prediction);
+    if (!pass_lane_) cue_heading = pred.cue_heading_rad;
     step.predicted = true;
   }
   step.prediction_ms = std::chrono::steady_clock::now() - t0;
@@ -438,7 +472,16 @@ GuidanceStep Guidance::Update(const PoseEstimate& pose, const std::vector<Percei
       cue_heading = Heading(recover_target_m_ - p);
     }
   }
-  cue_heading = KeepOffWalls(p, cue_heading, in_way, options_.wall_margin_m);
+  // Walls are looked for along the cued line only as far as it runs before it meets the lane: the
+  // walker is turned onto the lane there, and does not walk on toward the wall beyond.
+  double wall_look_m = options_.wall_look_m;
+  if (lane_mode && !recover_until_) {
+    const double toward = std::abs(std::sin(WrapAngle(cue_heading - Heading(leg_dir))));
+    if (toward > 1e-3) wall_look_m = std::min(wall_look_m, std::abs(lateral_error_m) / toward + 0.5);
+  }
+  // Following a lane, the walls beside it run along it and reach only their depth toward the
+  // walker; at a door or a turn they may run across the way, and count with their whole pieces.
+  cue_heading = KeepOffWalls(p, cue_heading, in_way, options_.wall_margin_m, wall_look_m, lane_mode);
   // A low-pass on the cue: an object or a wall piece that comes and goes from one frame to the next
   // must not jerk the belt (the policy holds each command for a while). Reset at each new leg.
   if (cue_filter_rad_ && last_cue_time_ && options_.cue_smoothing_s > 0) {

@@ -12,13 +12,20 @@
 // Around an object in front of the walker the side is chosen from the free gaps between it and what
 // was perceived beside it (walls, other objects): the side the leg lies on (the corridor's middle)
 // when the body fits there, else the wider gap; the choice is kept for that object unless the other
-// side becomes clearly wider. The walker is cued straight at a pass lane through the middle of that
-// gap, `lane_look_m` ahead, so that the move over starts early (the belt is silent for small errors).
+// side becomes clearly wider. The pass lane runs parallel to the leg through the middle of that gap
+// and is held until the body is past the object (beside it, the object is out of the camera's view).
+// Wall pieces count with the depth they really reach off the wall's face, not their circles' radius.
+// Lane keeping (the leg's line, or the pass lane): the walker feels a cue only after a reaction time
+// and turns by whole motor angles with an error, so the cued heading crosses toward the lane from
+// where the walker will be `reaction_s` from now (their sideways drift anticipated: the damping that
+// stops a late correction from becoming a wall-to-wall weave), at most `max_approach_deg` steeply,
+// over `carrot_m` (`lane_look_m` for a pass lane). Near the end of the leg it points at the goal.
 // Walls are kept off: where the cued line would pass a perceived wall or object closer than
-// `wall_margin_m`, the cue is turned away from it. What was seen in the last `memory_s` is remembered
-// in the world frame, so that a wall or an object beside the walker, outside the camera's view,
-// still counts. The cue is low-passed (`cue_smoothing_s`) so that pieces that come and go from one
-// frame to the next do not jerk the belt.
+// `wall_margin_m` before it meets the lane, the cue is turned away from it. What was seen in the
+// last `memory_s` is remembered in the world frame, so that a wall or an object beside the walker,
+// outside the camera's view, still counts. An optional low-pass on the cue (`cue_smoothing_s`, off
+// by default: the belt policy smooths already, and each lag feeds the weave) steadies pieces that
+// come and go from one frame to the next.
 //
 // Progress: a walker that has moved less than `stuck_move_m` in `stuck_recover_s` (not while halted
 // at a turn) is steered back: first toward the route leg (or back along it when already on it), and
@@ -103,10 +110,15 @@ struct GuidanceOptions {
   double wall_margin_m = 0.2;     // [0, 1]: wanted gap between body and walls beside the cued line
   double wall_look_m = 1.8;       // (0, 10]: walls this far ahead along the cued line are kept off
   double memory_s = 3.0;          // [0, 30]: perceived obstacles are remembered this long
-  double cue_smoothing_s = 0.3;   // [0, 5]: time constant of the low-pass on the cued heading
+  double cue_smoothing_s = 0.0;   // [0, 5]: time constant of a low-pass on the cued heading (off:
+                                  // every lag in the loop is a wall-to-wall weave waiting)
   double lane_look_m = 1.5;       // (0, 10]: look-ahead toward the pass lane round an object
   double max_lane_m = 0.6;        // [0, 5]: the pass lane keeps this close to the route leg
   double pass_margin_m = 0.35;    // [0, 2]: most extra room kept between body and the object passed
+  double reaction_s = 1.3;        // [0, 3]: from a cue sent to the walker's new heading (the belt's
+                                  // smoothing and hold, reaction, turning): the sideways drift over it
+                                  // is anticipated
+  double max_approach_deg = 25.0; // (0, 90]: the cued line crosses toward the lane at most this steeply
   double arrive_slack_m = 0.25;   // [0, 2]: a stopped walker this far beyond arrive_m has arrived
   double caution_m = 2.5;         // [0, 10]: cues ask to slow down this close to the destination
   double door_check_m = 2.5;      // [0, 10]: a door this close ahead is checked for being closed
@@ -144,8 +156,10 @@ class Guidance {
  private:
   void Remember(const std::vector<PerceivedObstacle>& obstacles, std::chrono::nanoseconds now);
   // `heading_rad` turned away from remembered walls and objects the body would pass too close.
+  // Walls are looked for `look_m` ahead along the cued line; with `walls_along` they run along it
+  // (their pieces count with their depth only, LateralRadius).
   double KeepOffWalls(const Eigen::Vector2d& p, double heading_rad, const std::vector<Obstacle>& passing,
-                      double margin_m) const;
+                      double margin_m, double look_m, bool walls_along) const;
 
   std::vector<GuidanceGoal> goals_;
   std::vector<GuidanceLandmark> landmarks_;
@@ -175,6 +189,14 @@ class Guidance {
   // The side chosen round the object ahead (+1 left of the line to the goal, -1 right).
   std::optional<Eigen::Vector2d> pass_object_m_;
   int pass_side_ = 0;
+  // The lane round the object being passed: its offset from the leg's line (> 0 left), held until
+  // the body is past the object.
+  struct PassLane {
+    Eigen::Vector2d object_m = Eigen::Vector2d::Zero();
+    double radius_m = 0.0;
+    double offset_m = 0.0;
+  };
+  std::optional<PassLane> pass_lane_;
   // Progress window and recovery.
   std::vector<std::pair<std::chrono::nanoseconds, Eigen::Vector2d>> track_;
   std::optional<std::chrono::nanoseconds> recover_until_;

@@ -168,12 +168,73 @@ TEST(Guidance, AWalledUpDoorIsNoRoute) {
   EXPECT_FALSE(open.failed());
 }
 
+// Two frames 0.1 s apart of a walker moving at `speed_mps` along `heading_rad` to (x, y).
+GuidanceStep Moving(Guidance& g, double x, double y, double heading_rad, double speed_mps, nanoseconds t,
+                    const std::vector<PerceivedObstacle>& seen = {}) {
+  const double d = 0.1 * speed_mps;
+  g.Update(At(x - d * std::cos(heading_rad), y - d * std::sin(heading_rad), heading_rad), seen, t);
+  return g.Update(At(x, y, heading_rad), seen, t + milliseconds(100));
+}
+
+TEST(Guidance, DriftTowardAWallIsCorrectedBeforeTheWalkerGetsThere) {
+  // On the leg's line but heading 12 deg toward the left wall at 1.2 m/s: over the reaction time
+  // (1.3 s) that is 0.32 m of drift, so the cue turns the walker back now, beyond the belt's
+  // deadband + hysteresis (15 deg); a bearing to a point on the line would ask for only 12 deg,
+  // which the belt does not convey.
+  Guidance g(StraightRoute(), {});
+  const GuidanceStep s = Moving(g, 2.0, 0.0, 12 * kDeg, 1.2, nanoseconds(0));
+  EXPECT_LT(s.request.heading_error_rad, -18 * kDeg);
+  // Standing there, nothing drifts: the cue asks for little more than the heading back.
+  Guidance h(StraightRoute(), {});
+  const GuidanceStep t = Moving(h, 2.0, 0.0, 12 * kDeg, 0.0, nanoseconds(0));
+  EXPECT_GT(t.request.heading_error_rad, -14 * kDeg);
+}
+
+TEST(Guidance, ThePassLaneIsHeldUntilTheBodyIsPastTheObject) {
+  // The object right of the leg leaves 0.9 m on the left: the lane runs through that gap's middle,
+  // clear of the object by more than 0.1 m of body edge.
+  Guidance g(StraightRoute(), {});
+  const auto seen = Corridor(0.9, -0.9, Circle(6.0, -0.3, 0.3, 0.6));
+  const GuidanceStep ahead = Moving(g, 3.0, 0.0, 0.0, 1.2, nanoseconds(0), seen);
+  EXPECT_GT(ahead.cue_heading_rad, 10 * kDeg);  // move over to the left
+  // Walking the lane (y = 0.4: 0.15 m of body edge from the object's edge) level with the object,
+  // which the camera no longer sees: keep straight on, do not turn back toward the leg.
+  const GuidanceStep beside = Moving(g, 6.0, 0.4, 0.0, 1.2, milliseconds(2500));
+  EXPECT_NEAR(beside.cue_heading_rad, 0.0, 4 * kDeg);
+  // Once the body is past it (0.3 + 0.25 + 0.2 m beyond its centre), back toward the leg.
+  const GuidanceStep past = Moving(g, 6.9, 0.4, 0.0, 1.2, milliseconds(3300));
+  EXPECT_LT(past.cue_heading_rad, -5 * kDeg);
+}
+
+TEST(Guidance, LandmarkSidesFollowTheRouteNotTheLineToTheGoal) {
+  // West along y = 0, then a sharp turn south into a room's door at (5, -0.9). Room 602's door at
+  // (5.5, 0.9) is on the north wall: on the right of a walker going west, even when it is passed
+  // while the line to the current goal (the south door) points across the corridor.
+  std::vector<GuidanceGoal> goals{{{10.0, 0.0}, "start", 0.0},
+                                  {{5.0, 0.0}, "turn left", 5.0},
+                                  {{5.0, -0.9}, "arrive at 616", 5.9}};
+  std::vector<GuidanceLandmark> landmarks{{"door", "602", 4.5, Eigen::Vector2d(5.5, 0.9)}};
+  Guidance g(goals, landmarks);
+  g.Update(At(10.0, 0.0, M_PI), {}, nanoseconds(0));
+  const GuidanceStep s = g.Update(At(5.2, 0.0, M_PI), {}, milliseconds(4000));
+  ASSERT_TRUE(Has(s, Outcome::kLandmarkPassed));
+  bool said = false;
+  for (const GuidanceEvent& e : s.events) said |= e.message == "Passing room 602 on your right";
+  EXPECT_TRUE(said);
+}
+
 TEST(Guidance, OptionsAreValidated) {
   GuidanceOptions o;
   o.stuck_recover_s = 30.0;  // > stuck_s
   EXPECT_THROW(o.Validate(), wf::InputError);
   o = {};
   o.wall_margin_m = -0.1;
+  EXPECT_THROW(o.Validate(), wf::InputError);
+  o = {};
+  o.reaction_s = -0.5;
+  EXPECT_THROW(o.Validate(), wf::InputError);
+  o = {};
+  o.max_approach_deg = 0.0;
   EXPECT_THROW(o.Validate(), wf::InputError);
 }
 

@@ -3,13 +3,11 @@
 # needs ../shared/data and it is absent) is a skip. Worlds are cached under the build tree.
 file(GLOB scenario_files CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/scenarios/*.yaml")
 # Scenarios whose pass criteria do not hold yet. They are listed by ctest as disabled, not hidden:
-#  - one_obstacle: the walker passes the cylinder on the wider side (north) but only just: it clips
-#    the obstacle, and the swerve starts a wall-to-wall weave (11 collisions > 6);
 #  - long_route: the parser's hallway graph runs through the elevator and stairwell block (rooms
 #    marked by landmark words, not numbers, count as hallway space), so instant goals G3-G6 lie in
 #    the stairwell; the walker meets the block's walls (13 collisions) and the stack says it cannot
 #    continue.
-set(known_failing one_obstacle long_route)
+set(known_failing long_route)
 foreach(file ${scenario_files})
   get_filename_component(name "${file}" NAME_WE)
   add_test(NAME scenario_${name}
