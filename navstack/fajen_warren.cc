@@ -30,15 +30,6 @@ bool Finite(double v) { return std::isfinite(v); }
 
 }  // namespace
 
-double WrapAngle(double angle_rad) {
-  constexpr double kPi = std::numbers::pi;
-  if (angle_rad > -kPi && angle_rad <= kPi) return angle_rad;
-  double a = std::fmod(angle_rad + kPi, 2.0 * kPi);
-  if (a < 0) a += 2.0 * kPi;
-  a -= kPi;  // now in [-pi, pi)
-  return a == -kPi ? kPi : a;
-}
-
 namespace internal {
 
 #if WF_FW_LIBMVEC
@@ -73,7 +64,7 @@ void ExpPairs(const double* x, double* out, int n) {
 namespace {
 
 // theta - psi for theta in (-pi, pi] and psi in [-pi, pi] (atan2's range), wrapped to (-pi, pi]
-// with one correction instead of WrapAngle's fmod.
+// with one correction instead of WrapAngle's remainder.
 double WrapDifference(double theta, double psi) {
   constexpr double kPi = std::numbers::pi;
   double d = theta - psi;
@@ -83,6 +74,13 @@ double WrapDifference(double theta, double psi) {
     d += 2.0 * kPi;
   }
   return d;
+}
+
+// WrapAngle for the hot loop: headings are in range after every step, so the common case skips
+// std::remainder (about a fifth of a model step).
+double WrapHeading(double angle_rad) {
+  constexpr double kPi = std::numbers::pi;
+  return angle_rad > -kPi && angle_rad <= kPi ? angle_rad : WrapAngle(angle_rad);
 }
 
 }  // namespace
@@ -133,7 +131,7 @@ double FajenWarrenModel::HeadingAcceleration(const WalkerState& state, const Eig
 double FajenWarrenModel::Acceleration(const WalkerState& state, const Eigen::Vector2d& to_goal,
                                       double d_g, std::span<const Obstacle> obstacles) const {
   const FajenWarrenOptions& o = options_;
-  const double theta = WrapAngle(state.heading_rad);
+  const double theta = WrapHeading(state.heading_rad);
   double acc = -o.b * state.heading_rate_rad_s;
   // Inside the tolerance the goal's bearing is meaningless; the walker only damps its turning.
   if (d_g > o.goal_tolerance_m) {
@@ -182,7 +180,7 @@ bool FajenWarrenModel::Step(WalkerState& state, const Eigen::Vector2d& goal_m,
   const Eigen::Vector2d to_goal = goal_m - state.position_m;
   const double d_g = to_goal.norm();
   state.heading_rate_rad_s += dt * Acceleration(state, to_goal, d_g, obstacles);
-  state.heading_rad = WrapAngle(state.heading_rad + dt * state.heading_rate_rad_s);
+  state.heading_rad = WrapHeading(state.heading_rad + dt * state.heading_rate_rad_s);
   state.speed_mps = stop ? 0.0 : std::clamp(speed_scale, 0.0, 1.0) * SpeedAt(d_g);
   state.position_m += dt * state.speed_mps *
                       Eigen::Vector2d(std::cos(state.heading_rad), std::sin(state.heading_rad));

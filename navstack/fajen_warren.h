@@ -19,6 +19,8 @@
 
 #include <Eigen/Core>
 
+#include "belt_model/belt_geometry.h"
+
 namespace navstack {
 
 struct FajenWarrenOptions {
@@ -54,8 +56,8 @@ struct WalkerState {
   double speed_mps = 0.0;  // speed of the last step
 };
 
-// Wraps an angle to (-pi, pi].
-double WrapAngle(double angle_rad);
+// Wraps an angle to (-pi, pi]: belt_model's, the one definition for the belt, the walker and the stack.
+using belt_model::WrapAngle;
 
 namespace internal {
 // out[i] = atan2(y[i], x[i]) and out[i] = exp(x[i]) for i < n, two at a time with glibc's vector
