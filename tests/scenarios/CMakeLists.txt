@@ -2,12 +2,9 @@
 # `wayfinder run` and passes when the scenario's pass criteria hold (exit 0); exit 77 (the scenario
 # needs ../shared/data and it is absent) is a skip. Worlds are cached under the build tree.
 file(GLOB scenario_files CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/scenarios/*.yaml")
-# Scenarios whose pass criteria do not hold yet. They are listed by ctest as disabled, not hidden:
-#  - one_obstacle: the walker passes the cylinder on the wider side (north) but only just: it clips
-#    the obstacle, and the swerve starts a wall-to-wall weave (11 collisions > 6);
-#  - long_route: the route is right and the walker arrives (50.5 s, SPL 0.83), but weaves from wall
-#    to wall in the corridors (11 collisions > 6).
-set(known_failing one_obstacle long_route)
+# Scenarios whose pass criteria do not hold yet, listed by ctest as disabled, not hidden, each with
+# its reason here. None at present.
+set(known_failing)
 foreach(file ${scenario_files})
   get_filename_component(name "${file}" NAME_WE)
   add_test(NAME scenario_${name}
