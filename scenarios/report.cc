@@ -162,7 +162,7 @@ void WriteReportHtml(const std::filesystem::path& path, const ReportInput& in, c
   if (m.head_camera) {
     row("door signs", std::to_string(m.doors_met) + " doors met, " + std::to_string(m.doors_checked) + " looked at, " +
                           std::to_string(m.doors_matched) + " read right, " + std::to_string(m.door_sign_mismatches) +
-                          " wrong (" + std::to_string(m.door_signs_read) + " plates read)");
+                          " wrong (sign plates read: " + std::to_string(m.door_signs_read) + ")");
     row("head camera", std::to_string(m.head_frames) + " frames at " + std::to_string(m.head_width) + "x" +
                            std::to_string(m.head_height) + ", asked for near door goals");
   } else {
