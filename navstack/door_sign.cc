@@ -8,7 +8,9 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "belt_model/belt_geometry.h"
 #include "common/error.h"
+#include "navstack/quad_corners.h"
 
 namespace navstack {
 namespace {
@@ -26,21 +28,6 @@ void RequireRange(T v, T lo, T hi, const std::string& field) {
 std::string Upper(std::string s) {
   for (char& c : s) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
   return s;
-}
-
-// Corners of a convex quadrilateral as top-left, top-right, bottom-right, bottom-left.
-std::array<cv::Point2f, 4> OrderCorners(const std::vector<cv::Point>& quad) {
-  std::array<cv::Point2f, 4> out;
-  auto by = [&](auto key, bool max) {
-    return *std::max_element(quad.begin(), quad.end(), [&](const cv::Point& a, const cv::Point& b) {
-      return max ? key(a) < key(b) : key(a) > key(b);
-    });
-  };
-  out[0] = by([](const cv::Point& p) { return p.x + p.y; }, false);
-  out[2] = by([](const cv::Point& p) { return p.x + p.y; }, true);
-  out[1] = by([](const cv::Point& p) { return p.y - p.x; }, false);
-  out[3] = by([](const cv::Point& p) { return p.y - p.x; }, true);
-  return out;
 }
 
 double Dist(const cv::Point2f& a, const cv::Point2f& b) { return std::hypot(a.x - b.x, a.y - b.y); }
@@ -106,7 +93,7 @@ std::vector<SignReading> DoorSignReader::Read(const cv::Mat& rgb) {
       if (quad.size() != 4 || !cv::isContourConvex(quad)) continue;
       const double area = cv::contourArea(quad);
       if (area < 0.6 * box.area()) continue;  // a plate seen from the side is a trapezoid, not a wedge
-      candidates.push_back({OrderCorners(quad), box, area});
+      candidates.push_back({OrderQuadCorners(quad), box, area});
     }
   }
   std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) { return a.area > b.area; });
@@ -250,7 +237,7 @@ SignCheckStep DoorSignCheck::Update(const PoseEstimate& pose, const std::vector<
   const auto in_view = [&](const Eigen::Vector2d& place_m) {
     const Eigen::Vector2d v = place_m - pose.position_m;
     if (v.norm() > options_.ask_within_m) return false;
-    const double bearing = std::remainder(std::atan2(v.y(), v.x()) - pose.heading_rad, 2 * M_PI);
+    const double bearing = belt_model::WrapAngle(std::atan2(v.y(), v.x()) - pose.heading_rad);
     return std::abs(bearing) <= options_.max_bearing_deg * kDeg;
   };
   bool ask = false;
@@ -265,7 +252,7 @@ SignCheckStep DoorSignCheck::Update(const PoseEstimate& pose, const std::vector<
   if (last_ask_) {
     if (std::chrono::duration<double>(now - *last_ask_).count() < options_.min_interval_s) return step;
     const double moved_m = (pose.position_m - last_ask_pose_.position_m).norm();
-    const double turned = std::abs(std::remainder(pose.heading_rad - last_ask_pose_.heading_rad, 2 * M_PI));
+    const double turned = std::abs(belt_model::WrapAngle(pose.heading_rad - last_ask_pose_.heading_rad));
     if (moved_m < options_.min_move_m && turned < options_.min_turn_deg * kDeg) return step;
   }
   last_ask_ = now;

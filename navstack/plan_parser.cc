@@ -15,6 +15,7 @@
 
 #include "common/error.h"
 #include "navstack/plan_skeleton.h"
+#include "navstack/quad_corners.h"
 
 namespace navstack {
 namespace {
@@ -145,19 +146,8 @@ std::optional<std::array<cv::Point2f, 4>> FindSheet(const cv::Mat& gray) {
   cv::convexHull(contours[best], hull);
   cv::approxPolyDP(hull, poly, 0.02 * cv::arcLength(hull, true), true);
   if (poly.size() != 4) return std::nullopt;
-  std::array<cv::Point2f, 4> q;
-  // Order by x + y (top-left smallest, bottom-right largest) and x - y (top-right largest).
-  auto by = [&](auto key, bool largest) {
-    int k = 0;
-    for (int i = 1; i < 4; ++i) {
-      if (largest ? key(poly[i]) > key(poly[k]) : key(poly[i]) < key(poly[k])) k = i;
-    }
-    return cv::Point2f((poly[k].x + 0.5f) / f - 0.5f, (poly[k].y + 0.5f) / f - 0.5f);
-  };
-  q[0] = by([](const cv::Point& p) { return p.x + p.y; }, false);
-  q[2] = by([](const cv::Point& p) { return p.x + p.y; }, true);
-  q[1] = by([](const cv::Point& p) { return p.x - p.y; }, true);
-  q[3] = by([](const cv::Point& p) { return p.x - p.y; }, false);
+  std::array<cv::Point2f, 4> q = OrderQuadCorners(poly);
+  for (cv::Point2f& c : q) c = cv::Point2f((c.x + 0.5f) / f - 0.5f, (c.y + 0.5f) / f - 0.5f);
   return q;
 }
 

@@ -176,8 +176,9 @@ Route RouteBetween(const Schema& s, int a, int b, const std::string& from, const
     if (nodes[r.node_path[k]].kind == NodeKind::kHallway) first = std::min(first, k), last = k;
   }
   for (auto& [l, v] : hanging) {
+    if (first >= last) break;  // no hallway leg to pass anything on
     double best = std::numeric_limits<double>::infinity();
-    for (size_t k = first + 1; k <= last && last < r.node_path.size(); ++k) {
+    for (size_t k = first + 1; k <= last; ++k) {
       const Eigen::Vector2d p0 = nodes[r.node_path[k - 1]].px, p1 = nodes[r.node_path[k]].px;
       const Eigen::Vector2d u = p1 - p0;
       const double t = u.squaredNorm() > 0 ? std::clamp((nodes[v].px - p0).dot(u) / u.squaredNorm(), 0.0, 1.0) : 0.0;
@@ -188,7 +189,7 @@ Route RouteBetween(const Schema& s, int a, int b, const std::string& from, const
       }
     }
     const double m = options.end_margin_px;
-    if (first < last && l.along_px > dist[r.node_path[first]] + m && l.along_px < dist[r.node_path[last]] - m) {
+    if (l.along_px > dist[r.node_path[first]] + m && l.along_px < dist[r.node_path[last]] - m) {
       r.landmarks.push_back(l);
     }
   }
