@@ -260,6 +260,7 @@ std::string ErrorCodeName(ErrorCode code) {
     case ErrorCode::kUnexpectedMessage: return "unexpected_message";
     case ErrorCode::kHandshakeTimeout: return "handshake_timeout";
     case ErrorCode::kHeartbeatLost: return "heartbeat_lost";
+    case ErrorCode::kTooManyAttempts: return "too_many_attempts";
   }
   return "unknown_error_" + std::to_string(static_cast<int>(code));
 }

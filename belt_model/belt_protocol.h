@@ -65,6 +65,7 @@ enum class ErrorCode : uint16_t {
   kUnexpectedMessage = 12,  // a valid message in the wrong state (e.g. a second hello)
   kHandshakeTimeout = 13,
   kHeartbeatLost = 14,      // no valid frame within the heartbeat timeout: motors are off
+  kTooManyAttempts = 15,    // too many failed handshakes from this address lately: try again later
 };
 // "bad_checksum", ...; "unknown_error_<n>" for a code this build does not know.
 std::string ErrorCodeName(ErrorCode code);

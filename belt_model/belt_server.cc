@@ -25,10 +25,10 @@ using protocol::ErrorCode;
 
 namespace {
 
-std::string PeerName(const sockaddr_in& a) {
+std::string AddressName(const sockaddr_in& a) {
   char buf[INET_ADDRSTRLEN] = "?";
   inet_ntop(AF_INET, &a.sin_addr, buf, sizeof(buf));
-  return std::string(buf) + ":" + std::to_string(ntohs(a.sin_port));
+  return buf;
 }
 
 // Error texts travel as short printable ASCII.
@@ -39,6 +39,31 @@ std::string WireText(const std::string& text) {
     out += (c >= 0x20 && c <= 0x7e) ? c : '?';
   }
   return out;
+}
+
+// Blocking send with a short timeout (SO_SNDTIMEO, set at accept): a client that stops reading cannot
+// stall the watchdog for long. MSG_NOSIGNAL: a peer that has gone raises no SIGPIPE. False when the
+// frame could not be sent whole.
+bool SendFrame(int fd, const protocol::Message& message) {
+  const std::vector<uint8_t> frame = protocol::EncodeFrame(message);
+  size_t sent = 0;
+  while (sent < frame.size()) {
+    const ssize_t n = ::send(fd, frame.data() + sent, frame.size() - sent, MSG_NOSIGNAL);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return false;
+    sent += static_cast<size_t>(n);
+  }
+  return true;
+}
+
+// Half-close and drain what the client already sent, so that the kernel ends the connection with a
+// FIN rather than a reset that could discard our last Error reply before the client reads it.
+void CloseGracefully(int fd) {
+  ::shutdown(fd, SHUT_WR);
+  uint8_t sink[512];
+  for (int i = 0; i < 64 && ::recv(fd, sink, sizeof(sink), MSG_DONTWAIT) > 0; ++i) {
+  }
+  ::close(fd);
 }
 
 }  // namespace
@@ -70,60 +95,46 @@ void BeltServerOptions::Validate() const {
     throw wf::InputError("belt_server.heartbeat_timeout = " +
                          std::to_string(heartbeat_timeout.count()) + " ms: must be in [50, 450]");
   }
-  if (handshake_timeout < 100ms || handshake_timeout > 60000ms) {
+  if (handshake_timeout < 50ms || handshake_timeout > 1000ms) {
     throw wf::InputError("belt_server.handshake_timeout = " +
-                         std::to_string(handshake_timeout.count()) +
-                         " ms: must be in [100, 60000]");
+                         std::to_string(handshake_timeout.count()) + " ms: must be in [50, 1000]");
   }
+  handshake_throttle.Validate();
 }
 
-// One connected client: its socket, handshake state and frame reader. Lives on the Run() thread.
+// One connected client: its socket, handshake and frame reader. Lives on the Run() thread.
 class BeltServer::Session {
  public:
-  enum class State { kAwaitHello, kAwaitAuth, kReady };
+  Session(int fd, const sockaddr_in& addr, protocol::ServerHandshake handshake)
+      : fd(fd),
+        address(AddressName(addr)),
+        peer(address + ":" + std::to_string(ntohs(addr.sin_port))),
+        handshake(std::move(handshake)) {}
+  ~Session() { CloseGracefully(fd); }
+  Session(const Session&) = delete;
+  Session& operator=(const Session&) = delete;
 
-  Session(int fd, std::string peer) : fd(fd), peer(std::move(peer)) {}
-  // Half-close and drain what the client already sent, so that the kernel ends the connection with
-  // a FIN rather than a reset that could discard our last Error reply before the client reads it.
-  ~Session() {
-    ::shutdown(fd, SHUT_WR);
-    uint8_t sink[512];
-    for (int i = 0; i < 64 && ::recv(fd, sink, sizeof(sink), MSG_DONTWAIT) > 0; ++i) {
-    }
-    ::close(fd);
-  }
+  bool ready() const { return handshake.authenticated(); }
 
   const int fd;
-  const std::string peer;
-  State state = State::kAwaitHello;
+  const std::string address;  // the source address, which the throttle counts by
+  const std::string peer;     // address:port, for the log
+  protocol::ServerHandshake handshake;
   protocol::FrameReader reader;
-  protocol::Nonce server_nonce{};
-  protocol::Nonce client_nonce{};
   Clock::time_point accepted_at = Clock::now();
   Clock::time_point last_valid_at = Clock::now();
   uint32_t next_sequence = 1;
   bool closing = false;
 
-  // Blocking send with a short timeout (SO_SNDTIMEO): a client that stops reading cannot stall the
-  // watchdog for long; a failed send closes the session.
+  // A failed send closes the session.
   void Send(const protocol::Payload& payload) {
     if (closing) return;
-    const std::vector<uint8_t> frame = protocol::EncodeFrame({next_sequence++, payload});
-    size_t sent = 0;
-    while (sent < frame.size()) {
-      const ssize_t n = ::send(fd, frame.data() + sent, frame.size() - sent, MSG_NOSIGNAL);
-      if (n < 0 && errno == EINTR) continue;
-      if (n <= 0) {
-        closing = true;
-        return;
-      }
-      sent += static_cast<size_t>(n);
-    }
+    if (!SendFrame(fd, {next_sequence++, payload})) closing = true;
   }
 };
 
 BeltServer::BeltServer(const BeltServerOptions& options, MotorDriver& driver, std::ostream& log)
-    : options_(options), driver_(driver), log_(log) {
+    : options_(options), driver_(driver), log_(log), throttle_(options.handshake_throttle) {
   options_.Validate();
   endpoint_ = protocol::ParseEndpoint(options_.listen, "belt_server.listen");
 
@@ -181,9 +192,10 @@ void BeltServer::MotorsOff(OffReason reason) {
 // of it. Every path that ends a client's control of the belt turns the motors off.
 void BeltServer::Run() {
   std::unique_ptr<Session> session;
-  const bool auth_required = !options_.secret.empty();
   const int motor_count = driver_.motor_count();
   bool motors_on = false;  // whether the last command applied left any motor running
+  Clock::time_point throttle_logged_at{};  // refusals are logged at most once a second
+  int throttle_unlogged = 0;
 
   auto count = [this](int BeltServerStats::*field) {
     std::lock_guard<std::mutex> lock(stats_mutex_);
@@ -198,66 +210,38 @@ void BeltServer::Run() {
     s.Send(protocol::Error{code, sequence, WireText(detail)});
     count(&BeltServerStats::errors_sent);
   };
+  // A connection that ends before it authenticated is a failed handshake for the throttle.
   auto end_session = [&](OffReason reason, const std::string& why, bool motors_already_off = false) {
     if (!session) return;
     log(session->peer, "connection closed (" + why + ")");
+    if (!session->ready()) {
+      throttle_.RecordFailure(session->address, Clock::now());
+      count(&BeltServerStats::handshake_failures);
+    }
     session.reset();
     if (!motors_already_off) MotorsOff(reason);
     motors_on = false;
   };
+  auto deadline_of = [this](const Session& s) {
+    return s.ready() ? s.last_valid_at + options_.heartbeat_timeout
+                     : s.accepted_at + options_.handshake_timeout;
+  };
 
   auto handle_message = [&](Session& s, const protocol::Message& m) {
     using protocol::MessageType;
-    const MessageType type = protocol::TypeOf(m.payload);
-    switch (s.state) {
-      case Session::State::kAwaitHello: {
-        const auto* hello = std::get_if<protocol::Hello>(&m.payload);
-        if (!hello) {
-          reject(s, ErrorCode::kNotAuthenticated, m.sequence, "send hello first");
-          s.closing = true;
-          return;
-        }
-        if (hello->client_version != protocol::kVersion) {
-          reject(s, ErrorCode::kUnsupportedVersion, m.sequence,
-                 "client speaks version " + std::to_string(hello->client_version) +
-                     ", server speaks " + std::to_string(protocol::kVersion));
-          s.closing = true;
-          return;
-        }
-        s.client_nonce = hello->client_nonce;
-        s.server_nonce = protocol::RandomNonce();
-        protocol::Challenge c;
-        c.motor_count = static_cast<uint8_t>(motor_count);
-        c.auth_required = auth_required;
-        c.heartbeat_timeout_ms = static_cast<uint16_t>(options_.heartbeat_timeout.count());
-        c.server_nonce = s.server_nonce;
-        s.Send(c);
-        s.state = auth_required ? Session::State::kAwaitAuth : Session::State::kReady;
-        if (!auth_required) log(s.peer, "session open (no authentication: loopback)");
-        return;
+    if (!s.ready()) {
+      const protocol::ServerHandshake::Step step = s.handshake.OnMessage(m);
+      if (step.wrong_mac) count(&BeltServerStats::auth_failures);
+      if (const auto* e = std::get_if<protocol::Error>(&step.reply)) {
+        reject(s, e->code, e->rejected_sequence, e->text);
+        s.closing = true;
+      } else {
+        s.Send(step.reply);
       }
-      case Session::State::kAwaitAuth: {
-        const auto* auth = std::get_if<protocol::Auth>(&m.payload);
-        if (!auth) {
-          reject(s, ErrorCode::kNotAuthenticated, m.sequence, "authenticate first");
-          s.closing = true;
-          return;
-        }
-        if (!protocol::MacsEqual(auth->mac, protocol::AuthMac(options_.secret, s.server_nonce,
-                                                               s.client_nonce))) {
-          count(&BeltServerStats::auth_failures);
-          reject(s, ErrorCode::kAuthFailed, m.sequence, "wrong secret");
-          s.closing = true;
-          return;
-        }
-        s.state = Session::State::kReady;
-        s.Send(protocol::Ack{m.sequence});
-        log(s.peer, "session open (authenticated)");
-        return;
-      }
-      case Session::State::kReady:
-        break;
+      if (!step.log.empty()) log(s.peer, step.log);
+      return;
     }
+    const MessageType type = protocol::TypeOf(m.payload);
     if (const auto* c = std::get_if<protocol::Command>(&m.payload)) {
       const size_t n = c->command.motors.size();
       const bool size_ok = c->command.kind == BeltCommand::Kind::kCue
@@ -317,26 +301,66 @@ void BeltServer::Run() {
         handle_message(s, r.message);
         continue;
       }
-      if (s.state == Session::State::kReady) {
+      if (s.ready()) {
         MotorsOff(OffReason::kRejectedFrame);
         motors_on = false;
       }
       reject(s, r.error, r.sequence, r.detail);
-      if (!r.in_step || s.state != Session::State::kReady) s.closing = true;
+      if (!r.in_step || !s.ready()) s.closing = true;
     }
   };
 
-  while (!stop_.load()) {
-    // The nearest deadline: handshake for a session still opening, heartbeat for one in session.
-    std::optional<Clock::time_point> deadline;
-    if (session) {
-      deadline = session->state == Session::State::kReady
-                     ? session->last_valid_at + options_.heartbeat_timeout
-                     : session->accepted_at + options_.handshake_timeout;
+  // A new connection: refused without any handshake work when its address is throttled or the
+  // belt is busy, else the session (with a fresh server nonce).
+  auto accept_client = [&] {
+    sockaddr_in peer_addr{};
+    socklen_t len = sizeof(peer_addr);
+    const int fd = ::accept4(listen_fd_, reinterpret_cast<sockaddr*>(&peer_addr), &len, SOCK_CLOEXEC);
+    if (fd < 0) return;
+    const int one = 1;
+    ::setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &one, sizeof(one));
+    const timeval send_timeout{0, 100 * 1000};
+    ::setsockopt(fd, SOL_SOCKET, SO_SNDTIMEO, &send_timeout, sizeof(send_timeout));
+    const std::string address = AddressName(peer_addr);
+    const std::string peer = address + ":" + std::to_string(ntohs(peer_addr.sin_port));
+    const Clock::time_point now = Clock::now();
+    if (!throttle_.Allows(address, now)) {
+      count(&BeltServerStats::handshakes_throttled);
+      ++throttle_unlogged;
+      if (now - throttle_logged_at >= 1s) {
+        log(peer, "refused: too_many_attempts: " +
+                      std::to_string(options_.handshake_throttle.max_failures) +
+                      " failed handshakes from " + address + " within " +
+                      std::to_string(options_.handshake_throttle.window.count()) + " ms (" +
+                      std::to_string(throttle_unlogged) + " refused since the last such line)");
+        throttle_logged_at = now;
+        throttle_unlogged = 0;
+      }
+      SendFrame(fd, {1, protocol::Error{ErrorCode::kTooManyAttempts, 0,
+                                        "too many failed handshakes from this address; try later"}});
+      CloseGracefully(fd);
+      return;
     }
+    if (session) {
+      log(peer, "refused: busy with " + session->peer);
+      SendFrame(fd, {1, protocol::Error{ErrorCode::kBusy, 0, "belt busy: another client is connected"}});
+      CloseGracefully(fd);
+      count(&BeltServerStats::clients_refused_busy);
+      return;
+    }
+    session = std::make_unique<Session>(
+        fd, peer_addr,
+        protocol::ServerHandshake(options_.secret, static_cast<uint8_t>(motor_count),
+                                  static_cast<uint16_t>(options_.heartbeat_timeout.count()),
+                                  protocol::RandomNonce()));
+    log(peer, "connected");
+    count(&BeltServerStats::connections_accepted);
+  };
+
+  while (!stop_.load()) {
     int timeout_ms = -1;
-    if (deadline) {
-      const auto left = std::chrono::ceil<std::chrono::milliseconds>(*deadline - Clock::now());
+    if (session) {
+      const auto left = std::chrono::ceil<std::chrono::milliseconds>(deadline_of(*session) - Clock::now());
       timeout_ms = static_cast<int>(std::max<int64_t>(0, left.count()));
     }
     pollfd fds[3] = {{wake_fd_, POLLIN, 0}, {listen_fd_, POLLIN, 0}, {-1, POLLIN, 0}};
@@ -355,13 +379,8 @@ void BeltServer::Run() {
 
     // Frames already received count even if this thread was starved past the deadline: read them
     // first, then judge the deadline they leave.
-    if (session) {
-      deadline = session->state == Session::State::kReady
-                     ? session->last_valid_at + options_.heartbeat_timeout
-                     : session->accepted_at + options_.handshake_timeout;
-    }
-    if (session && Clock::now() >= *deadline) {
-      if (session->state == Session::State::kReady) {
+    if (session && Clock::now() >= deadline_of(*session)) {
+      if (session->ready()) {
         const std::string why = "no frame for " +
                                 std::to_string(options_.heartbeat_timeout.count()) +
                                 " ms: motors off";
@@ -370,34 +389,15 @@ void BeltServer::Run() {
         session->Send(protocol::Error{ErrorCode::kHeartbeatLost, 0, why});
         end_session(OffReason::kHeartbeatLost, "heartbeat lost", true);
       } else {
-        session->Send(protocol::Error{ErrorCode::kHandshakeTimeout, 0, "handshake not finished"});
+        session->Send(protocol::Error{ErrorCode::kHandshakeTimeout, 0,
+                                      "handshake not finished within " +
+                                          std::to_string(options_.handshake_timeout.count()) + " ms"});
         end_session(OffReason::kDisconnected, "handshake timeout");
       }
       continue;
     }
 
-    if (fds[1].revents & POLLIN) {
-      sockaddr_in peer_addr{};
-      socklen_t len = sizeof(peer_addr);
-      const int fd = ::accept4(listen_fd_, reinterpret_cast<sockaddr*>(&peer_addr), &len,
-                               SOCK_CLOEXEC);
-      if (fd >= 0) {
-        const int one = 1;
-        ::setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &one, sizeof(one));
-        const timeval send_timeout{0, 100 * 1000};
-        ::setsockopt(fd, SOL_SOCKET, SO_SNDTIMEO, &send_timeout, sizeof(send_timeout));
-        auto incoming = std::make_unique<Session>(fd, PeerName(peer_addr));
-        if (session) {
-          log(incoming->peer, "refused: busy with " + session->peer);
-          incoming->Send(protocol::Error{ErrorCode::kBusy, 0, "belt busy: another client is connected"});
-          count(&BeltServerStats::clients_refused_busy);
-        } else {
-          log(incoming->peer, "connected");
-          count(&BeltServerStats::connections_accepted);
-          session = std::move(incoming);
-        }
-      }
-    }
+    if (fds[1].revents & POLLIN) accept_client();
   }
   if (session) log(session->peer, "connection closed (server stopping)");
   session.reset();

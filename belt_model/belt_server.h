@@ -9,7 +9,12 @@
 //    never stop the server. A frame that breaks the stream (bad magic, version, length or CRC) also
 //    closes that connection, since the next frame boundary can no longer be trusted;
 //  - it listens on loopback unless told otherwise; any other address needs a shared secret, which every
-//    client must then prove (HMAC challenge, belt_auth.h).
+//    client must then prove (HMAC challenge, belt_auth.h);
+//  - a connection that has not finished hello (and auth) within `handshake_timeout` (200 ms) is
+//    dropped, so a silent or slow client cannot keep the belt from the real one;
+//  - a source address with `handshake_throttle.max_failures` (10) failed handshakes in the last
+//    `handshake_throttle.window` (1 s) is refused at accept with Error too_many_attempts, before any
+//    handshake work (no nonce, no HMAC), and the refusal is counted in stats().handshakes_throttled.
 // A second client while one is connected gets Error busy and is disconnected; the first is unaffected.
 //
 // Thread-safety: Run() on one thread; Stop() and stats() from any thread (Stop() is also safe to call
@@ -23,6 +28,7 @@
 #include <ostream>
 #include <string>
 
+#include "belt_model/belt_auth.h"
 #include "belt_model/belt_protocol.h"
 #include "belt_model/motor_driver.h"
 
@@ -34,8 +40,13 @@ struct BeltServerOptions {
   // Motors go off this long after the last valid frame. [50, 450] ms, so that with the watchdog's
   // wake-up latency the motors are off well within the 500 ms the safety rule demands.
   std::chrono::milliseconds heartbeat_timeout{400};
-  // A client must finish hello (and auth) within this, [100, 60000] ms.
-  std::chrono::milliseconds handshake_timeout{2000};
+  // A client must finish hello (and auth) within this of being accepted, [50, 1000] ms. Two round
+  // trips and one HMAC take about a millisecond on a LAN; the bound keeps a silent connection from
+  // holding the single-client belt for longer than a blink.
+  std::chrono::milliseconds handshake_timeout{200};
+  // Failed handshakes allowed per source address (any connection that ends before it is authenticated:
+  // wrong MAC, bad or unexpected frames, timeout, hang-up); further attempts are refused at accept.
+  protocol::HandshakeThrottleOptions handshake_throttle;
   // Throws wf::InputError naming the field; a non-loopback `listen` without `secret` is refused:
   // `belt_server.listen = 0.0.0.0:5710: not a loopback address, so a shared secret is required ...`.
   void Validate() const;
@@ -54,7 +65,9 @@ std::string OffReasonName(OffReason reason);
 struct BeltServerStats {
   int connections_accepted = 0;
   int clients_refused_busy = 0;
-  int auth_failures = 0;
+  int auth_failures = 0;         // wrong MACs
+  int handshake_failures = 0;    // connections that ended before authenticating (auth_failures too)
+  int handshakes_throttled = 0;  // connections refused by the throttle, without handshake work
   int errors_sent = 0;
   int commands_applied = 0;
   std::chrono::steady_clock::time_point last_valid_frame_at{};  // from the current/last client
@@ -90,6 +103,7 @@ class BeltServer {
   int listen_fd_ = -1;
   int wake_fd_ = -1;
   std::atomic<bool> stop_{false};
+  protocol::HandshakeThrottle throttle_;  // Run() thread only
   mutable std::mutex stats_mutex_;
   BeltServerStats stats_;
 };

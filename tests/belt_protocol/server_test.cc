@@ -464,6 +464,100 @@ TEST(BeltServer, StopTurnsMotorsOff) {
   EXPECT_EQ(f.server().stats().last_off_reason, OffReason::kShutdown);
 }
 
+TEST(BeltServer, SilentConnectionIsDroppedAfter200msAndTheRealClientGetsTheBelt) {
+  EXPECT_EQ(BeltServerOptions{}.handshake_timeout, 200ms);
+  ServerFixture f;
+  const Clock::time_point connected = Clock::now();
+  RawClient silent(f.port());  // connects and says nothing
+  ASSERT_TRUE(WaitUntil([&] { return f.server().stats().connections_accepted == 1; }));
+  const protocol::Error e = silent.ReadError();
+  const auto held = std::chrono::duration_cast<std::chrono::milliseconds>(Clock::now() - connected);
+  ::testing::Test::RecordProperty("silent_connection_held_ms", static_cast<int>(held.count()));
+  EXPECT_EQ(e.code, ErrorCode::kHandshakeTimeout) << e.text;
+  EXPECT_EQ(e.text, "handshake not finished within 200 ms");
+  EXPECT_TRUE(silent.ClosedByServer());
+  EXPECT_GE(held, 200ms);
+  // Well short of the 2 s the belt used to be held for (the bound leaves room for a loaded machine).
+  EXPECT_LT(held, 1000ms);
+  // The real client connects right after and is served: no busy, no wait.
+  NetworkBelt belt(f.ClientOptions());
+  belt.Send(Cue({0, 0, 1, 1, 0, 0}), 0ns);
+  EXPECT_EQ(f.driver().last()[2].intensity, 1.0);
+  const BeltServerStats stats = f.server().stats();
+  EXPECT_EQ(stats.clients_refused_busy, 0);
+  EXPECT_EQ(stats.handshake_failures, 1);
+  EXPECT_EQ(stats.connections_accepted, 2);
+}
+
+TEST(BeltServer, WrongMacsFromOneAddressAreRefusedWithoutHandshakeWorkAfterTen) {
+  BeltServerOptions o;
+  o.secret = "the-belt-secret-0123456789";
+  ServerFixture f(o);
+  // Wrong MACs as fast as the client can send them, until the server refuses one.
+  int wrong_macs = 0;
+  std::optional<protocol::Message> refusal;
+  for (int attempt = 0; attempt < 200 && !refusal; ++attempt) {
+    RawClient c(f.port());
+    c.Send(1, protocol::Hello{});
+    std::optional<protocol::Message> reply = c.Read();
+    ASSERT_TRUE(reply.has_value()) << "attempt " << attempt;
+    if (std::holds_alternative<protocol::Error>(reply->payload)) {
+      refusal = reply;
+      EXPECT_TRUE(c.ClosedByServer());
+      break;
+    }
+    ASSERT_TRUE(std::holds_alternative<protocol::Challenge>(reply->payload));
+    c.Send(2, protocol::Auth{});
+    EXPECT_EQ(c.ReadError().code, ErrorCode::kAuthFailed);
+    ++wrong_macs;
+  }
+  ASSERT_TRUE(refusal.has_value()) << wrong_macs << " wrong MACs and never refused";
+  const auto& e = std::get<protocol::Error>(refusal->payload);
+  EXPECT_EQ(e.code, ErrorCode::kTooManyAttempts) << e.text;
+  // At least 10 (exactly 10 unless this machine took over a second for them), and the refused
+  // connection got no Challenge: no nonce was drawn and no MAC computed for it.
+  EXPECT_GE(wrong_macs, 10);
+  BeltServerStats stats = f.server().stats();
+  EXPECT_EQ(stats.auth_failures, wrong_macs);
+  EXPECT_EQ(stats.handshake_failures, wrong_macs);
+  EXPECT_EQ(stats.handshakes_throttled, 1);
+  EXPECT_EQ(stats.connections_accepted, wrong_macs);
+
+  // The right secret from the same address is refused too until the window has passed, then served.
+  ASSERT_TRUE(WaitUntil([&] {
+    try {
+      NetworkBelt belt(f.ClientOptions(o.secret));
+      belt.Send(Cue({1, 0, 0, 0, 0, 0}), 0ns);
+      return true;
+    } catch (const BeltProtocolError& refused) {
+      EXPECT_EQ(refused.code(), ErrorCode::kTooManyAttempts) << refused.what();
+      return false;
+    }
+  }));
+  EXPECT_EQ(f.server().stats().commands_applied, 1);
+  f.StopAndJoin();
+  EXPECT_NE(f.log().find("refused: too_many_attempts: 10 failed handshakes from 127.0.0.1 within 1000 ms"),
+            std::string::npos)
+      << f.log();
+}
+
+TEST(BeltServer, HandshakeOptionsValidate) {
+  BeltServerOptions o;
+  o.handshake_timeout = 49ms;
+  try {
+    o.Validate();
+    FAIL() << "handshake_timeout 49 ms accepted";
+  } catch (const wf::InputError& e) {
+    EXPECT_STREQ(e.what(), "belt_server.handshake_timeout = 49 ms: must be in [50, 1000]");
+  }
+  o.handshake_timeout = 1001ms;
+  EXPECT_THROW(o.Validate(), wf::InputError);
+  o.handshake_timeout = 1000ms;
+  o.Validate();
+  o.handshake_throttle.max_failures = 0;
+  EXPECT_THROW(o.Validate(), wf::InputError);
+}
+
 TEST(NetworkBelt, NoServerIsAClearEnvironmentError) {
   // Bind a port, then close it, so nothing listens there.
   uint16_t port = 0;
