@@ -1,18 +1,35 @@
 #include "scenarios/scenario.h"
 
-#include <fstream>
+#include <algorithm>
+#include <cmath>
+#include <map>
 #include <set>
 #include <sstream>
+#include <string_view>
 
 #include <yaml-cpp/yaml.h>
 
+#include "common/atomic_file.h"
 #include "common/error.h"
+#include "scenarios/tunables.h"
+#include "worlds/mesh_export.h"
 
 namespace scenarios {
 namespace {
 
-// Strict reading: every map is checked against its allowed keys, every scalar converted with the
-// key's path in the message.
+// Flow collections nested deeper than this are refused before yaml-cpp parses them (its recursive
+// parser would run out of stack); a scenario needs three levels.
+constexpr int kMaxNesting = 32;
+
+std::string Number(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+// Strict reading: every map is checked against its allowed keys (and for keys given twice, which
+// yaml-cpp would otherwise resolve silently to the first), every scalar converted and range-checked
+// with the key's path in the message.
 class Reader {
  public:
   explicit Reader(std::string file) : file_(std::move(file)) {}
@@ -20,14 +37,26 @@ class Reader {
   [[noreturn]] void Fail(const std::string& key, const std::string& what) const {
     throw wf::InputError(file_ + ": " + key + ": " + what);
   }
-  void Keys(const YAML::Node& n, const std::string& where, const std::set<std::string>& allowed) const {
+  static std::string Line(const YAML::Node& n) { return "line " + std::to_string(n.Mark().line + 1); }
+
+  // `n` must be a mapping whose keys are `allowed` plus the tunables of section `where`.
+  void Keys(const YAML::Node& n, const std::string& where, std::set<std::string> allowed) const {
     if (!n.IsMap()) Fail(where.empty() ? "(top level)" : where, "must be a mapping");
+    for (const Tunable& t : Tunables()) {
+      if (t.Section() == where) allowed.insert(t.Leaf());
+    }
+    std::map<std::string, int> seen;
     for (const auto& kv : n) {
+      if (!kv.first.IsScalar()) Fail(where.empty() ? "(top level)" : where, "a key must be a plain word (" + Line(kv.first) + ")");
       const std::string k = kv.first.as<std::string>();
       if (!allowed.count(k)) {
         std::string list;
         for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;
         Fail(Join(where, k), "unknown key (expected one of: " + list + ")");
+      }
+      const int line = kv.first.Mark().line + 1;
+      if (const auto [it, fresh] = seen.emplace(k, line); !fresh) {
+        Fail(Join(where, k), "given twice (lines " + std::to_string(it->second) + " and " + std::to_string(line) + ")");
       }
     }
   }
@@ -40,20 +69,122 @@ class Reader {
     try {
       out = v.as<T>();
     } catch (const YAML::Exception&) {
-      Fail(Join(where, key), "wrong type (line " + std::to_string(v.Mark().line + 1) + ")");
+      Fail(Join(where, key), "wrong type (" + Line(v) + ")");
     }
+  }
+  // A number that must be finite and within [lo, hi].
+  void GetFinite(const YAML::Node& n, const std::string& where, const std::string& key, double lo, double hi,
+                 double& out) const {
+    const YAML::Node v = n[key];
+    if (!v) return;
+    out = AsNumber(v, Join(where, key));
+    Range(out, lo, hi, Join(where, key));
+  }
+  double AsNumber(const YAML::Node& v, const std::string& key) const {
+    double x = 0;
+    try {
+      if (!v.IsScalar()) throw YAML::Exception(v.Mark(), "");
+      x = v.as<double>();
+    } catch (const YAML::Exception&) {
+      Fail(key, "expected a number (" + Line(v) + ")");
+    }
+    if (!std::isfinite(x)) Fail(key, v.Scalar() + ": must be a finite number (" + Line(v) + ")");
+    return x;
   }
   void Range(double v, double lo, double hi, const std::string& key, bool lo_open = false) const {
     if (!(lo_open ? v > lo : v >= lo) || !(v <= hi)) {
-      std::ostringstream s;
-      s << v << ": must be in " << (lo_open ? "(" : "[") << lo << ", " << hi << "]";
-      Fail(key, s.str());
+      Fail(key + " = " + Number(v), std::string("must be in ") + (lo_open ? "(" : "[") + Number(lo) + ", " +
+                                         Number(hi) + "]");
+    }
+  }
+
+  // Reads every tunable of section `where` that `n` gives into `s`, checked against its declaration.
+  void ReadTunables(const YAML::Node& n, const std::string& where, Scenario& s) const {
+    for (const Tunable& t : scenarios::Tunables()) {
+      if (t.Section() != where || !n[t.Leaf()]) continue;
+      Read(t, n[t.Leaf()], s);
     }
   }
 
  private:
+  void Read(const Tunable& t, const YAML::Node& v, Scenario& s) const {
+    const std::string unit = t.unit.empty() ? "" : " " + t.unit;
+    if (!v.IsScalar()) Fail(t.key, "expected a single value, " + t.RangeText() + unit + " (" + Line(v) + ")");
+    auto number = [&](bool integer) {
+      const double x = AsNumber(v, t.key);
+      if (integer && x != std::floor(x)) Fail(t.key + " = " + v.Scalar(), "must be a whole number (" + Line(v) + ")");
+      if (!(t.min_open ? x > t.min : x >= t.min) || !(x <= t.max)) {
+        Fail(t.key + " = " + v.Scalar(), "must be in " + t.RangeText() + unit + " (" + Line(v) + ")");
+      }
+      return x;
+    };
+    std::visit(
+        [&](auto member) {
+          auto& out = s.*member;
+          using V = std::decay_t<decltype(out)>;
+          if constexpr (std::is_same_v<V, bool>) {
+            try {
+              out = v.as<bool>();
+            } catch (const YAML::Exception&) {
+              Fail(t.key + " = " + v.Scalar(), "must be on or off (true / false) (" + Line(v) + ")");
+            }
+          } else if constexpr (std::is_same_v<V, std::string>) {
+            const std::string c = v.Scalar();
+            if (std::find(t.choices.begin(), t.choices.end(), c) == t.choices.end()) {
+              Fail(t.key + " = " + c, "must be one of " + t.RangeText() + " (" + Line(v) + ")");
+            }
+            out = c;
+          } else if constexpr (std::is_same_v<V, std::optional<double>>) {
+            out = number(false);
+          } else if constexpr (std::is_same_v<V, double>) {
+            out = number(false);
+          } else {
+            out = static_cast<V>(number(true));
+          }
+        },
+        t.field);
+  }
+
   std::string file_;
 };
+
+// A quote opens a quoted scalar only where a scalar can start (an apostrophe inside plain text does not).
+bool StartsScalar(const std::string& text, size_t i) {
+  while (i > 0 && (text[i - 1] == ' ' || text[i - 1] == '\t')) --i;
+  return i == 0 || std::string_view("\n[{,:-?").find(text[i - 1]) != std::string_view::npos;
+}
+
+// Refuses flow collections nested deeper than kMaxNesting, naming the line (brackets inside quoted
+// strings and comments do not count).
+void CheckNesting(const std::string& file, const std::string& text) {
+  int depth = 0, line = 1;
+  char quote = 0;
+  bool comment = false;
+  for (size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == '\n') {
+      ++line;
+      comment = false;
+      continue;
+    }
+    if (comment) continue;
+    if (quote) {
+      if (c == '\\' && quote == '"') ++i;
+      else if (c == quote) quote = 0;
+      continue;
+    }
+    if (c == '#' && (i == 0 || text[i - 1] == ' ' || text[i - 1] == '\t' || text[i - 1] == '\n')) comment = true;
+    else if ((c == '"' || c == '\'') && StartsScalar(text, i)) quote = c;
+    else if (c == '[' || c == '{') {
+      if (++depth > kMaxNesting) {
+        throw wf::InputError(file + ": line " + std::to_string(line) + ": lists or mappings nested deeper than " +
+                             std::to_string(kMaxNesting) + " levels (a scenario needs 3)");
+      }
+    } else if ((c == ']' || c == '}') && depth > 0) {
+      --depth;
+    }
+  }
+}
 
 std::filesystem::path FindShared(const std::filesystem::path& from) {
   for (std::filesystem::path p = std::filesystem::absolute(from); !p.empty(); p = p.parent_path()) {
@@ -70,9 +201,11 @@ std::filesystem::path SharedDir() { return FindShared(std::filesystem::current_p
 Scenario LoadScenario(const std::filesystem::path& file) {
   const std::string f = file.string();
   if (!std::filesystem::is_regular_file(file)) throw wf::InputError(f + ": no such scenario file");
+  const std::string text = wf::ReadWholeFile(file);
+  CheckNesting(f, text);
   YAML::Node root;
   try {
-    root = YAML::LoadFile(f);
+    root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw wf::InputError(f + ": invalid YAML: line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
   }
@@ -80,8 +213,7 @@ Scenario LoadScenario(const std::filesystem::path& file) {
   Scenario s;
   s.file = file;
   s.name = file.stem().string();
-  r.Keys(root, "", {"description", "world", "start", "goal", "obstacles", "walker", "belt", "sensors",
-                    "localization", "time_limit_s", "seed", "save_frames", "expect", "pass"});
+  r.Keys(root, "", {"description", "world", "start", "goal", "obstacles", "walker", "belt", "sensors", "save_frames", "pass"});
   const std::filesystem::path dir = file.parent_path();
   auto resolve = [&](std::string p) {
     const std::string tag = "${shared}";
@@ -96,26 +228,22 @@ Scenario LoadScenario(const std::filesystem::path& file) {
   const YAML::Node w = root["world"];
   r.Keys(w, "world", {"generate", "plan", "annotations", "scale_m_per_px"});
   if (w["generate"]) {
-    if (w["plan"] || w["annotations"]) r.Fail("world", "give either generate or plan + annotations, not both");
+    if (w["plan"] || w["annotations"] || w["scale_m_per_px"]) {
+      r.Fail("world", "give either generate or plan + annotations + scale_m_per_px, not both");
+    }
     const YAML::Node g = w["generate"];
-    r.Keys(g, "world.generate", {"seed", "layout", "rooms", "style", "snapshot", "scale_m_per_px", "seal_doors"});
-    r.Get(g, "world.generate", "seed", s.world_seed);
-    r.Get(g, "world.generate", "layout", s.layout);
-    r.Get(g, "world.generate", "rooms", s.rooms);
-    r.Get(g, "world.generate", "style", s.style);
-    r.Get(g, "world.generate", "snapshot", s.snapshot);
-    r.Get(g, "world.generate", "scale_m_per_px", s.scale_m_per_px);
+    r.Keys(g, "world.generate", {"seal_doors"});
+    r.ReadTunables(g, "world.generate", s);
     r.Get(g, "world.generate", "seal_doors", s.seal_doors);
   } else {
     s.generate = false;
     std::string plan, ann;
     r.Get(w, "world", "plan", plan);
     r.Get(w, "world", "annotations", ann);
-    s.scale_m_per_px = 0;
-    r.Get(w, "world", "scale_m_per_px", s.scale_m_per_px);
     if (plan.empty()) r.Fail("world.plan", "missing (or give world.generate)");
     if (ann.empty()) r.Fail("world.annotations", "missing: a real plan needs its navigation-graph JSON");
-    r.Range(s.scale_m_per_px, 0, 1, "world.scale_m_per_px", true);
+    if (!w["scale_m_per_px"]) r.Fail("world.scale_m_per_px", "missing: metres per plan pixel");
+    r.GetFinite(w, "world", "scale_m_per_px", 1e-4, 1, s.scale_m_per_px);
     s.plan_image = resolve(plan);
     s.annotations = resolve(ann);
     if (!s.needs_shared_data) {
@@ -133,12 +261,14 @@ Scenario LoadScenario(const std::filesystem::path& file) {
     if (!st["x"] || !st["y"]) r.Fail("start", "give both x and y");
     if (!s.start_label.empty()) r.Fail("start", "give either label or x, y");
     Eigen::Vector2d xy;
-    r.Get(st, "start", "x", xy.x());
-    r.Get(st, "start", "y", xy.y());
+    r.GetFinite(st, "start", "x", -1e5, 1e5, xy.x());
+    r.GetFinite(st, "start", "y", -1e5, 1e5, xy.y());
     s.start_xy_m = xy;
-    r.Get(st, "start", "heading_deg", s.start_heading_deg);
+    r.GetFinite(st, "start", "heading_deg", -360, 360, s.start_heading_deg);
   } else if (s.start_label.empty()) {
     r.Fail("start", "give label or x, y");
+  } else if (st["heading_deg"]) {
+    r.Fail("start.heading_deg", "only with x, y (a labelled start faces along the route)");
   }
   r.Get(root, "", "goal", s.goal);
   if (s.goal.empty()) r.Fail("goal", "missing: the room label to go to");
@@ -159,108 +289,81 @@ Scenario LoadScenario(const std::filesystem::path& file) {
         }
         std::string mesh;
         r.Get(it, where, "mesh", mesh);
+        r.GetFinite(it, where, "mesh_scale", 1e-6, 1000, ob.mesh_scale);
         if (ob.shape == "mesh") {
           if (mesh.empty()) r.Fail(where + ".mesh", "missing: the mesh file of a shape: mesh obstacle");
           ob.mesh = resolve(mesh);
-          if (!s.needs_shared_data && !std::filesystem::is_regular_file(ob.mesh)) {
-            r.Fail(where + ".mesh", ob.mesh.string() + ": no such file");
+          if (!s.needs_shared_data) {
+            if (!std::filesystem::is_regular_file(ob.mesh)) r.Fail(where + ".mesh", ob.mesh.string() + ": no such file");
+            // Read now, so that a file assimp cannot read stops the run before any work.
+            try {
+              worlds::LoadMeshFile(ob.mesh, ob.mesh_scale);
+            } catch (const std::exception& e) {
+              r.Fail(where + ".mesh", ob.mesh.string() + ": not a mesh assimp can read (" + e.what() + ")");
+            }
           }
-        } else if (!mesh.empty()) {
-          r.Fail(where + ".mesh", "only for shape: mesh");
+        } else if (!mesh.empty() || it["mesh_scale"]) {
+          r.Fail(where + (mesh.empty() ? ".mesh_scale" : ".mesh"), "only for shape: mesh");
         }
-        r.Get(it, where, "mesh_scale", ob.mesh_scale);
-        r.Range(ob.mesh_scale, 0, 1000, where + ".mesh_scale", true);
         if (it["x"] || it["y"]) {
+          if (!it["x"] || !it["y"]) r.Fail(where, "give both x and y");
+          if (it["route_fraction"] || it["offset_m"]) r.Fail(where, "give either x, y or route_fraction, offset_m");
           Eigen::Vector2d xy(0, 0);
-          r.Get(it, where, "x", xy.x());
-          r.Get(it, where, "y", xy.y());
+          r.GetFinite(it, where, "x", -1e5, 1e5, xy.x());
+          r.GetFinite(it, where, "y", -1e5, 1e5, xy.y());
           ob.xy_m = xy;
         }
-        r.Get(it, where, "route_fraction", ob.route_fraction);
-        r.Range(ob.route_fraction, 0, 1, where + ".route_fraction");
-        r.Get(it, where, "offset_m", ob.offset_m);
-        r.Get(it, where, "yaw_deg", ob.yaw_deg);
-        if (it["size_m"]) {
-          std::vector<double> v;
-          r.Get(it, where, "size_m", v);
-          if (v.size() != 3) r.Fail(where + ".size_m", "must be [x, y, z] in metres");
-          ob.size_m = {v[0], v[1], v[2]};
+        r.GetFinite(it, where, "route_fraction", 0, 1, ob.route_fraction);
+        r.GetFinite(it, where, "offset_m", -5, 5, ob.offset_m);
+        r.GetFinite(it, where, "yaw_deg", -360, 360, ob.yaw_deg);
+        if (const YAML::Node v = it["size_m"]) {
+          if (ob.shape != "box") r.Fail(where + ".size_m", "only for shape: box");
+          if (!v.IsSequence() || v.size() != 3) r.Fail(where + ".size_m", "must be [x, y, z] in metres");
+          for (int k = 0; k < 3; ++k) {
+            const std::string key = where + ".size_m[" + std::to_string(k) + "]";
+            ob.size_m[k] = r.AsNumber(v[k], key);
+            r.Range(ob.size_m[k], 0.02, 5, key);
+          }
         }
-        r.Get(it, where, "radius_m", ob.radius_m);
-        r.Range(ob.radius_m, 0.05, 2, where + ".radius_m");
-        r.Get(it, where, "height_m", ob.height_m);
-        r.Range(ob.height_m, 0.1, 3, where + ".height_m");
+        if ((it["radius_m"] || it["height_m"]) && ob.shape != "cylinder") {
+          r.Fail(where + (it["radius_m"] ? ".radius_m" : ".height_m"), "only for shape: cylinder");
+        }
+        r.GetFinite(it, where, "radius_m", 0.05, 2, ob.radius_m);
+        r.GetFinite(it, where, "height_m", 0.1, 3, ob.height_m);
         s.obstacles.push_back(ob);
       }
     }
     if (const YAML::Node rnd = o["random"]) {
-      r.Keys(rnd, "obstacles.random", {"count", "seed", "radius_m"});
-      r.Get(rnd, "obstacles.random", "count", s.random_obstacles);
-      r.Range(s.random_obstacles, 0, 50, "obstacles.random.count");
-      r.Get(rnd, "obstacles.random", "seed", s.random_obstacle_seed);
-      r.Get(rnd, "obstacles.random", "radius_m", s.random_obstacle_radius_m);
-      r.Range(s.random_obstacle_radius_m, 0.05, 1, "obstacles.random.radius_m");
+      r.Keys(rnd, "obstacles.random", {});
+      r.ReadTunables(rnd, "obstacles.random", s);
     }
   }
   if (const YAML::Node wk = root["walker"]) {
-    r.Keys(wk, "walker", {"speed_mps", "perception_sigma_deg", "latency_s", "latency_jitter_s", "miss_probability", "cane"});
-    r.Get(wk, "walker", "speed_mps", s.speed_mps);
-    r.Get(wk, "walker", "perception_sigma_deg", s.perception_sigma_deg);
-    r.Get(wk, "walker", "latency_s", s.latency_s);
-    r.Get(wk, "walker", "latency_jitter_s", s.latency_jitter_s);
-    r.Get(wk, "walker", "miss_probability", s.miss_probability);
-    r.Get(wk, "walker", "cane", s.cane);
+    r.Keys(wk, "walker", {});
+    r.ReadTunables(wk, "walker", s);
   }
   if (const YAML::Node b = root["belt"]) {
-    r.Keys(b, "belt", {"policy", "deadband_deg", "min_on_time_s", "update_rate_hz", "hysteresis_deg", "smoothing_s",
-                       "proportional_intensity"});
-    r.Get(b, "belt", "policy", s.belt_policy);
-    if (s.belt_policy != "nearest" && s.belt_policy != "funnelled") r.Fail("belt.policy", s.belt_policy + ": must be nearest or funnelled");
-    r.Get(b, "belt", "deadband_deg", s.deadband_deg);
-    r.Get(b, "belt", "min_on_time_s", s.min_on_time_s);
-    r.Get(b, "belt", "update_rate_hz", s.update_rate_hz);
-    r.Get(b, "belt", "hysteresis_deg", s.hysteresis_deg);
-    r.Get(b, "belt", "smoothing_s", s.smoothing_s);
-    r.Get(b, "belt", "proportional_intensity", s.proportional_intensity);
+    r.Keys(b, "belt", {});
+    r.ReadTunables(b, "belt", s);
   }
   if (const YAML::Node se = root["sensors"]) {
-    r.Keys(se, "sensors", {"width", "height", "rate_hz", "model", "near_mode", "head_camera"});
-    r.Get(se, "sensors", "width", s.width);
-    r.Get(se, "sensors", "height", s.height);
-    r.Get(se, "sensors", "rate_hz", s.rate_hz);
-    r.Range(s.width, 16, 4096, "sensors.width");
-    r.Range(s.height, 16, 4096, "sensors.height");
-    r.Range(s.rate_hz, 1, 100, "sensors.rate_hz");
-    r.Get(se, "sensors", "model", s.sensor_model);
-    if (s.sensor_model != "ideal" && s.sensor_model != "kinect_v1") {
-      r.Fail("sensors.model", s.sensor_model + ": must be ideal or kinect_v1");
-    }
-    r.Get(se, "sensors", "near_mode", s.near_mode);
+    r.Keys(se, "sensors", {});
+    r.ReadTunables(se, "sensors", s);
     if (s.near_mode && s.sensor_model != "kinect_v1") r.Fail("sensors.near_mode", "only with model: kinect_v1");
-    r.Get(se, "sensors", "head_camera", s.head_camera);  // on | off (YAML booleans)
   }
-  r.Get(root, "", "localization", s.localization);
-  if (s.localization != "oracle") r.Fail("localization", s.localization + ": only oracle is available");
-  r.Get(root, "", "time_limit_s", s.time_limit_s);
-  r.Range(s.time_limit_s, 0, 3600, "time_limit_s", true);
-  r.Get(root, "", "seed", s.seed);
-  r.Get(root, "", "save_frames", s.save_frames);
-  if (s.save_frames == "true") s.save_frames = "png";
-  if (s.save_frames == "false") s.save_frames = "off";
-  if (s.save_frames != "off" && s.save_frames != "png" && s.save_frames != "tum" && s.save_frames != "fakenect") {
-    r.Fail("save_frames", s.save_frames + ": must be off, png, tum or fakenect (or true / false)");
+  r.ReadTunables(root, "", s);
+  if (const YAML::Node v = root["save_frames"]) {
+    if (!v.IsScalar()) r.Fail("save_frames", "must be off, png, tum or fakenect (or true / false)");
+    s.save_frames = v.Scalar();
+    if (s.save_frames == "true") s.save_frames = "png";
+    if (s.save_frames == "false") s.save_frames = "off";
+    if (s.save_frames != "off" && s.save_frames != "png" && s.save_frames != "tum" && s.save_frames != "fakenect") {
+      r.Fail("save_frames", s.save_frames + ": must be off, png, tum or fakenect (or true / false)");
+    }
   }
-  r.Get(root, "", "expect", s.expect);
-  if (s.expect != "arrive" && s.expect != "no_route") r.Fail("expect", s.expect + ": must be arrive or no_route");
-  s.max_time_s = s.time_limit_s;
   if (const YAML::Node p = root["pass"]) {
-    r.Keys(p, "pass", {"goal_radius_m", "max_collisions", "max_time_s", "min_clearance_m"});
-    r.Get(p, "pass", "goal_radius_m", s.goal_radius_m);
-    r.Range(s.goal_radius_m, 0, 10, "pass.goal_radius_m", true);
-    r.Get(p, "pass", "max_collisions", s.max_collisions);
-    r.Range(s.max_collisions, 0, 1000, "pass.max_collisions");
-    r.Get(p, "pass", "max_time_s", s.max_time_s);
-    r.Get(p, "pass", "min_clearance_m", s.min_clearance_m);
+    r.Keys(p, "pass", {});
+    r.ReadTunables(p, "pass", s);
   }
   std::string description;
   r.Get(root, "", "description", description);

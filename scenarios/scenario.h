@@ -95,8 +95,8 @@ struct Scenario {
   // Pass criteria.
   double goal_radius_m = 1.0;
   int max_collisions = 0;
-  double max_time_s = 120.0;
-  double min_clearance_m = -1e9;  // not checked unless given
+  std::optional<double> max_time_s;       // none: time_limit_s
+  std::optional<double> min_clearance_m;  // none: not checked
   bool needs_shared_data = false;  // the world names ${shared}
 };
 
