@@ -17,6 +17,7 @@
 #include "belt_model/cue_policy.h"
 #include "common/atomic_file.h"
 #include "common/error.h"
+#include "common/folder_lock.h"
 #include "navstack/door_sign.h"
 #include "navstack/localization.h"
 #include "navstack/navigator.h"
@@ -87,6 +88,21 @@ struct GridTools {
       }
     }
     return best;
+  }
+  // Cells reachable from `xy` (its nearest cell with `min_clear`, within 1 m) over cells with clearance
+  // >= min_clear, 8-connected: CV_8U, 255 = reached; all zero when `xy` has no such cell near it.
+  cv::Mat ReachableFrom(const Eigen::Vector2d& xy, double min_clear) const {
+    cv::Mat passable = clearance_m >= min_clear;  // 255 / 0
+    cv::Mat reached = cv::Mat::zeros(passable.size(), CV_8U);
+    const auto seed = NearestFree(xy, min_clear, 1.0);
+    if (!seed) return reached;
+    cv::floodFill(passable, cv::Point(seed->x(), seed->y()), cv::Scalar(128), nullptr, cv::Scalar(0), cv::Scalar(0), 8);
+    return passable == 128;
+  }
+  // Whether `xy`'s nearest passable cell (within 1 m) is in `reached`.
+  bool Reached(const cv::Mat& reached, const Eigen::Vector2d& xy, double min_clear) const {
+    const auto c = NearestFree(xy, min_clear, 1.0);
+    return c && reached.at<uint8_t>(c->y(), c->x()) != 0;
   }
   // Dijkstra over cells with clearance >= min_clear, 8-connected. `centring` > 0 makes cells near walls
   // dearer (a path along corridor centres, for placing obstacles); 0 gives the geodesic length.
@@ -164,6 +180,20 @@ double DistanceToPolyline(const std::vector<Eigen::Vector2d>& p, const Eigen::Ve
     best = std::min(best, (p[i - 1] + t * ab - x).norm());
   }
   return best;
+}
+
+// Distance from `x` to a closed polygon's boundary, 0 inside it.
+double DistanceToOutline(const std::vector<Eigen::Vector2d>& outline, const Eigen::Vector2d& x) {
+  std::vector<cv::Point2f> poly;
+  for (const Eigen::Vector2d& q : outline) poly.emplace_back(static_cast<float>(q.x()), static_cast<float>(q.y()));
+  const double signed_m = cv::pointPolygonTest(poly, cv::Point2f(static_cast<float>(x.x()), static_cast<float>(x.y())), true);
+  return std::max(0.0, -signed_m);
+}
+
+std::string Point(const Eigen::Vector2d& xy) {
+  char b[64];
+  std::snprintf(b, sizeof(b), "(%.2f, %.2f)", xy.x(), xy.y());
+  return b;
 }
 
 std::string Hex64(const std::string& s) {
@@ -432,6 +462,21 @@ Prepared Prepare(const Scenario& sc, const std::filesystem::path& cache_dir) {
     }
     p.start_m = *s;
   }
+  // The start must be inside the building: some door of the plan can be walked to from it. (A start
+  // outside would run to the time limit; it is bad input.)
+  const cv::Mat reachable = bare_grid.ReachableFrom(p.start_m, kBodyRadiusM);
+  bool reaches_a_door = false;
+  for (const std::string& label : p.known_labels) {
+    if (const auto d = door_front(label)) reaches_a_door |= bare_grid.Reached(reachable, *d, kBodyRadiusM);
+  }
+  if (!reaches_a_door) {
+    throw wf::InputError(sc.file.string() + ": start: " + Point(p.start_m) +
+                         " is not inside the building: no door of the plan can be walked to from there");
+  }
+  if (sc.expect == "arrive" && !bare_grid.Reached(reachable, p.goal_m, kBodyRadiusM)) {
+    throw wf::InputError(sc.file.string() + ": goal: room \"" + sc.goal + "\" cannot be walked to from the start " +
+                         Point(p.start_m) + " in this world (give expect: no_route if that is the point)");
+  }
   // The corridor path start -> goal (centred), for obstacles on the route and the start heading.
   const auto centre_path = bare_grid.Path(p.start_m, p.goal_m, kBodyRadiusM + 0.02, 4.0, nullptr);
   if (centre_path && centre_path->size() > 1) {
@@ -441,7 +486,7 @@ Prepared Prepare(const Scenario& sc, const std::filesystem::path& cache_dir) {
     p.start_heading_rad = sc.start_heading_deg * kDeg;
   }
   // Obstacles.
-  auto place = [&](const ScenarioObstacle& o, const Eigen::Vector2d& xy, double yaw) {
+  auto place = [&](const ScenarioObstacle& o, const Eigen::Vector2d& xy, double yaw, const std::string& item) {
     worlds::ObstacleSpec spec;
     spec.xy_m = xy;
     spec.yaw_rad = yaw;
@@ -460,19 +505,35 @@ Prepared Prepare(const Scenario& sc, const std::filesystem::path& cache_dir) {
       spec.shape = worlds::ObstacleSpec::Shape::kCylinder;
       spec.half_size_m = {o.radius_m, o.radius_m, 0.5 * o.height_m};
     }
+    // The walker stands at the start: an obstacle there is a scenario that cannot begin.
+    const double gap_m = DistanceToOutline(ObstacleOutline(spec), p.start_m);
+    if (gap_m < kBodyRadiusM + 0.05) {
+      char b[200];
+      std::snprintf(b, sizeof(b), " at (%.2f, %.2f) covers the start %s: its edge is %.2f m from the walker's centre, "
+                    "the body needs %.2f m", xy.x(), xy.y(), Point(p.start_m).c_str(), gap_m, kBodyRadiusM + 0.05);
+      throw wf::InputError(sc.file.string() + ": " + item + b);
+    }
     p.obstacles.push_back(spec);
   };
-  for (const ScenarioObstacle& o : sc.obstacles) {
+  const std::string no_path = ": the goal cannot be walked to from the start, so there is no route to place it on "
+                              "(give it x, y)";
+  for (size_t i = 0; i < sc.obstacles.size(); ++i) {
+    const ScenarioObstacle& o = sc.obstacles[i];
+    const std::string item = "obstacles.items[" + std::to_string(i) + "]";
     if (o.xy_m) {
-      place(o, *o.xy_m, o.yaw_deg * kDeg);
+      place(o, *o.xy_m, o.yaw_deg * kDeg, item);
     } else {
-      if (!centre_path) throw wf::InputError(sc.file.string() + ": obstacles: no corridor path from start to goal to place them on");
+      if (!centre_path) throw wf::InputError(sc.file.string() + ": " + item + ".route_fraction" + no_path);
       const auto [xy, dir] = AtFraction(*centre_path, o.route_fraction);
-      place(o, xy + o.offset_m * Eigen::Vector2d(-dir.y(), dir.x()), std::atan2(dir.y(), dir.x()) + o.yaw_deg * kDeg);
+      place(o, xy + o.offset_m * Eigen::Vector2d(-dir.y(), dir.x()), std::atan2(dir.y(), dir.x()) + o.yaw_deg * kDeg,
+            item);
     }
   }
   if (sc.random_obstacles > 0) {
-    if (!centre_path) throw wf::InputError(sc.file.string() + ": obstacles.random: no corridor path from start to goal");
+    if (!centre_path) {
+      throw wf::InputError(sc.file.string() + ": obstacles.random: the goal cannot be walked to from the start, so "
+                           "there is no route to place random obstacles beside");
+    }
     std::mt19937 rng(sc.random_obstacle_seed);
     std::uniform_real_distribution<double> frac(0.15, 0.85), off(0.25, 0.45);
     std::bernoulli_distribution left(0.5);
@@ -496,7 +557,7 @@ Prepared Prepare(const Scenario& sc, const std::filesystem::path& cache_dir) {
       ScenarioObstacle o;
       o.shape = "cylinder";
       o.radius_m = r;
-      place(o, xy, 0.0);
+      place(o, xy, 0.0, "obstacles.random");
       ++placed;
     }
   }
@@ -541,6 +602,34 @@ std::filesystem::path DefaultCacheDir() {
   return std::filesystem::temp_directory_path() / "wayfinder_worlds";
 }
 
+namespace {
+
+// What a run writes into its folder: deleted before a new run writes there, so that no file of an
+// earlier run sits beside the new ones. Nothing else in the folder is touched.
+constexpr const char* kRunOutputs[] = {"metrics.json", "trajectory.csv", "events.log", "trajectory.png", "report.html",
+                                       "plan.png",     "schema.json",    "voice",      "frames",         "tum",
+                                       "fakenect"};
+
+void RemovePreviousOutputs(const std::filesystem::path& dir) {
+  for (const char* name : kRunOutputs) {
+    std::error_code ec;
+    std::filesystem::remove_all(dir / name, ec);
+    if (ec) throw wf::InputError((dir / name).string() + ": an earlier run's output cannot be removed (" + ec.message() + ")");
+  }
+}
+
+bool Interrupted(const RunOptions& ro) { return ro.interrupt && ro.interrupt->load(); }
+
+std::string InterruptName(const RunOptions& ro) {
+  const int sig = ro.interrupt_signal ? ro.interrupt_signal->load() : 0;
+  return sig > 0 ? std::string("SIG") + sigabbrev_np(sig) : "an interrupt";
+}
+
+Metrics RunPrepared(const Scenario& sc, const RunOptions& ro, const Prepared& p, int width, int height,
+                    Clock::time_point wall_start);
+
+}  // namespace
+
 Metrics RunScenario(const Scenario& sc, const RunOptions& ro) {
   const auto wall_start = Clock::now();
   WF_DEMAND(!ro.out_dir.empty());
@@ -550,10 +639,33 @@ Metrics RunScenario(const Scenario& sc, const RunOptions& ro) {
     throw wf::InputError(sc.file.string() + ": save_frames: fakenect records 640x480 frames only (sensors are " +
                          std::to_string(width) + "x" + std::to_string(height) + ")");
   }
-  wf::EnsureWritableDirectory(ro.out_dir);
+  // One run per folder; bad input found while preparing leaves an earlier run's files as they were.
+  const wf::FolderLock lock(ro.out_dir);
+  if (ro.progress) ro.progress("preparing world");
+  const Prepared p = Prepare(sc, ro.cache_dir.empty() ? DefaultCacheDir() : ro.cache_dir);
+  RemovePreviousOutputs(ro.out_dir);
+  try {
+    return RunPrepared(sc, ro, p, width, height, wall_start);
+  } catch (const std::exception& e) {
+    // A run that failed part-way says so in its folder: metrics.json marked incomplete, with the error.
+    Metrics m;
+    m.scenario = sc.name;
+    m.seed = sc.seed;
+    m.outcome = "error";
+    m.completed = false;
+    m.failed_criteria.push_back(std::string("error: ") + e.what());
+    m.wall_time_s = duration<double>(Clock::now() - wall_start).count();
+    std::ofstream(ro.out_dir / "events.log", std::ios::app) << "   error                  " << e.what() << "\n";
+    WriteMetrics(ro.out_dir / "metrics.json", m);
+    throw;
+  }
+}
+
+namespace {
+
+Metrics RunPrepared(const Scenario& sc, const RunOptions& ro, const Prepared& p, int width, int height,
+                    Clock::time_point wall_start) {
   auto say = [&](const std::string& s) { if (ro.progress) ro.progress(s); };
-  say("preparing world");
-  Prepared p = Prepare(sc, ro.cache_dir.empty() ? DefaultCacheDir() : ro.cache_dir);
   sensors::WriteImageAtomically(ro.out_dir / "plan.png", p.plan_image);
 
   Metrics m;
@@ -720,6 +832,7 @@ Metrics RunScenario(const Scenario& sc, const RunOptions& ro) {
   double arrival_s = -1;
   nanoseconds stop_at{-1};
   bool interrupted = false, time_limit = false;
+  std::string stalled;  // why simulated time stopped advancing
 
   if (!start_parsed || !goal_parsed) {
     // An honest failure: the stack did not read the label from the plan. It says so.
@@ -760,7 +873,7 @@ Metrics RunScenario(const Scenario& sc, const RunOptions& ro) {
       int last_progress_s = -1;
       while (true) {
         const nanoseconds now = avatar.time();
-        if (ro.interrupt && ro.interrupt->load()) { interrupted = true; break; }
+        if (Interrupted(ro)) { interrupted = true; break; }
         if (now >= limit) { time_limit = true; break; }
         if (stop_at.count() >= 0 && now >= stop_at) break;
         std::optional<navstack::NavigatorStep> step = nav.Step();
@@ -833,7 +946,12 @@ Metrics RunScenario(const Scenario& sc, const RunOptions& ro) {
           stop_at = now + std::chrono::seconds(3);  // let the walker come to a halt
         }
         const auto t_phys = Clock::now();
-        avatar.Advance(period);
+        try {
+          avatar.Advance(period);
+        } catch (const sim::SimulationStalled& e) {
+          stalled = e.what();
+          break;
+        }
         m.stages.physics_s += duration<double>(Clock::now() - t_phys).count();
         for (; seen_collisions < avatar.collisions().size(); ++seen_collisions) {
           const sim::Collision& c = avatar.collisions()[seen_collisions];
@@ -848,12 +966,18 @@ Metrics RunScenario(const Scenario& sc, const RunOptions& ro) {
           say(b);
         }
       }
-      if (interrupted) { m.outcome = "interrupted"; log(Seconds(avatar.time()), "interrupted", "stopped by SIGINT"); }
+      if (interrupted) {
+        m.outcome = "interrupted";
+        log(Seconds(avatar.time()), "interrupted", "stopped by " + InterruptName(ro));
+      } else if (!stalled.empty()) {
+        m.outcome = "sim_stalled";
+        log(Seconds(avatar.time()), "sim_stalled", stalled);
+      }
       else if (time_limit) { m.outcome = "time_limit"; log(Seconds(avatar.time()), "time_limit", "the time limit was reached"); }
       else if (arrived_at) m.outcome = "arrived";
       else if (nav.outcome() == navstack::Outcome::kNoRoute) m.outcome = "no_route";
       else m.outcome = "cannot_continue";
-      m.completed = !interrupted && !time_limit;
+      m.completed = !interrupted && !time_limit && stalled.empty();
     }
   }
   flush_events();
@@ -904,8 +1028,12 @@ Metrics RunScenario(const Scenario& sc, const RunOptions& ro) {
     }
     if (m.collisions > sc.max_collisions)
       m.failed_criteria.push_back(std::to_string(m.collisions) + " collisions > " + std::to_string(sc.max_collisions));
-    if (m.success && m.time_to_goal_s > sc.max_time_s) m.failed_criteria.push_back("time to goal above max_time_s");
-    if (!walked.empty() && m.min_clearance_m < sc.min_clearance_m) m.failed_criteria.push_back("clearance below min_clearance_m");
+    if (m.success && m.time_to_goal_s > sc.max_time_s.value_or(sc.time_limit_s)) {
+      m.failed_criteria.push_back("time to goal above max_time_s");
+    }
+    if (!walked.empty() && sc.min_clearance_m && m.min_clearance_m < *sc.min_clearance_m) {
+      m.failed_criteria.push_back("clearance below min_clearance_m");
+    }
   }
   m.passed = m.failed_criteria.empty();
   m.wall_time_s = duration<double>(Clock::now() - wall_start).count();
@@ -940,6 +1068,8 @@ Metrics RunScenario(const Scenario& sc, const RunOptions& ro) {
   WriteMetrics(ro.out_dir / "metrics.json", m);
   return m;
 }
+
+}  // namespace
 
 std::string FormatSummary(const Metrics& m, const std::filesystem::path& out) {
   std::ostringstream s;

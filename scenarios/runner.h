@@ -10,6 +10,12 @@
 // to score the run. The stack sees the plan image, the registration (plan pixels -> world, given by
 // the scenario because localisation is oracle) and the sensor streams.
 //
+// A run holds its folder (wf::FolderLock: a second run into it fails with wf::InputError), prepares
+// everything a bad input could break (world, start, obstacles) before writing anything, then deletes
+// the files an earlier run wrote there (its own kinds only) and writes its own. A run that stops
+// part-way (signal, time limit, simulated time that stops advancing, an error) leaves metrics.json
+// marked incomplete with the reason.
+//
 // Outputs in `out_dir`: metrics.json (metrics.h), trajectory.csv, events.log, voice/*.wav, plan.png,
 // trajectory.png and report.html (report.h), frames/ when the scenario saves frames. Logs are written
 // as the run goes; metrics.json is written last (atomically), marked incomplete when the run was
@@ -30,7 +36,8 @@ namespace scenarios {
 struct RunOptions {
   std::filesystem::path out_dir;
   std::filesystem::path cache_dir;            // worlds by content hash; empty = DefaultCacheDir()
-  const std::atomic<bool>* interrupt = nullptr;  // set (e.g. by SIGINT) to stop the run early
+  const std::atomic<bool>* interrupt = nullptr;  // set (e.g. by SIGINT or SIGTERM) to stop the run early
+  const std::atomic<int>* interrupt_signal = nullptr;  // the signal that set it, named in events.log
   bool voice = true;                          // synthesise WAVs with espeak-ng
   bool report = true;                         // trajectory.png and report.html
   std::optional<int> width, height;           // override the scenario's sensor resolution (benchmarks)

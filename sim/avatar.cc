@@ -1,6 +1,8 @@
 #include "sim/avatar.h"
 
 #include <cmath>
+#include <cstdio>
+#include <utility>
 #include <fstream>
 #include <numbers>
 #include <sstream>
@@ -154,6 +156,12 @@ Avatar::Avatar(const mjModel& model, mjData& data, const AvatarOptions& options,
               << " s: the avatar needs a physics step in (0, 0.01] s";
           throw wf::InputError(msg.str());
         }
+        if (!start.position_m.allFinite() || !std::isfinite(start.heading_rad)) {
+          std::ostringstream msg;
+          msg << "avatar start = (" << start.position_m.x() << ", " << start.position_m.y() << "), heading "
+              << start.heading_rad << " rad: must be finite";
+          throw wf::InputError(msg.str());
+        }
         locomotion.step_s = model.opt.timestep;
         locomotion.speed_mps = profile.walking_speed_mps;
         locomotion.min_speed_mps = std::min(locomotion.min_speed_mps, locomotion.speed_mps);
@@ -278,7 +286,26 @@ void Avatar::Step() {
 
 void Avatar::Advance(std::chrono::nanoseconds duration) {
   const double end_s = data_.time + std::chrono::duration<double>(duration).count();
-  while (data_.time + 0.5 * model_.opt.timestep < end_s) Step();
+  while (data_.time + 0.5 * model_.opt.timestep < end_s) {
+    const double before_s = data_.time;
+    Step();
+    if (!(data_.time > before_s + 0.5 * model_.opt.timestep)) {
+      // mj_step resets mjData (time 0) when a position, velocity or acceleration is not finite or
+      // explodes; its warning counters say which.
+      std::string why;
+      const std::pair<int, const char*> warnings[] = {{mjWARN_BADQPOS, "position"},
+                                                      {mjWARN_BADQVEL, "velocity"},
+                                                      {mjWARN_BADQACC, "acceleration"}};
+      for (const auto& [w, name] : warnings) {
+        if (data_.warning[w].number > 0) why += std::string(why.empty() ? "" : ", ") + "bad " + name;
+      }
+      char b[200];
+      std::snprintf(b, sizeof(b), "simulated time stopped advancing at t = %.3f s (%s; the walker at (%g, %g), heading %g rad)",
+                    before_s, why.empty() ? "a step made no progress" : ("MuJoCo reset the state: " + why).c_str(),
+                    state_.position_m.x(), state_.position_m.y(), state_.heading_rad);
+      throw SimulationStalled(b);
+    }
+  }
 }
 
 AvatarPose Avatar::pose() const {

@@ -22,6 +22,7 @@
 #include <chrono>
 #include <cstdint>
 #include <filesystem>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -82,6 +83,13 @@ struct AvatarPose {
   Eigen::Isometry3d T_world_waist_camera = Eigen::Isometry3d::Identity();
 };
 
+// Simulated time stopped advancing: MuJoCo reset its state (a non-finite or exploding position,
+// velocity or acceleration) or the step made no progress. What was wrong is in what().
+class SimulationStalled : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 class Avatar {
  public:
   struct Start {
@@ -100,7 +108,8 @@ class Avatar {
   // One physics step (mj_step) with the locomotion and cue perception before it and collision
   // detection after it.
   void Step();
-  // Steps until `duration` of sim time has passed.
+  // Steps until `duration` of sim time has passed. Throws SimulationStalled when a step does not
+  // advance sim time (instead of stepping forever).
   void Advance(std::chrono::nanoseconds duration);
 
   AvatarPose pose() const;

@@ -9,8 +9,10 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cerrno>
 #include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <map>
 
@@ -18,6 +20,7 @@
 
 #include "common/atomic_file.h"
 #include "common/error.h"
+#include "common/folder_lock.h"
 #include "scenarios/cli/command.h"
 #include "scenarios/runner.h"
 #include "scenarios/scenario.h"
@@ -25,8 +28,44 @@
 namespace wfcli {
 namespace {
 
+// SIGINT, SIGTERM and SIGHUP end a run alike: the loop stops at its next frame and writes metrics.json
+// marked incomplete. A second signal, or a run that has not stopped kGraceS seconds after the first
+// (stuck in a step that never returns), ends the process at once with 128 + the signal.
 std::atomic<bool> g_interrupt{false};
-extern "C" void OnSigint(int) { g_interrupt.store(true); }
+std::atomic<int> g_signal{0};
+constexpr unsigned kGraceS = 10;
+static_assert(std::atomic<bool>::is_always_lock_free && std::atomic<int>::is_always_lock_free);
+
+void WriteStderr(const char* text) {
+  [[maybe_unused]] const ssize_t n = write(2, text, std::strlen(text));
+}
+
+extern "C" void OnGraceExpired(int) {
+  WriteStderr("\nwayfinder: the run did not stop within 10 s of the signal; exiting without metrics.json\n");
+  _exit(128 + g_signal.load());
+}
+
+extern "C" void OnStopSignal(int sig) {
+  if (g_interrupt.exchange(true)) {
+    WriteStderr("\nwayfinder: second signal; exiting now\n");
+    _exit(128 + sig);
+  }
+  g_signal.store(sig);
+  alarm(kGraceS);
+}
+
+void InstallStopHandlers() {
+  struct sigaction sa {};
+  sa.sa_handler = OnStopSignal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = 0;  // no SA_RESTART: a parent blocked in waitpid wakes up to forward the signal
+  for (int sig : {SIGINT, SIGTERM, SIGHUP}) sigaction(sig, &sa, nullptr);
+  struct sigaction alarm_sa {};
+  alarm_sa.sa_handler = OnGraceExpired;
+  sigemptyset(&alarm_sa.sa_mask);
+  sigaction(SIGALRM, &alarm_sa, nullptr);
+  signal(SIGPIPE, SIG_IGN);
+}
 
 constexpr int kSkip = 77;
 
@@ -45,7 +84,7 @@ class RunCommand : public Command {
 
   int Run() override {
     if (jobs_ < 1) throw wf::InputError("--jobs = " + std::to_string(jobs_) + ": must be >= 1");
-    std::signal(SIGINT, OnSigint);
+    InstallStopHandlers();
     if (files_.size() == 1) return RunOne(files_.front(), out_.empty() ? "runs/" + std::filesystem::path(files_.front()).stem().string() : out_);
     return RunMany();
   }
@@ -61,19 +100,26 @@ class RunCommand : public Command {
     ro.out_dir = out;
     ro.cache_dir = cache_;
     ro.interrupt = &g_interrupt;
+    ro.interrupt_signal = &g_signal;
     ro.voice = !no_voice_;
     ro.report = !no_report_;
     if (!quiet_) ro.progress = [&](const std::string& s) { std::fprintf(stderr, "\r%s: %-50s", sc.name.c_str(), s.c_str()); };
     const scenarios::Metrics m = scenarios::RunScenario(sc, ro);
+    alarm(0);  // stopped in time: metrics.json is written
     if (!quiet_) std::fprintf(stderr, "\r%-80s\r", "");
     std::printf("%s", scenarios::FormatSummary(m, out).c_str());
-    if (!m.completed && m.outcome == "interrupted") return 130;
+    if (!m.completed && m.outcome == "interrupted") return 128 + g_signal.load();
+    if (m.outcome == "sim_stalled") {
+      std::fprintf(stderr, "wayfinder: %s: the simulation broke down (see %s); metrics.json is marked incomplete\n",
+                   sc.name.c_str(), (out / "events.log").c_str());
+      return 3;
+    }
     return m.passed ? 0 : 1;
   }
 
   int RunMany() {
     const std::filesystem::path parent = out_.empty() ? "runs" : out_;
-    wf::EnsureWritableDirectory(parent);
+    const wf::FolderLock lock(parent);  // one batch per folder (each child locks its own run folder)
     // Validate every file first: bad input stops before anything runs.
     std::vector<scenarios::Scenario> all;
     std::map<std::string, int> names;
@@ -84,6 +130,7 @@ class RunCommand : public Command {
     std::vector<int> codes(all.size(), -1);
     std::map<pid_t, size_t> running;
     size_t next = 0, done = 0;
+    bool forwarded = false;
     auto progress = [&]() {
       if (quiet_) return;
       const int width = 30;
@@ -115,6 +162,13 @@ class RunCommand : public Command {
         running[pid] = i;
       }
       if (running.empty()) break;  // interrupted before the rest started
+      if (g_interrupt.load() && !forwarded) {
+        // The children stop as this process was asked to (a terminal's SIGINT reaches them anyway;
+        // a SIGTERM to this process alone would not).
+        for (const auto& [child, index] : running) kill(child, g_signal.load() > 0 ? g_signal.load() : SIGTERM);
+        forwarded = true;
+        alarm(0);  // the children have their own grace period; this one waits for them
+      }
       int status = 0;
       const pid_t pid = waitpid(-1, &status, 0);
       if (pid < 0) {
