@@ -1,6 +1,9 @@
 #include "sensors/depth_io.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <vector>
 
 #include <opencv2/imgcodecs.hpp>
@@ -10,6 +13,49 @@
 #include "common/error.h"
 
 namespace sensors {
+
+namespace {
+
+/* The PNG header, read before anything is decoded so that a file claiming a huge image costs nothing:
+   8 signature bytes, then the IHDR chunk (length 13, "IHDR", width and height big-endian, bit depth,
+   colour type). libpng checks the rest. */
+void CheckDepthPngHeader(std::span<const unsigned char> bytes, const std::string& source) {
+  static constexpr unsigned char kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  static constexpr unsigned char kIhdr[8] = {0, 0, 0, 13, 'I', 'H', 'D', 'R'};
+  if (bytes.size() < 8 || !std::equal(kSignature, kSignature + 8, bytes.begin())) {
+    throw wf::InputError(source + ": not a PNG image");
+  }
+  if (bytes.size() < 26 || !std::equal(kIhdr, kIhdr + 8, bytes.begin() + 8)) {
+    throw wf::InputError(source + ": not a readable PNG (no IHDR header)");
+  }
+  auto be32 = [&](size_t at) {
+    return uint32_t{bytes[at]} << 24 | uint32_t{bytes[at + 1]} << 16 | uint32_t{bytes[at + 2]} << 8 |
+           uint32_t{bytes[at + 3]};
+  };
+  const uint32_t width = be32(16), height = be32(20);
+  const int bit_depth = bytes[24], colour_type = bytes[25];
+  if (width < 1 || height < 1 || width > kMaxDepthImageSide || height > kMaxDepthImageSide) {
+    throw wf::InputError(source + ": PNG header says " + std::to_string(width) + "x" +
+                         std::to_string(height) + " pixels: a depth image may have 1 to " +
+                         std::to_string(kMaxDepthImageSide) + " pixels a side");
+  }
+  if (bit_depth != 16 || colour_type != 0) {
+    const char* kind = colour_type == 0   ? "greyscale"
+                       : colour_type == 2 ? "RGB"
+                       : colour_type == 3 ? "palette"
+                       : colour_type == 4 ? "greyscale with alpha"
+                       : colour_type == 6 ? "RGB with alpha"
+                                          : "unknown colour type";
+    throw wf::InputError(source + ": PNG is " + std::to_string(bit_depth) + "-bit " + kind +
+                         ": a depth image must be 16-bit greyscale");
+  }
+  // cv::Mat takes the byte count as an int; a real 8192 x 8192 depth PNG is well under this.
+  if (bytes.size() > static_cast<size_t>(std::numeric_limits<int>::max())) {
+    throw wf::InputError(source + ": file of " + std::to_string(bytes.size()) + " bytes is too large");
+  }
+}
+
+}  // namespace
 
 cv::Mat DepthToUnits(const cv::Mat& depth_m, DepthScale scale) {
   WF_DEMAND(depth_m.type() == CV_32FC1);
@@ -53,10 +99,27 @@ cv::Mat ReadDepthPng(const std::filesystem::path& path, DepthScale scale) {
   if (!std::filesystem::is_regular_file(path)) {
     throw wf::InputError(path.string() + ": depth image not found");
   }
-  const cv::Mat units = cv::imread(path.string(), cv::IMREAD_UNCHANGED);
-  if (units.empty()) throw wf::InputError(path.string() + ": not a readable image");
+  const std::string bytes = wf::ReadWholeFile(path);
+  return DecodeDepthPng(
+      std::span<const unsigned char>(reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size()),
+      scale, path.string());
+}
+
+cv::Mat DecodeDepthPng(std::span<const unsigned char> bytes, DepthScale scale,
+                       const std::string& source) {
+  CheckDepthPngHeader(bytes, source);
+  // imdecode takes a non-const Mat header but only reads it.
+  const cv::Mat buffer(1, static_cast<int>(bytes.size()), CV_8UC1,
+                       const_cast<unsigned char*>(bytes.data()));
+  cv::Mat units;
+  try {
+    units = cv::imdecode(buffer, cv::IMREAD_UNCHANGED);
+  } catch (const cv::Exception& e) {
+    throw wf::InputError(source + ": cannot decode the PNG (" + e.err + ")");
+  }
+  if (units.empty()) throw wf::InputError(source + ": not a readable PNG (truncated or corrupt)");
   if (units.type() != CV_16UC1) {
-    throw wf::InputError(path.string() +
+    throw wf::InputError(source +
                          ": depth image must be 16-bit single-channel, got type " +
                          cv::typeToString(units.type()));
   }

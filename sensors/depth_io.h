@@ -7,6 +7,8 @@
 #pragma once
 
 #include <filesystem>
+#include <span>
+#include <string>
 
 #include <opencv2/core.hpp>
 
@@ -25,9 +27,16 @@ cv::Mat UnitsToDepth(const cv::Mat& depth_units, DepthScale scale);
 
 // Writes a 16-bit PNG atomically. Throws wf::InputError naming the path on failure.
 void WriteDepthPng(const std::filesystem::path& path, const cv::Mat& depth_m, DepthScale scale);
-// Reads a 16-bit single-channel PNG. Throws wf::InputError naming the path when the file is missing,
-// unreadable, or not 16-bit single-channel.
+// The most pixels a side that a depth image read may have: the header is checked before decoding, so
+// a file claiming a huge image is refused without allocating it.
+constexpr int kMaxDepthImageSide = 8192;
+
+// Reads a 16-bit greyscale PNG. Throws wf::InputError naming the path when the file is missing,
+// unreadable, not a PNG, not 16-bit greyscale, or larger than kMaxDepthImageSide a side.
 cv::Mat ReadDepthPng(const std::filesystem::path& path, DepthScale scale);
+// The same from the file's bytes; messages name `source`.
+cv::Mat DecodeDepthPng(std::span<const unsigned char> bytes, DepthScale scale,
+                       const std::string& source);
 
 // A colour-mapped preview (turbo map, near = red, far = blue), pixels with no reading black. The range
 // is [min_m, max_m]; pass max_m <= min_m to take it from the valid pixels. Returns CV_8UC3 BGR.

@@ -135,28 +135,42 @@ std::optional<CameraIntrinsics> ReadFakenectCameraFile(const std::filesystem::pa
   const std::filesystem::path path = dir / "wayfinder_camera.txt";
   if (!std::filesystem::exists(path)) return std::nullopt;
   std::ifstream in(path);
+  if (!in) throw wf::InputError(path.string() + ": cannot be read");
+  return ReadFakenectCamera(in, path.string());
+}
+
+CameraIntrinsics ReadFakenectCamera(std::istream& in, const std::string& source) {
   std::string line;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#') continue;
+  for (int line_no = 1; std::getline(in, line); ++line_no) {
+    const size_t first = line.find_first_not_of(" \t\r");
+    if (first == std::string::npos || line[first] == '#') continue;
+    const std::string where = source + ":" + std::to_string(line_no);
     std::istringstream f(line);
     CameraIntrinsics k;
-    if (!(f >> k.width >> k.height >> k.fx >> k.fy >> k.cx >> k.cy)) break;
-    k.Validate(path.string().c_str());
+    std::string extra;
+    if (!(f >> k.width >> k.height >> k.fx >> k.fy >> k.cx >> k.cy) || (f >> extra)) {
+      throw wf::InputError(where + ": expected `width height fx fy cx cy`");
+    }
+    k.Validate((where + ": intrinsics").c_str());
     return k;
   }
-  throw wf::InputError(path.string() + ": expected a line `width height fx fy cx cy`");
+  throw wf::InputError(source + ": expected a line `width height fx fy cx cy`");
 }
 
 std::vector<FakenectIndexEntry> ReadFakenectIndex(const std::filesystem::path& dir) {
   const std::filesystem::path path = dir / "INDEX.txt";
   std::ifstream in(path);
   if (!in) throw wf::InputError(path.string() + ": fakenect INDEX.txt not found");
+  return ReadFakenectIndex(in, path.string());
+}
+
+std::vector<FakenectIndexEntry> ReadFakenectIndex(std::istream& in, const std::string& source) {
   std::vector<FakenectIndexEntry> out;
   std::string line;
   for (int line_no = 1; std::getline(in, line); ++line_no) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.empty()) continue;
-    const std::string where = path.string() + ":" + std::to_string(line_no);
+    const std::string where = source + ":" + std::to_string(line_no);
     // <type>-<unix_time>-<ticks>.<ext>
     const size_t d1 = line.find('-'), d2 = line.find('-', d1 + 1), dot = line.rfind('.');
     if (line.size() < 3 || d1 != 1 || d2 == std::string::npos || dot == std::string::npos ||

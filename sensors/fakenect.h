@@ -14,6 +14,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <istream>
 #include <optional>
 #include <string>
 #include <vector>
@@ -43,6 +44,9 @@ void RegisterKinectDepthToRgb(const cv::Mat& depth_ir_m, cv::Mat& out);
 // The camera a dump written by FakenectWriter declares (wayfinder_camera.txt: `width height fx fy cx
 // cy`; its depth is already registered), or std::nullopt for a device dump.
 std::optional<CameraIntrinsics> ReadFakenectCameraFile(const std::filesystem::path& dir);
+// The same from a stream: the first line that is not blank or a `#` comment. Throws wf::InputError
+// naming `source:line` for a malformed line or invalid intrinsics.
+CameraIntrinsics ReadFakenectCamera(std::istream& in, const std::string& source);
 
 // One entry of INDEX.txt.
 struct FakenectIndexEntry {
@@ -54,6 +58,8 @@ struct FakenectIndexEntry {
 };
 // Throws wf::InputError naming INDEX.txt:line for a malformed name or a unix time going backwards.
 std::vector<FakenectIndexEntry> ReadFakenectIndex(const std::filesystem::path& dir);
+// The same from a stream; messages name `source:line`.
+std::vector<FakenectIndexEntry> ReadFakenectIndex(std::istream& in, const std::string& source);
 // Reads a d-*.pgm (the trap format) to metres (IR camera); throws wf::InputError naming the file for a
 // wrong header, size or truncated payload. `raw_out`, when given, receives the codes (CV_16UC1).
 cv::Mat ReadFakenectDepth(const std::filesystem::path& path, cv::Mat* raw_out = nullptr);

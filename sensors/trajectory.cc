@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -26,13 +27,19 @@ Timestamp ParseTumTimestamp(const std::string& text, const std::string& where) {
   for (char c : frac) {
     if (c < '0' || c > '9') return fail();
   }
-  int64_t ns = std::stoll(whole) * 1000000000LL;
-  int64_t scale = 100000000LL;
+  // Nanoseconds in int64: at most 9223372036.854775807 s (11 whole digits can overflow it).
+  constexpr int64_t kMaxSeconds = INT64_MAX / 1000000000LL, kMaxFracNs = INT64_MAX % 1000000000LL;
+  const int64_t seconds = std::stoll(whole);  // at most 11 digits: fits
+  int64_t frac_ns = 0, scale = 100000000LL;
   for (char c : frac) {
-    ns += (c - '0') * scale;
+    frac_ns += (c - '0') * scale;
     scale /= 10;
   }
-  return Timestamp(ns);
+  if (seconds > kMaxSeconds || (seconds == kMaxSeconds && frac_ns > kMaxFracNs)) {
+    throw wf::InputError(where + ": timestamp \"" + text +
+                         "\" is out of range: at most 9223372036.854775807 s");
+  }
+  return Timestamp(seconds * 1000000000LL + frac_ns);
 }
 
 std::string FormatTumTimestamp(Timestamp t) {
@@ -52,12 +59,16 @@ std::string FormatTumTimestamp(Timestamp t) {
 Trajectory ReadTumTrajectory(const std::filesystem::path& path) {
   std::ifstream in(path);
   if (!in) throw wf::InputError(path.string() + ": trajectory file not found or unreadable");
+  return ReadTumTrajectory(in, path.string());
+}
+
+Trajectory ReadTumTrajectory(std::istream& in, const std::string& source) {
   Trajectory out;
   std::string line;
   for (int line_no = 1; std::getline(in, line); ++line_no) {
     const size_t first = line.find_first_not_of(" \t\r");
     if (first == std::string::npos || line[first] == '#') continue;
-    const std::string where = path.string() + ":" + std::to_string(line_no);
+    const std::string where = source + ":" + std::to_string(line_no);
     std::istringstream fields(line);
     std::string stamp;
     fields >> stamp;
@@ -91,6 +102,10 @@ Trajectory ReadTumTrajectory(const std::filesystem::path& path) {
 
 void WriteTumTrajectory(const std::filesystem::path& path, const Trajectory& trajectory,
                         const std::string& header_comment) {
+  wf::WriteFileAtomically(path, FormatTumTrajectory(trajectory, header_comment));
+}
+
+std::string FormatTumTrajectory(const Trajectory& trajectory, const std::string& header_comment) {
   std::ostringstream out;
   if (!header_comment.empty()) out << "# " << header_comment << "\n";
   out << "# timestamp tx ty tz qx qy qz qw\n";
@@ -102,7 +117,7 @@ void WriteTumTrajectory(const std::filesystem::path& path, const Trajectory& tra
                   FormatTumTimestamp(p.t).c_str(), t.x(), t.y(), t.z(), q.x(), q.y(), q.z(), q.w());
     out << buf;
   }
-  wf::WriteFileAtomically(path, out.str());
+  return out.str();
 }
 
 std::optional<Eigen::Isometry3d> InterpolatePose(const Trajectory& trajectory, Timestamp t,

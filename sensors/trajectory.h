@@ -7,6 +7,7 @@
 #pragma once
 
 #include <filesystem>
+#include <istream>
 #include <optional>
 #include <string>
 #include <vector>
@@ -24,7 +25,8 @@ struct StampedPose {
 using Trajectory = std::vector<StampedPose>;
 
 // "1305031102.175304" -> 1305031102175304000 ns. Throws wf::InputError(`where`: ...) when `text` is not
-// a non-negative decimal number with at most 9 fractional digits.
+// a non-negative decimal number with at most 9 fractional digits, or is beyond int64 nanoseconds
+// (9223372036.854775807 s, the year 2262).
 Timestamp ParseTumTimestamp(const std::string& text, const std::string& where);
 // 6 fractional digits (TUM's own precision) unless the stamp needs more; never rounds.
 std::string FormatTumTimestamp(Timestamp t);
@@ -32,9 +34,13 @@ std::string FormatTumTimestamp(Timestamp t);
 // Throws wf::InputError naming `path:line` for a missing file, a malformed line (not 8 numbers, a
 // quaternion far from unit length) or a timestamp not after the previous one.
 Trajectory ReadTumTrajectory(const std::filesystem::path& path);
+// The same from a stream; messages name `source` (a path, or a name for text held in memory).
+Trajectory ReadTumTrajectory(std::istream& in, const std::string& source);
 // Writes atomically with enough digits that reading it back gives the same doubles.
 void WriteTumTrajectory(const std::filesystem::path& path, const Trajectory& trajectory,
                         const std::string& header_comment = "");
+// The text WriteTumTrajectory writes.
+std::string FormatTumTrajectory(const Trajectory& trajectory, const std::string& header_comment = "");
 
 // Pose at `t` by linear interpolation of position and slerp of orientation between the two bracketing
 // poses, when both exist and are at most `max_gap` apart; std::nullopt otherwise. Requires a sorted

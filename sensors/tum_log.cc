@@ -29,23 +29,24 @@ CameraIntrinsics TumDefaultIntrinsics() {
   return k;
 }
 
-CameraIntrinsics ReadIntrinsicsTxt(const std::filesystem::path& path) {
+// depth_scale.txt: the first line that is not blank or a comment holds one number > 0.
+double ReadDepthScaleTxt(const std::filesystem::path& path) {
   std::ifstream in(path);
+  if (!in) throw wf::InputError(path.string() + ": cannot be read");
   std::string line;
   for (int line_no = 1; std::getline(in, line); ++line_no) {
     const size_t first = line.find_first_not_of(" \t\r");
     if (first == std::string::npos || line[first] == '#') continue;
     std::istringstream f(line);
-    CameraIntrinsics k;
+    double units = 0;
     std::string extra;
-    if (!(f >> k.width >> k.height >> k.fx >> k.fy >> k.cx >> k.cy) || (f >> extra)) {
+    if (!(f >> units) || (f >> extra) || !(units > 0 && units <= 1e6)) {
       throw wf::InputError(path.string() + ":" + std::to_string(line_no) +
-                           ": expected `width height fx fy cx cy`");
+                           ": expected one number, depth units per metre in (0, 1e6]");
     }
-    k.Validate(path.string().c_str());
-    return k;
+    return units;
   }
-  throw wf::InputError(path.string() + ": no `width height fx fy cx cy` line");
+  throw wf::InputError(path.string() + ": no depth units per metre line");
 }
 
 }  // namespace
@@ -63,18 +64,44 @@ void TumLogOptions::Validate() const {
     throw wf::InputError("tum.max_frames = " + std::to_string(max_frames) + ": must be >= 0");
   }
   if (intrinsics) intrinsics->Validate("tum.intrinsics");
+  if (depth_units_per_m && !(*depth_units_per_m > 0 && *depth_units_per_m <= 1e6)) {
+    throw wf::InputError("tum.depth_units_per_m = " + std::to_string(*depth_units_per_m) +
+                         ": must be in (0, 1e6]");
+  }
+}
+
+CameraIntrinsics ReadTumIntrinsics(std::istream& in, const std::string& source) {
+  std::string line;
+  for (int line_no = 1; std::getline(in, line); ++line_no) {
+    const size_t first = line.find_first_not_of(" \t\r");
+    if (first == std::string::npos || line[first] == '#') continue;
+    std::istringstream f(line);
+    CameraIntrinsics k;
+    std::string extra;
+    const std::string where = source + ":" + std::to_string(line_no);
+    if (!(f >> k.width >> k.height >> k.fx >> k.fy >> k.cx >> k.cy) || (f >> extra)) {
+      throw wf::InputError(where + ": expected `width height fx fy cx cy`");
+    }
+    k.Validate((where + ": intrinsics").c_str());
+    return k;
+  }
+  throw wf::InputError(source + ": no `width height fx fy cx cy` line");
 }
 
 std::vector<TumListEntry> ReadTumList(const std::filesystem::path& path) {
   std::ifstream in(path);
   if (!in) throw wf::InputError(path.string() + ": list file not found or unreadable");
+  return ReadTumList(in, path.string());
+}
+
+std::vector<TumListEntry> ReadTumList(std::istream& in, const std::string& source) {
   std::vector<TumListEntry> out;
   std::string line;
   for (int line_no = 1; std::getline(in, line); ++line_no) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
     const size_t first = line.find_first_not_of(" \t");
     if (first == std::string::npos || line[first] == '#') continue;
-    const std::string where = path.string() + ":" + std::to_string(line_no);
+    const std::string where = source + ":" + std::to_string(line_no);
     std::istringstream f(line);
     std::string stamp, file, extra;
     if (!(f >> stamp >> file) || (f >> extra)) {
@@ -126,9 +153,18 @@ TumSource::TumSource(const std::filesystem::path& dir, const TumLogOptions& opti
   if (options_.intrinsics) {
     intrinsics_ = *options_.intrinsics;
   } else if (std::filesystem::exists(dir_ / "intrinsics.txt")) {
-    intrinsics_ = ReadIntrinsicsTxt(dir_ / "intrinsics.txt");
+    std::ifstream in(dir_ / "intrinsics.txt");
+    if (!in) throw wf::InputError((dir_ / "intrinsics.txt").string() + ": cannot be read");
+    intrinsics_ = ReadTumIntrinsics(in, (dir_ / "intrinsics.txt").string());
   } else {
     intrinsics_ = TumDefaultIntrinsics();
+  }
+  if (options_.depth_units_per_m) {
+    depth_units_per_m_ = *options_.depth_units_per_m;
+    depth_scale_declared_ = true;
+  } else if (std::filesystem::exists(dir_ / "depth_scale.txt")) {
+    depth_units_per_m_ = ReadDepthScaleTxt(dir_ / "depth_scale.txt");
+    depth_scale_declared_ = true;
   }
   rgb_ = ReadTumList(dir_ / "rgb.txt");
   depth_ = ReadTumList(dir_ / "depth.txt");
@@ -170,6 +206,9 @@ std::optional<RgbdFrame> TumSource::DoNext() {
   }
   try {
     f.depth_m = ReadDepthPng(dir_ / de.file, DepthScale::kTum);
+    if (depth_units_per_m_ != UnitsPerMetre(DepthScale::kTum)) {
+      f.depth_m *= UnitsPerMetre(DepthScale::kTum) / depth_units_per_m_;
+    }
   } catch (const wf::InputError& e) {
     throw wf::InputError(depth_where + e.what());
   }

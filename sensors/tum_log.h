@@ -3,13 +3,15 @@
 // A log folder holds rgb.txt and depth.txt (`timestamp filename` per line, `#` comments), the PNGs they
 // name (RGB 8-bit colour; depth 16-bit, metres = value / 5000, 0 = no reading), optionally
 // groundtruth.txt (see trajectory.h) and, in logs this project writes, intrinsics.txt
-// (`width height fx fy cx cy`). RGB and depth are paired the way TUM's associate.py pairs them: all pairs
+// (`width height fx fy cx cy`). Logs from other datasets may declare their depth unit in
+// depth_scale.txt: one number, depth units per metre (1000 for millimetres); `#` comment lines. RGB and depth are paired the way TUM's associate.py pairs them: all pairs
 // closer than max_association_dt_s, best first, each stamp used once, then sorted by RGB time.
 // Frame timestamps are the RGB stamps, in nanoseconds since the Unix epoch (the log's own clock).
 // T_world_camera is the ground truth interpolated at the RGB stamp when groundtruth.txt covers it.
 #pragma once
 
 #include <filesystem>
+#include <istream>
 #include <optional>
 #include <string>
 #include <vector>
@@ -23,6 +25,8 @@ struct TumLogOptions {
   // Intrinsics of the frames; when unset, intrinsics.txt in the log, else TUM's default for registered
   // depth (525, 525, 319.5, 239.5 at 640x480).
   std::optional<CameraIntrinsics> intrinsics;
+  // Depth PNG units per metre; when unset, depth_scale.txt in the log, else TUM's 5000. (0, 1e6].
+  std::optional<double> depth_units_per_m;
   double max_association_dt_s = 0.02;   // (0, 1]
   double max_groundtruth_gap_s = 0.05;  // (0, 10]: longer gaps give no pose
   long max_frames = 0;                  // 0 = all
@@ -37,6 +41,12 @@ struct TumListEntry {
 };
 // Throws wf::InputError naming `path:line` for a malformed line or a stamp not after the previous one.
 std::vector<TumListEntry> ReadTumList(const std::filesystem::path& path);
+// The same from a stream; messages name `source` (a path, or a name for text held in memory).
+std::vector<TumListEntry> ReadTumList(std::istream& in, const std::string& source);
+
+// intrinsics.txt: the first line that is not blank or a `#` comment is `width height fx fy cx cy`.
+// Throws wf::InputError naming `source:line` for a malformed line or invalid intrinsics.
+CameraIntrinsics ReadTumIntrinsics(std::istream& in, const std::string& source);
 
 // associate.py's greedy matching: indices (i into a, j into b) of pairs with |a_i - b_j| < max_dt, best
 // first, each index used once; returned sorted by i. Inputs need not be sorted.
@@ -54,6 +64,9 @@ class TumSource : public RgbdSource {
   CameraIntrinsics intrinsics() const override { return intrinsics_; }
   size_t frame_count() const { return pairs_.size(); }
   const Trajectory& groundtruth() const { return groundtruth_; }
+  double depth_units_per_m() const { return depth_units_per_m_; }
+  // Whether the option or depth_scale.txt gave the depth unit (false: TUM's default was assumed).
+  bool depth_scale_declared() const { return depth_scale_declared_; }
 
  private:
   std::optional<RgbdFrame> DoNext() override;
@@ -64,6 +77,8 @@ class TumSource : public RgbdSource {
   std::vector<TumListEntry> rgb_, depth_;
   std::vector<std::pair<size_t, size_t>> pairs_;
   Trajectory groundtruth_;
+  double depth_units_per_m_ = 5000.0;
+  bool depth_scale_declared_ = false;
   size_t next_ = 0;
 };
 

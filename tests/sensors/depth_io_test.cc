@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <span>
+#include <vector>
 
 #include <opencv2/imgcodecs.hpp>
 
@@ -89,6 +91,73 @@ TEST(DepthIo, PreviewIsBlackWhereThereIsNoReading) {
   // Near is red-ish (BGR: red channel dominates), far is blue-ish.
   EXPECT_GT(p.at<cv::Vec3b>(0, 1)[2], p.at<cv::Vec3b>(0, 1)[0]);
   EXPECT_GT(p.at<cv::Vec3b>(1, 1)[0], p.at<cv::Vec3b>(1, 1)[2]);
+}
+
+
+// Found by fuzz/depth_png: a PNG header claiming 100000 x 100000 pixels made cv::imdecode throw
+// cv::Exception (OpenCV's own 2^30-pixel limit) instead of wf::InputError, and one claiming 30000 x
+// 30000 (under that limit) made it allocate 1.8 GB before finding the data missing. Both are 83-byte
+// files: signature, IHDR (16-bit grey), one IDAT of 4 KiB of zeros, IEND.
+const unsigned char kPng100000[] = {
+    0x89, 0x50, 0x4e, 0x47, 0x0d, 0x0a, 0x1a, 0x0a, 0x00, 0x00, 0x00, 0x0d, 0x49, 0x48, 0x44, 0x52,
+    0x00, 0x01, 0x86, 0xa0, 0x00, 0x01, 0x86, 0xa0, 0x10, 0x00, 0x00, 0x00, 0x00, 0xdd, 0xa9, 0x88,
+    0x57, 0x00, 0x00, 0x00, 0x1a, 0x49, 0x44, 0x41, 0x54, 0x78, 0x9c, 0xed, 0xc1, 0x01, 0x0d, 0x00,
+    0x00, 0x00, 0xc2, 0xa0, 0xf7, 0x4f, 0x6d, 0x0f, 0x07, 0x14, 0x00, 0x00, 0x00, 0xf0, 0x6e, 0x10,
+    0x00, 0x00, 0x01, 0x4b, 0x9e, 0xa3, 0x3c, 0x00, 0x00, 0x00, 0x00, 0x49, 0x45, 0x4e, 0x44, 0xae,
+    0x42, 0x60, 0x82};
+const unsigned char kPng30000[] = {
+    0x89, 0x50, 0x4e, 0x47, 0x0d, 0x0a, 0x1a, 0x0a, 0x00, 0x00, 0x00, 0x0d, 0x49, 0x48, 0x44, 0x52,
+    0x00, 0x00, 0x75, 0x30, 0x00, 0x00, 0x75, 0x30, 0x10, 0x00, 0x00, 0x00, 0x00, 0x13, 0xdc, 0x7b,
+    0x25, 0x00, 0x00, 0x00, 0x1a, 0x49, 0x44, 0x41, 0x54, 0x78, 0x9c, 0xed, 0xc1, 0x01, 0x0d, 0x00,
+    0x00, 0x00, 0xc2, 0xa0, 0xf7, 0x4f, 0x6d, 0x0f, 0x07, 0x14, 0x00, 0x00, 0x00, 0xf0, 0x6e, 0x10,
+    0x00, 0x00, 0x01, 0x4b, 0x9e, 0xa3, 0x3c, 0x00, 0x00, 0x00, 0x00, 0x49, 0x45, 0x4e, 0x44, 0xae,
+    0x42, 0x60, 0x82};
+
+std::string DecodeError(std::span<const unsigned char> bytes, const std::string& source) {
+  try {
+    DecodeDepthPng(bytes, DepthScale::kTum, source);
+  } catch (const wf::InputError& e) {
+    return e.what();
+  } catch (const std::exception& e) {
+    return std::string("not an InputError: ") + e.what();
+  }
+  return "no error";
+}
+
+TEST(DepthIo, HugeClaimedSizeIsRefusedFromTheHeaderNamingTheFile) {
+  const auto dir = wftest::FreshTempDir("huge");
+  std::ofstream(dir / "huge.png", std::ios::binary)
+      .write(reinterpret_cast<const char*>(kPng100000), sizeof kPng100000);
+  try {
+    ReadDepthPng(dir / "huge.png", DepthScale::kTum);
+    FAIL();
+  } catch (const wf::InputError& e) {
+    EXPECT_EQ(std::string(e.what()), (dir / "huge.png").string() +
+                                         ": PNG header says 100000x100000 pixels: a depth image may "
+                                         "have 1 to 8192 pixels a side");
+  }
+  EXPECT_EQ(DecodeError(kPng30000, "d.png"),
+            "d.png: PNG header says 30000x30000 pixels: a depth image may have 1 to 8192 pixels a side");
+}
+
+TEST(DepthIo, OnlySixteenBitGreyPngIsDepth) {
+  std::vector<unsigned char> png;
+  cv::imencode(".png", cv::Mat(4, 4, CV_8UC3, cv::Scalar(1, 2, 3)), png);
+  EXPECT_EQ(DecodeError(png, "d.png"),
+            "d.png: PNG is 8-bit RGB: a depth image must be 16-bit greyscale");
+  cv::imencode(".png", cv::Mat(4, 4, CV_16UC4, cv::Scalar::all(9)), png);
+  EXPECT_EQ(DecodeError(png, "d.png"),
+            "d.png: PNG is 16-bit RGB with alpha: a depth image must be 16-bit greyscale");
+  cv::imencode(".tiff", cv::Mat(4, 4, CV_16UC1, cv::Scalar(9)), png);
+  EXPECT_EQ(DecodeError(png, "d.tiff"), "d.tiff: not a PNG image");
+  EXPECT_EQ(DecodeError({}, "e.png"), "e.png: not a PNG image");
+  // The header alone, without image data.
+  EXPECT_EQ(DecodeError(std::span<const unsigned char>(kPng30000, 33), "t.png").rfind("t.png: ", 0), 0u);
+  cv::imencode(".png", cv::Mat(3, 2, CV_16UC1, cv::Scalar(5000)), png);
+  const cv::Mat d = DecodeDepthPng(png, DepthScale::kTum, "ok.png");
+  ASSERT_EQ(d.type(), CV_32FC1);
+  EXPECT_EQ(d.size(), cv::Size(2, 3));
+  EXPECT_FLOAT_EQ(d.at<float>(2, 1), 1.0f);
 }
 
 }  // namespace

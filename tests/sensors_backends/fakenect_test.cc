@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <sstream>
 
 #include "common/error.h"
 #include "tests/support/test_support.h"
@@ -149,6 +150,24 @@ TEST_F(FakenectBadInput, MalformedIndexLineAndTimeGoingBackwards) {
   ExpectError({"INDEX.txt:10", "is not"});
   std::ofstream(dir_ / "INDEX.txt") << index_[3].file << "\n" << index_[0].file << "\n";
   ExpectError({"INDEX.txt:2", "backwards"});
+}
+
+// Found by fuzz/fakenect_index: an invalid value in wayfinder_camera.txt was reported as
+// "wayfinder_camera.txt.fx = 0", with no line and the file name run into the field's; a line with
+// more than six values was taken as if the rest were not there.
+TEST_F(FakenectBadInput, CameraFileErrorsNameTheFileLineAndField) {
+  const std::string path = (dir_ / "wayfinder_camera.txt").string();
+  std::ofstream(path) << "# written by wayfinder: depth registered to RGB\n640 480 0 525 319.5 239.5\n";
+  ExpectError({path + ":2: intrinsics.fx = 0: must be a finite value > 0"});
+  std::ofstream(path) << "640 480 525 525 319.5 239.5 7\n";
+  ExpectError({path + ":1: expected `width height fx fy cx cy`"});
+  std::istringstream in("\n# c\n640 480 525 525 319.5\n");
+  try {
+    ReadFakenectCamera(in, "cam.txt");
+    FAIL();
+  } catch (const wf::InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "cam.txt:3: expected `width height fx fy cx cy`");
+  }
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <sstream>
 
 #include "common/error.h"
 #include "sensors/depth_io.h"
@@ -209,6 +210,21 @@ TEST_F(TumBadInput, TimestampsOutOfOrder) {
 TEST_F(TumBadInput, MalformedTimestamp) {
   WriteText(dir_ / "rgb.txt", "1700000000.1e3 rgb/a.png\n");
   ExpectError({"rgb.txt:1", "timestamp"});
+}
+
+// Found by fuzz/tum: an invalid value in intrinsics.txt was reported as "intrinsics.txt.fx = 0", with
+// no line and the file name run into the field's.
+TEST_F(TumBadInput, InvalidIntrinsicsNameTheFileLineAndField) {
+  WriteText(dir_ / "intrinsics.txt", "# width height fx fy cx cy\n640 480 0 525 319.5 239.5\n");
+  const std::string path = (dir_ / "intrinsics.txt").string();
+  ExpectError({path + ":2: intrinsics.fx = 0: must be a finite value > 0"});
+  std::istringstream in("\n\n0 480 525 525 319.5 239.5\n");
+  try {
+    ReadTumIntrinsics(in, "k.txt");
+    FAIL();
+  } catch (const wf::InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "k.txt:3: intrinsics.width = 0: must be in [1, 16384]");
+  }
 }
 
 }  // namespace
