@@ -199,9 +199,12 @@ std::filesystem::path FindShared(const std::filesystem::path& from) {
 std::filesystem::path SharedDir() { return FindShared(std::filesystem::current_path()); }
 
 Scenario LoadScenario(const std::filesystem::path& file) {
+  if (!std::filesystem::is_regular_file(file)) throw wf::InputError(file.string() + ": no such scenario file");
+  return ParseScenario(wf::ReadWholeFile(file), file);
+}
+
+Scenario ParseScenario(const std::string& text, const std::filesystem::path& file) {
   const std::string f = file.string();
-  if (!std::filesystem::is_regular_file(file)) throw wf::InputError(f + ": no such scenario file");
-  const std::string text = wf::ReadWholeFile(file);
   CheckNesting(f, text);
   YAML::Node root;
   try {

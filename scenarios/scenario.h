@@ -102,6 +102,8 @@ struct Scenario {
 
 // Throws wf::InputError: missing file, invalid YAML (with line), unknown key, wrong type or value.
 Scenario LoadScenario(const std::filesystem::path& file);
+// The same from the file's text; `file` names it in messages and anchors relative paths.
+Scenario ParseScenario(const std::string& text, const std::filesystem::path& file);
 // The repository's shared data folder (../shared next to the source tree), for ${shared}.
 std::filesystem::path SharedDir();
 
