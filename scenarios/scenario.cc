@@ -23,6 +23,7 @@ constexpr int kMaxNesting = 32;
 
 std::string Number(double v) {
   std::ostringstream s;
+  s.precision(12);
   s << v;
   return s.str();
 }

@@ -8,6 +8,7 @@ namespace {
 
 std::string Number(double v) {
   std::ostringstream s;
+  s.precision(12);
   s << v;
   return s.str();
 }
