@@ -1,0 +1,509 @@
+#include "navstack/localization/feature_vo.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/SVD>
+#include <opencv2/flann.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "common/error.h"
+
+namespace navstack {
+
+// FLANN's single kd-tree (exact search with eps = 0), kept out of the header.
+struct FeatureVo::KdTree {
+  cvflann::Matrix<float> data;
+  cvflann::KDTreeSingleIndex<cvflann::L2_Simple<float>> index;
+  cvflann::SearchParams search{-1, 0.0f, false};
+  explicit KdTree(const cvflann::Matrix<float>& m)
+      : data(m), index(data, cvflann::KDTreeSingleIndexParams(10, true)) {
+    index.buildIndex();
+  }
+};
+void FeatureVo::KdTreeDeleter::operator()(KdTree* tree) const { delete tree; }
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double MsSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+void Check(bool ok, const std::string& field, double value, const std::string& rule) {
+  if (!ok) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%g", value);
+    throw wf::InputError("vo." + field + " = " + buf + ": " + rule);
+  }
+}
+
+Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
+  Eigen::Matrix3d m;
+  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return m;
+}
+
+// Weighted closed-form rigid fit (Horn / Umeyama without scale): T minimising
+// sum w_i |T a_i - b_i|^2.
+Eigen::Isometry3d WeightedRigidFit(const std::vector<Eigen::Vector3d>& a,
+                                   const std::vector<Eigen::Vector3d>& b,
+                                   const std::vector<double>& w) {
+  double sw = 0;
+  Eigen::Vector3d ca = Eigen::Vector3d::Zero(), cb = Eigen::Vector3d::Zero();
+  for (size_t i = 0; i < a.size(); ++i) {
+    sw += w[i];
+    ca += w[i] * a[i];
+    cb += w[i] * b[i];
+  }
+  ca /= sw;
+  cb /= sw;
+  Eigen::Matrix3d h = Eigen::Matrix3d::Zero();
+  for (size_t i = 0; i < a.size(); ++i) h += w[i] * (a[i] - ca) * (b[i] - cb).transpose();
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(h, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
+  if ((svd.matrixV() * svd.matrixU().transpose()).determinant() < 0) d(2, 2) = -1;
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.linear() = svd.matrixV() * d * svd.matrixU().transpose();
+  t.translation() = cb - t.linear() * ca;
+  return t;
+}
+
+double RotationAngle(const Eigen::Matrix3d& r) { return Eigen::AngleAxisd(r).angle(); }
+
+// The motion `m` scaled in time by `s` (angle-axis and translation scaled together).
+Eigen::Isometry3d ScaleMotion(const Eigen::Isometry3d& m, double s) {
+  Eigen::AngleAxisd aa(m.linear());
+  Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
+  out.linear() = Eigen::AngleAxisd(aa.angle() * s, aa.axis()).toRotationMatrix();
+  out.translation() = m.translation() * s;
+  return out;
+}
+
+}  // namespace
+
+void FeatureVoOptions::Validate() const {
+  Check(max_features >= 10 && max_features <= 5000, "max_features", max_features,
+        "must be in [10, 5000]");
+  Check(corner_quality > 0 && corner_quality < 1, "corner_quality", corner_quality,
+        "must be in (0, 1)");
+  Check(min_corner_distance_px >= 1, "min_corner_distance_px", min_corner_distance_px,
+        "must be >= 1");
+  Check(corner_block_size >= 3 && corner_block_size <= 15, "corner_block_size", corner_block_size,
+        "must be in [3, 15]");
+  Check(image_noise_sigma > 0 && image_noise_sigma <= 50, "image_noise_sigma", image_noise_sigma,
+        "must be in (0, 50]");
+  Check(min_corner_snr >= 0, "min_corner_snr", min_corner_snr, "must be >= 0");
+  Check(min_depth_m > 0, "min_depth_m", min_depth_m, "must be > 0");
+  Check(max_depth_m > min_depth_m && max_depth_m <= 20, "max_depth_m", max_depth_m,
+        "must be in (min_depth_m, 20]");
+  Check(depth_sigma_per_m2 > 0, "depth_sigma_per_m2", depth_sigma_per_m2, "must be > 0");
+  Check(pixel_sigma_px > 0, "pixel_sigma_px", pixel_sigma_px, "must be > 0");
+  Check(max_icp_iterations >= 1 && max_icp_iterations <= 100, "max_icp_iterations",
+        max_icp_iterations, "must be in [1, 100]");
+  Check(max_correspondence_m > 0 && max_correspondence_m <= 1, "max_correspondence_m",
+        max_correspondence_m, "must be in (0, 1]");
+  Check(icp_stop_translation_m > 0, "icp_stop_translation_m", icp_stop_translation_m,
+        "must be > 0");
+  Check(icp_stop_rotation_rad > 0, "icp_stop_rotation_rad", icp_stop_rotation_rad, "must be > 0");
+  Check(association_chi2 > 0, "association_chi2", association_chi2, "must be > 0");
+  Check(min_features >= 3, "min_features", min_features, "must be >= 3");
+  Check(min_correspondences >= 3, "min_correspondences", min_correspondences, "must be >= 3");
+  Check(zero_velocity_max_sigma >= 0, "zero_velocity_max_sigma", zero_velocity_max_sigma,
+        "must be >= 0");
+  Check(max_model_features >= 100 && max_model_features <= 1000000, "max_model_features",
+        max_model_features, "must be in [100, 1000000]");
+  Check(model_process_noise_m >= 0, "model_process_noise_m", model_process_noise_m,
+        "must be >= 0");
+  Check(max_sightings_counted >= 1 && max_sightings_counted <= 100000, "max_sightings_counted",
+        max_sightings_counted, "must be in [1, 100000]");
+  Check(seconds_per_sighting > 0, "seconds_per_sighting", seconds_per_sighting, "must be > 0");
+  limits.Validate();
+}
+
+FeatureVo::FeatureVo(const FeatureVoOptions& options) : options_(options) {
+  options_.Validate();
+}
+
+void FeatureVo::DoReset() {
+  model_.clear();
+  tree_.reset();
+  frame_index_ = 0;
+  have_pose_ = false;
+  have_velocity_ = false;
+  matched_births_.clear();
+}
+
+// Corners, then each corner's 3-D point and covariance. The depth mixture over the 3x3 neighbourhood
+// (weights 1 2 1 / 2 4 2 / 1 2 1 over the valid pixels) gives mean mu_z and variance
+// sum w (sigma_z(z_k)^2 + z_k^2) - mu_z^2, large where the window straddles a depth edge; the point
+// (u, v, mu_z) is then propagated through the pinhole model with pixel noise pixel_sigma_px.
+std::vector<FeatureVo::Feature> FeatureVo::ExtractFeatures(const sensors::RgbdFrame& frame) {
+  const FeatureVoOptions& o = options_;
+  cv::cvtColor(frame.rgb, grey_, cv::COLOR_RGB2GRAY);
+  cv::inRange(frame.depth_m, o.min_depth_m, o.max_depth_m, mask_);
+  std::vector<cv::Point2f> corners;
+  cv::goodFeaturesToTrack(grey_, corners, o.max_features, o.corner_quality, o.min_corner_distance_px,
+                          mask_, o.corner_block_size, false);
+  // goodFeaturesToTrack's quality is relative to the frame's best corner, so on a blank wall the
+  // image noise itself yields corners. Keep a corner only when the weaker eigenvalue of its
+  // structure tensor (central differences over a 5x5 window) stands min_corner_snr^2 above what
+  // noise of image_noise_sigma gives: each difference carries sigma^2 / 2, so N pixels give N
+  // sigma^2 / 2 on the diagonal.
+  constexpr int kR = 2;
+  constexpr double kWindow = (2 * kR + 1) * (2 * kR + 1);
+  const double noise_floor = kWindow * o.image_noise_sigma * o.image_noise_sigma / 2.0;
+  const double min_eig = o.min_corner_snr * o.min_corner_snr * noise_floor;
+  const sensors::CameraIntrinsics& k = frame.intrinsics;
+  const int w = frame.depth_m.cols, h = frame.depth_m.rows;
+  std::vector<Feature> out;
+  out.reserve(corners.size());
+  static constexpr double kW[3] = {1, 2, 1};
+  for (const cv::Point2f& c : corners) {
+    const int u = static_cast<int>(std::lround(c.x)), v = static_cast<int>(std::lround(c.y));
+    if (u < kR + 1 || v < kR + 1 || u >= w - kR - 1 || v >= h - kR - 1) continue;
+    double sxx = 0, syy = 0, sxy = 0;
+    for (int y = v - kR; y <= v + kR; ++y) {
+      const uint8_t* row = grey_.ptr<uint8_t>(y);
+      const uint8_t* up = grey_.ptr<uint8_t>(y - 1);
+      const uint8_t* down = grey_.ptr<uint8_t>(y + 1);
+      for (int x = u - kR; x <= u + kR; ++x) {
+        const double gx = 0.5 * (row[x + 1] - row[x - 1]);
+        const double gy = 0.5 * (down[x] - up[x]);
+        sxx += gx * gx;
+        syy += gy * gy;
+        sxy += gx * gy;
+      }
+    }
+    const double lambda_min = 0.5 * (sxx + syy) - std::sqrt(0.25 * (sxx - syy) * (sxx - syy) + sxy * sxy);
+    if (lambda_min < min_eig) continue;
+    double sw = 0, mz = 0, mzz = 0;
+    for (int dy = -1; dy <= 1; ++dy) {
+      const float* row = frame.depth_m.ptr<float>(v + dy);
+      for (int dx = -1; dx <= 1; ++dx) {
+        const double z = row[u + dx];
+        if (!(z >= o.min_depth_m && z <= o.max_depth_m)) continue;
+        const double wk = kW[dx + 1] * kW[dy + 1];
+        const double sz = o.depth_sigma_per_m2 * z * z;
+        sw += wk;
+        mz += wk * z;
+        mzz += wk * (sz * sz + z * z);
+      }
+    }
+    if (sw <= 0) continue;
+    mz /= sw;
+    const double var_z = std::max(mzz / sw - mz * mz, 0.0);
+    Feature f;
+    f.p_camera = k.Unproject(u, v, mz);
+    Eigen::Matrix3d j;
+    j << mz / k.fx, 0, (u - k.cx) / k.fx,  //
+        0, mz / k.fy, (v - k.cy) / k.fy,    //
+        0, 0, 1;
+    const double sp2 = o.pixel_sigma_px * o.pixel_sigma_px;
+    f.cov_camera = j * Eigen::Vector3d(sp2, sp2, var_z).asDiagonal() * j.transpose();
+    out.push_back(f);
+  }
+  return out;
+}
+
+void FeatureVo::BuildIndex() {
+  index_points_.create(static_cast<int>(model_.size()), 3, CV_32F);
+  for (size_t i = 0; i < model_.size(); ++i) {
+    float* r = index_points_.ptr<float>(static_cast<int>(i));
+    r[0] = static_cast<float>(model_[i].p_world.x());
+    r[1] = static_cast<float>(model_[i].p_world.y());
+    r[2] = static_cast<float>(model_[i].p_world.z());
+  }
+  tree_.reset();
+  if (model_.empty()) return;
+  tree_.reset(new KdTree(cvflann::Matrix<float>(index_points_.ptr<float>(), model_.size(), 3)));
+}
+
+void FeatureVo::NearestModel(const std::vector<Eigen::Vector3d>& points_world, double max_dist_m,
+                             std::vector<int>* index, std::vector<double>* dist2) {
+  index->assign(points_world.size(), -1);
+  dist2->assign(points_world.size(), 0.0);
+  if (!tree_) return;
+  const float max_d2 = static_cast<float>(max_dist_m * max_dist_m);
+  for (size_t i = 0; i < points_world.size(); ++i) {
+    const float q[3] = {static_cast<float>(points_world[i].x()),
+                        static_cast<float>(points_world[i].y()),
+                        static_cast<float>(points_world[i].z())};
+    int idx = -1;
+    float d2 = 0;
+    cvflann::KNNSimpleResultSet<float> rs(1);
+    rs.init(&idx, &d2);
+    tree_->index.findNeighbors(rs, q, tree_->search);
+    if (idx >= 0 && d2 <= max_d2) {
+      (*index)[i] = idx;
+      (*dist2)[i] = d2;
+    }
+  }
+}
+
+// Two phases share the iteration budget. Coarse: nearest neighbours within max_correspondence_m, which
+// bounds the prediction's error (a constant-velocity guess is off by the change of velocity over one
+// frame: walking accelerations of a few m/s^2 move it by millimetres, a turn's onset at 2 m depth by
+// centimetres), and a closed-form rigid fit weighted by each pair's mean variance. Fine, once the
+// coarse phase has settled: pairs must also pass the chi-square gate on their joint covariance, and
+// each step is a Gauss-Newton step on sum e^T C^-1 e with the full 3x3 covariances (the Kinect's
+// axial noise is many times its lateral noise, so the full matrices matter), over the perturbation
+// R = exp(d_theta) R, c = c + d_p of the camera's orientation and centre c.
+bool FeatureVo::Align(const std::vector<Feature>& features, Eigen::Isometry3d* T,
+                      std::vector<int>* pairs, Eigen::Matrix<double, 6, 6>* covariance,
+                      std::string* reason) {
+  const FeatureVoOptions& o = options_;
+  const size_t n = features.size();
+  std::vector<Eigen::Vector3d> q(n), a, b;
+  std::vector<double> w, d2;
+  std::vector<int> nn;
+  auto too_few = [&](int used) {
+    *reason = "too few correspondences: " + std::to_string(used) + " < " +
+              std::to_string(o.min_correspondences);
+    return false;
+  };
+  int it = 0;
+  for (; it < o.max_icp_iterations; ++it) {
+    for (size_t i = 0; i < n; ++i) q[i] = *T * features[i].p_camera;
+    NearestModel(q, o.max_correspondence_m, &nn, &d2);
+    a.clear();
+    b.clear();
+    w.clear();
+    const Eigen::Matrix3d r = T->linear();
+    for (size_t i = 0; i < n; ++i) {
+      if (nn[i] < 0) continue;
+      const ModelFeature& m = model_[nn[i]];
+      const Eigen::Matrix3d c = r * features[i].cov_camera * r.transpose() + m.cov_world;
+      a.push_back(features[i].p_camera);
+      b.push_back(m.p_world);
+      w.push_back(3.0 / c.trace());
+    }
+    if (static_cast<int>(a.size()) < o.min_correspondences) return too_few(static_cast<int>(a.size()));
+    const Eigen::Isometry3d next = WeightedRigidFit(a, b, w);
+    const Eigen::Isometry3d step = T->inverse() * next;
+    *T = next;
+    if (step.translation().norm() < o.icp_stop_translation_m &&
+        RotationAngle(step.linear()) < o.icp_stop_rotation_rad) {
+      ++it;
+      break;
+    }
+    if (it + 1 >= o.max_icp_iterations / 2) {
+      ++it;
+      break;
+    }
+  }
+  // Fine phase; its last pass (settled or out of budget) gives the final pairs and the covariance.
+  Eigen::Matrix<double, 6, 6> hessian;
+  int used = 0;
+  double chi2 = 0;
+  for (bool last = false; !last; ++it) {
+    last = it + 1 >= o.max_icp_iterations;
+    for (size_t i = 0; i < n; ++i) q[i] = *T * features[i].p_camera;
+    NearestModel(q, o.max_correspondence_m, &nn, &d2);
+    pairs->assign(n, -1);
+    hessian.setZero();
+    Eigen::Matrix<double, 6, 1> gradient = Eigen::Matrix<double, 6, 1>::Zero();
+    used = 0;
+    chi2 = 0;
+    const Eigen::Matrix3d r = T->linear();
+    const Eigen::Vector3d centre = T->translation();
+    for (size_t i = 0; i < n; ++i) {
+      if (nn[i] < 0) continue;
+      const ModelFeature& m = model_[nn[i]];
+      const Eigen::Matrix3d info = (r * features[i].cov_camera * r.transpose() + m.cov_world).inverse();
+      const Eigen::Vector3d e = q[i] - m.p_world;
+      const Eigen::Vector3d info_e = info * e;
+      const double di = e.dot(info_e);
+      if (di > o.association_chi2) continue;
+      (*pairs)[i] = nn[i];
+      ++used;
+      chi2 += di;
+      Eigen::Matrix<double, 3, 6> j;
+      j.leftCols<3>() = Eigen::Matrix3d::Identity();
+      j.rightCols<3>() = -Skew(q[i] - centre);
+      hessian += j.transpose() * info * j;
+      gradient += j.transpose() * info_e;
+    }
+    if (used < o.min_correspondences) return too_few(used);
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eig(hessian);
+    if (eig.eigenvalues()(0) <= 1e-9 * eig.eigenvalues()(5)) {
+      *reason = "degenerate geometry: the features do not fix all six degrees of freedom";
+      return false;
+    }
+    if (last) break;
+    const Eigen::Matrix<double, 6, 1> delta = -hessian.ldlt().solve(gradient);
+    const Eigen::Vector3d dtheta = delta.tail<3>();
+    Eigen::Isometry3d next = *T;
+    if (dtheta.norm() > 0) {
+      next.linear() = Eigen::AngleAxisd(dtheta.norm(), dtheta.normalized()).toRotationMatrix() * r;
+    }
+    next.translation() = centre + delta.head<3>();
+    *T = next;
+    // One more pass at the settled pose gives pairs and covariance that belong to it.
+    if (delta.head<3>().norm() < o.icp_stop_translation_m && dtheta.norm() < o.icp_stop_rotation_rad) {
+      last = false;
+      it = std::max(it, o.max_icp_iterations - 2);
+    }
+  }
+  const double dof = std::max(1, 3 * used - 6);
+  *covariance = hessian.inverse() * std::max(1.0, chi2 / dof);
+  return true;
+}
+
+void FeatureVo::UpdateModel(const std::vector<Feature>& features, const Eigen::Isometry3d& T,
+                            const std::vector<int>& pairs, double now_s) {
+  const FeatureVoOptions& o = options_;
+  const Eigen::Matrix3d r = T.linear();
+  const Eigen::Matrix3d q =
+      Eigen::Matrix3d::Identity() * (o.model_process_noise_m * o.model_process_noise_m);
+  matched_births_.clear();
+  inserted_ = 0;
+  for (size_t i = 0; i < features.size(); ++i) {
+    const Eigen::Vector3d z = T * features[i].p_camera;
+    const Eigen::Matrix3d rz = r * features[i].cov_camera * r.transpose();
+    if (pairs[i] >= 0) {
+      ModelFeature& m = model_[pairs[i]];
+      const Eigen::Matrix3d p = m.cov_world + q;
+      const Eigen::Matrix3d gain = p * (p + rz).inverse();
+      m.p_world += gain * (z - m.p_world);
+      m.cov_world = (Eigen::Matrix3d::Identity() - gain) * p;
+      m.cov_world = 0.5 * (m.cov_world + m.cov_world.transpose());
+      ++m.sightings;
+      m.last_seen_s = now_s;
+      matched_births_.push_back(m.birth_frame);
+    } else {
+      ++inserted_;
+      ModelFeature m;
+      m.p_world = z;
+      m.cov_world = rz;
+      m.birth_frame = frame_index_;
+      m.last_seen_s = now_s;
+      model_.push_back(m);
+    }
+  }
+  Evict(now_s);
+}
+
+void FeatureVo::Evict(double now_s) {
+  const FeatureVoOptions& o = options_;
+  const size_t cap = static_cast<size_t>(o.max_model_features);
+  if (model_.size() <= cap) return;
+  std::vector<std::pair<double, size_t>> score(model_.size());
+  for (size_t i = 0; i < model_.size(); ++i) {
+    const ModelFeature& m = model_[i];
+    score[i] = {std::min(m.sightings, o.max_sightings_counted) -
+                    (now_s - m.last_seen_s) / o.seconds_per_sighting,
+                i};
+  }
+  const size_t drop = model_.size() - cap;
+  std::nth_element(score.begin(), score.begin() + drop, score.end());
+  std::vector<char> gone(model_.size(), 0);
+  for (size_t k = 0; k < drop; ++k) gone[score[k].second] = 1;
+  size_t out = 0;
+  for (size_t i = 0; i < model_.size(); ++i) {
+    if (!gone[i]) model_[out++] = model_[i];
+  }
+  model_.resize(out);
+}
+
+VoResult FeatureVo::DoTrack(const sensors::RgbdFrame& frame) {
+  const FeatureVoOptions& o = options_;
+  VoResult res;
+  const double now_s = frame.timestamp.count() * 1e-9;
+  auto t0 = Clock::now();
+  const std::vector<Feature> features = ExtractFeatures(frame);
+  res.ms.features_ms = MsSince(t0);
+  res.features = static_cast<int>(features.size());
+  res.T_world_camera = have_pose_ ? T_last_ : start_pose();
+  auto lost = [&](const std::string& why) {
+    res.status = VoStatus::kLost;
+    res.reason = why;
+    res.model_size = static_cast<int>(model_.size());
+    have_velocity_ = false;  // the next frame starts from a zero-motion guess
+    ++frame_index_;
+    return res;
+  };
+  if (res.features < o.min_features) {
+    return lost("too few features: " + std::to_string(res.features) + " < " +
+                std::to_string(o.min_features));
+  }
+  if (!have_pose_) {
+    // The first frame defines the model.
+    t0 = Clock::now();
+    UpdateModel(features, start_pose(), std::vector<int>(features.size(), -1), now_s);
+    res.ms.update_ms = MsSince(t0);
+    matched_births_.clear();
+    T_last_ = start_pose();
+    t_last_s_ = now_s;
+    have_pose_ = true;
+    res.status = VoStatus::kOk;
+    res.T_world_camera = T_last_;
+    res.covariance = Eigen::Matrix<double, 6, 6>::Identity() * 1e-12;
+    res.model_size = static_cast<int>(model_.size());
+    res.inserted = inserted_;
+    ++frame_index_;
+    return res;
+  }
+  t0 = Clock::now();
+  BuildIndex();
+  res.ms.index_ms = MsSince(t0);
+
+  const double dt = now_s - t_last_s_;
+  Eigen::Isometry3d guess = T_last_;
+  if (have_velocity_ && last_motion_dt_s_ > 0) {
+    guess = T_last_ * ScaleMotion(last_motion_, std::clamp(dt / last_motion_dt_s_, 0.0, 3.0));
+  }
+  t0 = Clock::now();
+  Eigen::Isometry3d T = guess;
+  std::vector<int> pairs;
+  std::string why;
+  const bool aligned = Align(features, &T, &pairs, &res.covariance, &why);
+  res.ms.icp_ms = MsSince(t0);
+  if (!aligned) return lost(why);
+  res.correspondences =
+      static_cast<int>(std::count_if(pairs.begin(), pairs.end(), [](int p) { return p >= 0; }));
+  const std::string implausible = o.limits.Check(T_last_, T, dt);
+  if (!implausible.empty()) return lost(implausible);
+
+  // Zero velocity: how far the motion since the last good frame moves the matched features, in
+  // units of their own noise.
+  if (o.zero_velocity_max_sigma > 0) {
+    const Eigen::Isometry3d delta = T_last_ * T.inverse();  // maps this frame's world points to last's
+    const Eigen::Matrix3d r = T.linear();
+    double sum = 0;
+    for (size_t i = 0; i < features.size(); ++i) {
+      if (pairs[i] < 0) continue;
+      const Eigen::Vector3d p = T * features[i].p_camera;
+      const Eigen::Vector3d e = delta * p - p;
+      const Eigen::Matrix3d c = r * features[i].cov_camera * r.transpose();
+      sum += e.dot(c.ldlt().solve(e));
+    }
+    if (std::sqrt(sum / res.correspondences) < o.zero_velocity_max_sigma) {
+      res.stationary = true;
+      T = T_last_;
+    }
+  }
+
+  t0 = Clock::now();
+  UpdateModel(features, T, pairs, now_s);
+  res.ms.update_ms = MsSince(t0);
+  if (res.stationary) {
+    have_velocity_ = false;
+  } else {
+    last_motion_ = T_last_.inverse() * T;
+    last_motion_dt_s_ = dt;
+    have_velocity_ = dt > 0;
+  }
+  T_last_ = T;
+  t_last_s_ = now_s;
+  res.status = VoStatus::kOk;
+  res.T_world_camera = T;
+  res.model_size = static_cast<int>(model_.size());
+  res.inserted = inserted_;
+  ++frame_index_;
+  return res;
+}
+
+}  // namespace navstack

@@ -1,0 +1,129 @@
+// Our visual odometry: sparse features aligned to a persistent feature model (Dryanovski, Valenti and
+// Xiao, "Fast visual odometry and mapping from RGB-D data", ICRA 2013).
+//
+// Per frame:
+//  1. Shi-Tomasi corners (cv::goodFeaturesToTrack) on the grey image where the depth is in range,
+//     spread by a minimum distance; each gets a 3-D point and covariance from a Gaussian mixture over
+//     its 3x3 depth neighbourhood (weights 1-2-1 x 1-2-1), each pixel's own covariance from the
+//     pixel noise and the axial noise sigma_z = depth_sigma_per_m2 * z^2 (1.425e-3 for a Kinect);
+//     at a depth edge the mixture spreads along the ray, so edge points weigh little.
+//  2. ICP against the model (3-D points in the world frame, searched with FLANN's single kd-tree,
+//     rebuilt each frame): start from a constant-velocity prediction (zero motion after a lost or
+//     stationary frame), nearest neighbours within max_correspondence_m, weighted closed-form rigid
+//     fit (Eigen SVD) per iteration, then iterations gated by the Mahalanobis distance of each pair.
+//  3. Zero velocity: when the frame's motion moves its matched features by less than
+//     zero_velocity_max_sigma of their own noise (RMS of the Mahalanobis distances), the pose is held.
+//  4. Kalman update of every model feature a frame feature falls within the association gate of, the
+//     rest inserted as new features; beyond max_model_features the least-seen are dropped (score =
+//     times seen, capped, minus seconds since last seen / seconds_per_sighting), so a view the walker
+//     comes back to after a while still holds the features it was first mapped with.
+// Lost: too few features with depth, too few correspondences, or a motion MotionLimits rejects; the
+// model is then not touched.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <opencv2/core.hpp>
+
+#include "navstack/localization/visual_odometry.h"
+
+namespace navstack {
+
+struct FeatureVoOptions {
+  // Features.
+  int max_features = 300;               // corners per frame, [10, 5000]
+  double corner_quality = 0.01;         // goodFeaturesToTrack's qualityLevel, (0, 1)
+  double min_corner_distance_px = 10;   // spread over the image, >= 1
+  int corner_block_size = 3;            // [3, 15]
+  // A corner must stand out of the camera's own image noise (blank walls give none): the weaker
+  // structure-tensor eigenvalue at least min_corner_snr^2 times what noise alone gives.
+  double image_noise_sigma = 2.0;       // grey levels, (0, 50] (Kinect v1 RGB: 1-3)
+  double min_corner_snr = 4.0;          // >= 0 (0 keeps every corner)
+  double min_depth_m = 0.4;             // Kinect v1 reads nothing nearer
+  double max_depth_m = 5.0;             // beyond it sigma_z exceeds 3.5 cm: (min_depth_m, 20]
+  double depth_sigma_per_m2 = 1.425e-3; // axial sigma_z = k z^2 (Kinect, Khoshelham 2012), > 0
+  double pixel_sigma_px = 0.5;          // corner position noise, > 0
+  // Alignment.
+  int max_icp_iterations = 15;          // [1, 100]
+  double max_correspondence_m = 0.15;   // coarse gate: prediction error bound (see .cc), (0, 1]
+  double icp_stop_translation_m = 1e-4; // converged when an iteration moves less, > 0
+  double icp_stop_rotation_rad = 1e-4;  // > 0
+  // Mahalanobis gate of a pair (feature, model feature): chi-square, 3 dof, 99 %.
+  double association_chi2 = 11.34;      // > 0
+  int min_features = 30;                // fewer features with depth: lost, >= 3
+  int min_correspondences = 15;         // fewer pairs: lost, >= 3
+  // Zero velocity: RMS Mahalanobis displacement of the matched features below this holds the pose.
+  double zero_velocity_max_sigma = 0.5; // >= 0 (0 disables)
+  // Model.
+  int max_model_features = 4000;        // [100, 1000000]
+  double model_process_noise_m = 0.001; // added to a model feature's sigma at each update, >= 0
+  int max_sightings_counted = 30;       // [1, 100000]
+  double seconds_per_sighting = 2.0;    // eviction score, > 0
+  MotionLimits limits;
+  void Validate() const;  // throws wf::InputError naming the field, e.g. "vo.max_features = 0: ..."
+};
+
+class FeatureVo : public VisualOdometry {
+ public:
+  explicit FeatureVo(const FeatureVoOptions& options = {});
+  VoMethod method() const override { return VoMethod::kWayfinder; }
+
+  // Introspection for tests and the benchmark. Index of the frame (0-based, since Reset) at which each
+  // model feature matched by the last ok frame was inserted.
+  const std::vector<long>& last_matched_birth_frames() const { return matched_births_; }
+  size_t model_size() const { return model_.size(); }
+  const FeatureVoOptions& options() const { return options_; }
+
+ private:
+  struct Feature {
+    Eigen::Vector3d p_camera;
+    Eigen::Matrix3d cov_camera;
+  };
+  struct ModelFeature {
+    Eigen::Vector3d p_world;
+    Eigen::Matrix3d cov_world;
+    int sightings = 1;
+    long birth_frame = 0;
+    double last_seen_s = 0;
+  };
+
+  void DoReset() override;
+  VoResult DoTrack(const sensors::RgbdFrame& frame) override;
+
+  std::vector<Feature> ExtractFeatures(const sensors::RgbdFrame& frame);
+  void BuildIndex();
+  // Nearest model feature of each point (world frame); -1 when none within `max_dist_m`.
+  void NearestModel(const std::vector<Eigen::Vector3d>& points_world, double max_dist_m,
+                    std::vector<int>* index, std::vector<double>* dist2);
+  // ICP from `T_guess`; false with a reason when it fails. Fills the final pairs (-1 = none).
+  bool Align(const std::vector<Feature>& features, Eigen::Isometry3d* T, std::vector<int>* pairs,
+             Eigen::Matrix<double, 6, 6>* covariance, std::string* reason);
+  void UpdateModel(const std::vector<Feature>& features, const Eigen::Isometry3d& T,
+                   const std::vector<int>& pairs, double now_s);
+  void Evict(double now_s);
+
+  FeatureVoOptions options_;
+  std::vector<ModelFeature> model_;
+  cv::Mat index_points_;  // model_.size() x 3 CV_32F, what the kd-tree indexes
+  struct KdTree;
+  struct KdTreeDeleter {
+    void operator()(KdTree* tree) const;
+  };
+  std::unique_ptr<KdTree, KdTreeDeleter> tree_;
+  long frame_index_ = 0;
+  bool have_pose_ = false;
+  Eigen::Isometry3d T_last_ = Eigen::Isometry3d::Identity();  // last good pose
+  double t_last_s_ = 0;
+  // Motion over the last good frame pair and its duration, for the constant-velocity prediction.
+  bool have_velocity_ = false;
+  Eigen::Isometry3d last_motion_ = Eigen::Isometry3d::Identity();
+  double last_motion_dt_s_ = 0;
+  std::vector<long> matched_births_;
+  int inserted_ = 0;  // by the last UpdateModel
+  cv::Mat grey_, mask_;  // reused buffers
+};
+
+}  // namespace navstack
