@@ -1,6 +1,6 @@
 // libFuzzer target for the depth PNG reader (sensors/depth_io.h DecodeDepthPng, which ReadDepthPng
-// calls on a file's bytes). The decoding itself is OpenCV's and libpng's (not instrumented here); what
-// is fuzzed is our checks around it.
+// calls on a file's bytes). The decoding itself is OpenCV's and libpng's (not instrumented here);
+// what is fuzzed is our checks around it.
 //
 // Properties checked, besides "no crash, no out-of-bounds read, no UB, no huge allocation" (ASan,
 // UBSan, -rss_limit_mb):
@@ -43,7 +43,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using sensors::DepthScale;
   cv::Mat depth;
   try {
-    depth = sensors::DecodeDepthPng(std::span<const unsigned char>(data, size), DepthScale::kTum, "d.png");
+    depth = sensors::DecodeDepthPng(std::span<const unsigned char>(data, size), DepthScale::kTum,
+                                    "d.png");
   } catch (const wf::InputError& e) {
     const std::string m = e.what();
     Check(m.rfind("d.png:", 0) == 0, "message starts with the source name");
@@ -56,7 +57,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   for (int r = 0; r < depth.rows; ++r) {
     const float* row = depth.ptr<float>(r);
     for (int c = 0; c < depth.cols; ++c) {
-      Check(std::isfinite(row[c]) && row[c] >= 0.0f && row[c] <= 65535.0f / 5000.0f, "depth in range");
+      Check(std::isfinite(row[c]) && row[c] >= 0.0f && row[c] <= 65535.0f / 5000.0f,
+            "depth in range");
     }
   }
   std::vector<unsigned char> png;

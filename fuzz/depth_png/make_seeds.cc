@@ -1,8 +1,9 @@
 // Writes the seed corpus for depth_png_fuzz: small 16-bit depth PNGs as WriteDepthPng writes them
-// (ramps, no-reading holes, interlaced), PNGs of the wrong kind (8-bit, colour, 16-bit colour), a header
-// that claims 100000 x 100000 pixels, truncated files, and, when the shared TUM fr1/xyz folder is given
-// and present, a crop of one of its depth frames re-encoded and one whole frame (written into DIR, a
-// build folder: the shared files never enter the repository). Usage: make_seeds DIR [TUM_LOG_DIR]
+// (ramps, no-reading holes, interlaced), PNGs of the wrong kind (8-bit, colour, 16-bit colour), a
+// header that claims 100000 x 100000 pixels, truncated files, and, when the shared TUM fr1/xyz
+// folder is given and present, a crop of one of its depth frames re-encoded and one whole frame
+// (written into DIR, a build folder: the shared files never enter the repository). Usage:
+// make_seeds DIR [TUM_LOG_DIR]
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
@@ -10,9 +11,8 @@
 #include <string>
 #include <vector>
 
-#include <zlib.h>
-
 #include <opencv2/imgcodecs.hpp>
+#include <zlib.h>
 
 namespace fs = std::filesystem;
 
@@ -22,7 +22,8 @@ void PutBe32(std::vector<unsigned char>& out, uint32_t v) {
   for (int s = 24; s >= 0; s -= 8) out.push_back(static_cast<unsigned char>(v >> s));
 }
 
-void Chunk(std::vector<unsigned char>& png, const char* type, const std::vector<unsigned char>& body) {
+void Chunk(std::vector<unsigned char>& png, const char* type,
+           const std::vector<unsigned char>& body) {
   PutBe32(png, static_cast<uint32_t>(body.size()));
   std::vector<unsigned char> typed(type, type + 4);
   typed.insert(typed.end(), body.begin(), body.end());
@@ -30,13 +31,15 @@ void Chunk(std::vector<unsigned char>& png, const char* type, const std::vector<
   PutBe32(png, static_cast<uint32_t>(crc32(0, typed.data(), static_cast<uInt>(typed.size()))));
 }
 
-// A well-formed PNG whose header claims width x height 16-bit grey pixels but whose data is a few rows.
+// A well-formed PNG whose header claims width x height 16-bit grey pixels but whose data is a few
+// rows.
 std::vector<unsigned char> ClaimedSizePng(uint32_t width, uint32_t height) {
   std::vector<unsigned char> png = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
   std::vector<unsigned char> ihdr;
   PutBe32(ihdr, width);
   PutBe32(ihdr, height);
-  ihdr.insert(ihdr.end(), {16, 0, 0, 0, 0});  // bit depth, grey, deflate, adaptive filter, no interlace
+  ihdr.insert(ihdr.end(),
+              {16, 0, 0, 0, 0});  // bit depth, grey, deflate, adaptive filter, no interlace
   Chunk(png, "IHDR", ihdr);
   std::vector<unsigned char> raw(4096, 0);
   std::vector<unsigned char> z(compressBound(raw.size()));
@@ -61,7 +64,8 @@ int main(int argc, char** argv) {
   int n = 0;
   auto write = [&](const std::vector<unsigned char>& bytes) {
     std::ofstream(dir / ("seed_" + std::to_string(n++)), std::ios::binary)
-        .write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+        .write(reinterpret_cast<const char*>(bytes.data()),
+               static_cast<std::streamsize>(bytes.size()));
   };
   auto encode = [&](const cv::Mat& m, std::vector<int> params = {}) {
     std::vector<unsigned char> png;
@@ -72,7 +76,8 @@ int main(int argc, char** argv) {
 
   cv::Mat ramp(24, 32, CV_16UC1);
   for (int r = 0; r < ramp.rows; ++r) {
-    for (int c = 0; c < ramp.cols; ++c) ramp.at<uint16_t>(r, c) = static_cast<uint16_t>(r * 2000 + c * 37);
+    for (int c = 0; c < ramp.cols; ++c)
+      ramp.at<uint16_t>(r, c) = static_cast<uint16_t>(r * 2000 + c * 37);
   }
   ramp(cv::Rect(4, 4, 6, 5)).setTo(0);  // no reading
   const std::vector<unsigned char> ramp_png = encode(ramp);

@@ -4,7 +4,8 @@
 // Properties checked, besides "no crash, no out-of-bounds read, no UB" (ASan, UBSan):
 //  - a reader either returns or throws wf::InputError whose one-line message starts with the source
 //    name; any other exception (std::stoull's out_of_range, say) escapes and libFuzzer reports it;
-//  - every index entry is r, d or a; its file name is the line itself; its unix time and ticks are the
+//  - every index entry is r, d or a; its file name is the line itself; its unix time and ticks are
+//  the
 //    ones the name spells; unix time never goes backwards and line numbers increase;
 //  - the index written back line by line reads the same.
 #include <cstddef>

@@ -1,7 +1,7 @@
 // Writes the seed corpus for fakenect_index_fuzz: an INDEX.txt and a wayfinder_camera.txt as
-// FakenectWriter writes them, typical broken lines, and, when the shared Kinect recording is given and
-// present, its INDEX.txt and the untouched full index (copied into DIR, a build folder: the shared files
-// never enter the repository). Usage: make_seeds DIR [FAKENECT_RECORDING_DIR]
+// FakenectWriter writes them, typical broken lines, and, when the shared Kinect recording is given
+// and present, its INDEX.txt and the untouched full index (copied into DIR, a build folder: the
+// shared files never enter the repository). Usage: make_seeds DIR [FAKENECT_RECORDING_DIR]
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -21,9 +21,10 @@ int main(int argc, char** argv) {
   auto write = [&](const std::string& text) {
     std::ofstream(dir / ("seed_" + std::to_string(n++)), std::ios::binary) << text;
   };
-  write("r-1700000000.000000-0.ppm\nd-1700000000.000000-0.pgm\na-1700000000.000000-0.dump\n"
-        "r-1700000000.033333-2000000.ppm\nd-1700000000.033333-2000000.pgm\n"
-        "a-1700000000.033333-2000000.dump\n");
+  write(
+      "r-1700000000.000000-0.ppm\nd-1700000000.000000-0.pgm\na-1700000000.000000-0.dump\n"
+      "r-1700000000.033333-2000000.ppm\nd-1700000000.033333-2000000.pgm\n"
+      "a-1700000000.033333-2000000.dump\n");
   write("r-1513096835.217482-2321038574.ppm\r\nd-1513096835.219278-2320228015.pgm\r\n");
   write("# written by wayfinder: depth registered to RGB\n640 480 525 525 319.5 239.5\n");
   // Broken ones: the failures the reader names.

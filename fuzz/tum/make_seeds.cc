@@ -1,7 +1,7 @@
 // Writes the seed corpus for tum_fuzz: lists, trajectories and intrinsics as TumWriter writes them,
 // typical broken lines, and, when the shared TUM fr1/xyz folder is given and present, its own list,
-// association, ground-truth and estimate files (copied into DIR, which is a build folder: the shared
-// files never enter the repository). Usage: make_seeds DIR [TUM_LOG_DIR]
+// association, ground-truth and estimate files (copied into DIR, which is a build folder: the
+// shared files never enter the repository). Usage: make_seeds DIR [TUM_LOG_DIR]
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -35,7 +35,8 @@ int main(int argc, char** argv) {
     list += s + " rgb/" + s + ".png\n";
     sensors::StampedPose p;
     p.t = t;
-    p.T_world_camera.linear() = Eigen::AngleAxisd(0.1 * i, Eigen::Vector3d(0.2, 1, 0.3).normalized()).matrix();
+    p.T_world_camera.linear() =
+        Eigen::AngleAxisd(0.1 * i, Eigen::Vector3d(0.2, 1, 0.3).normalized()).matrix();
     p.T_world_camera.translation() = Eigen::Vector3d(0.1 * i, -0.2, 1.5 + 0.01 * i);
     traj.push_back(p);
   }

@@ -1,12 +1,14 @@
 // libFuzzer target for the TUM RGB-D text formats: rgb.txt / depth.txt lists (sensors/tum_log.h),
-// intrinsics.txt, and trajectories (groundtruth.txt and estimates, sensors/trajectory.h). Every input
-// goes through all three readers.
+// intrinsics.txt, and trajectories (groundtruth.txt and estimates, sensors/trajectory.h). Every
+// input goes through all three readers.
 //
 // Properties checked, besides "no crash, no out-of-bounds read, no UB" (ASan, UBSan):
 //  - a reader either returns or throws wf::InputError whose one-line message starts with the source
 //    name; any other exception escapes and libFuzzer reports it;
-//  - a list read has strictly increasing stamps; written back as `stamp file` lines it reads the same;
-//  - a trajectory read has strictly increasing stamps and orthonormal rotations; FormatTumTrajectory
+//  - a list read has strictly increasing stamps; written back as `stamp file` lines it reads the
+//  same;
+//  - a trajectory read has strictly increasing stamps and orthonormal rotations;
+//  FormatTumTrajectory
 //    of it reads back to the same stamps and translations (bit for bit) and rotations (to 1e-12);
 //    InterpolatePose at a stamp returns that pose, between two stamps a rigid pose;
 //  - AssociateTimestamps on the list's stamps (even lines against odd lines) matches a brute-force
@@ -101,7 +103,8 @@ void FuzzList(const std::string& text) {
 }
 
 bool Orthonormal(const Eigen::Matrix3d& R) {
-  return R.allFinite() && (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() < 1e-9 &&
+  return R.allFinite() &&
+         (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() < 1e-9 &&
          R.determinant() > 0;
 }
 
@@ -127,9 +130,10 @@ void FuzzTrajectory(const std::string& text) {
     Check(back[i].t == traj[i].t, "stamp round trip");
     Check(back[i].T_world_camera.translation() == traj[i].T_world_camera.translation(),
           "translation round trip is exact");
-    Check((back[i].T_world_camera.linear() - traj[i].T_world_camera.linear()).cwiseAbs().maxCoeff() <
-              1e-12,
-          "rotation round trip");
+    Check(
+        (back[i].T_world_camera.linear() - traj[i].T_world_camera.linear()).cwiseAbs().maxCoeff() <
+            1e-12,
+        "rotation round trip");
   }
   const Timestamp gap = std::chrono::seconds(1);
   for (size_t i = 0; i < traj.size() && i < 64; ++i) {

@@ -12,3 +12,6 @@ wayfinder_test(NAME plan_generated_test
 wayfinder_test(NAME ocr_test
   SOURCES ocr_test.cc
   LIBS wayfinder::navstack opencv_imgproc opencv_freetype)
+wayfinder_test(NAME schema_test
+  SOURCES schema_test.cc
+  LIBS wayfinder::navstack)
