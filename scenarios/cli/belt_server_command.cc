@@ -1,9 +1,15 @@
 // `wayfinder belt-server`: the belt's Raspberry Pi side of the belt protocol (docs/belt_protocol.md).
 #include <CLI/CLI.hpp>
+#include <poll.h>
 #include <pthread.h>
 #include <signal.h>
+#include <sys/eventfd.h>
+#include <sys/signalfd.h>
+#include <unistd.h>
 
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <iostream>
 #include <sstream>
 #include <thread>
@@ -18,6 +24,81 @@ namespace wfcli {
 namespace {
 
 using namespace std::chrono_literals;
+
+// Every signal whose default action ends the process and that can be caught, less the ones that
+// report the program's own faults (SEGV, BUS, ILL, FPE, ABRT, TRAP, SYS): each of these stops the
+// server with its motors off. SIGKILL and SIGSTOP cannot be caught.
+sigset_t StopSignals() {
+  sigset_t set;
+  sigemptyset(&set);
+  for (int sig : {SIGHUP, SIGINT, SIGQUIT, SIGTERM, SIGUSR1, SIGUSR2, SIGALRM, SIGVTALRM, SIGPROF,
+                  SIGXCPU, SIGXFSZ, SIGIO, SIGPWR, SIGSTKFLT}) {
+    sigaddset(&set, sig);
+  }
+  for (int sig = SIGRTMIN; sig <= SIGRTMAX; ++sig) sigaddset(&set, sig);
+  return set;
+}
+
+std::string SignalName(int sig) {
+  if (sig >= SIGRTMIN && sig <= SIGRTMAX) return "SIGRTMIN+" + std::to_string(sig - SIGRTMIN);
+  const char* abbrev = sigabbrev_np(sig);
+  return abbrev ? std::string("SIG") + abbrev : "signal " + std::to_string(sig);
+}
+
+// Takes the stop signals on its own thread (signalfd), so none interrupts the server or the GPIO
+// driver's PWM thread: each one is logged and stops the server, whose Run() then turns every motor
+// off. It ends only when told to by Finish() (an eventfd, not a signal, so that no outside signal
+// can end it early). Precondition: StopSignals() are blocked in every thread of the process (block
+// them before starting any), or the default action would still take some of them. Throws
+// wf::EnvironmentError when the kernel refuses a signalfd or eventfd.
+class SignalWatcher {
+ public:
+  explicit SignalWatcher(belt_model::BeltServer& server) {
+    const sigset_t signals = StopSignals();
+    signal_fd_ = ::signalfd(-1, &signals, SFD_CLOEXEC);
+    done_fd_ = ::eventfd(0, EFD_CLOEXEC);
+    if (signal_fd_ < 0 || done_fd_ < 0) {
+      const std::string why = std::strerror(errno);
+      Close();
+      throw wf::EnvironmentError("belt-server: cannot watch for signals: " + why);
+    }
+    thread_ = std::thread([this, &server] { Watch(server); });
+  }
+  ~SignalWatcher() { Finish(); }
+  SignalWatcher(const SignalWatcher&) = delete;
+  SignalWatcher& operator=(const SignalWatcher&) = delete;
+
+  void Finish() {
+    if (!thread_.joinable()) return;
+    const uint64_t one = 1;
+    [[maybe_unused]] const ssize_t n = ::write(done_fd_, &one, sizeof(one));
+    thread_.join();
+    Close();
+  }
+
+ private:
+  void Watch(belt_model::BeltServer& server) {
+    while (true) {
+      pollfd fds[2] = {{signal_fd_, POLLIN, 0}, {done_fd_, POLLIN, 0}};
+      if (::poll(fds, 2, -1) < 0) continue;  // EINTR: nothing is delivered to this thread
+      if (fds[1].revents & POLLIN) return;
+      signalfd_siginfo info{};
+      if (::read(signal_fd_, &info, sizeof(info)) != sizeof(info)) continue;
+      std::cerr << "belt-server: " << SignalName(static_cast<int>(info.ssi_signo))
+                << ": turning motors off and stopping" << std::endl;
+      server.Stop();  // idempotent: a second signal while stopping only logs again
+    }
+  }
+  void Close() {
+    if (signal_fd_ >= 0) ::close(signal_fd_);
+    if (done_fd_ >= 0) ::close(done_fd_);
+    signal_fd_ = done_fd_ = -1;
+  }
+
+  int signal_fd_ = -1;
+  int done_fd_ = -1;
+  std::thread thread_;
+};
 
 class BeltServerCommand : public Command {
  public:
@@ -36,13 +117,18 @@ class BeltServerCommand : public Command {
     app.add_option("--heartbeat-timeout-ms", heartbeat_timeout_ms_,
                    "motors off after this long without a frame, [50, 450]")
         ->capture_default_str();
+    app.add_option("--handshake-timeout-ms", handshake_timeout_ms_,
+                   "drop a client that has not finished hello (and auth) within this, [50, 1000]")
+        ->capture_default_str();
     app.add_option("--pwm-hz", pwm_hz_, "software PWM frequency for --gpio, [10, 1000]")
         ->capture_default_str();
     app.add_flag("--active-low", active_low_, "--gpio lines are active low (low = motor on)");
     app.footer(
-        "Runs until SIGINT or SIGTERM, then turns every motor off. One client at a time; a second "
-        "gets a busy error. Motors go off when heartbeats stop, the connection drops or a frame is "
-        "rejected.\n"
+        "Runs until SIGINT, SIGTERM, SIGHUP, SIGQUIT or another terminating signal, then turns every "
+        "motor off and exits 0; SIGPIPE is ignored. One client at a time; a second gets a busy "
+        "error. Motors go off when heartbeats stop, the connection drops or a frame is rejected. A "
+        "client must finish its handshake within --handshake-timeout-ms; an address with 10 "
+        "failed handshakes in a second is refused for the rest of it.\n"
         "Examples:\n"
         "  wayfinder belt-server --dry-run\n"
         "  wayfinder belt-server --listen 0.0.0.0:5710 --secret-file /etc/wayfinder/belt.secret \\\n"
@@ -55,19 +141,20 @@ class BeltServerCommand : public Command {
     }
     if (!secret_file_.empty()) options_.secret = belt_model::protocol::ReadSecretFile(secret_file_);
     options_.heartbeat_timeout = std::chrono::milliseconds(heartbeat_timeout_ms_);
+    options_.handshake_timeout = std::chrono::milliseconds(handshake_timeout_ms_);
     options_.Validate();  // before touching hardware: refuses a non-loopback address without secret
     if (!(pwm_hz_ >= 10 && pwm_hz_ <= 1000)) {
       throw wf::InputError("--pwm-hz = " + std::to_string(pwm_hz_) + ": must be in [10, 1000]");
     }
 
-    // Signals are taken by one thread with sigwait; block them before any thread starts (the GPIO
-    // driver's PWM thread, the watcher) so that none of them is interrupted instead.
-    sigset_t signals;
-    sigemptyset(&signals);
-    sigaddset(&signals, SIGINT);
-    sigaddset(&signals, SIGTERM);
-    sigaddset(&signals, SIGUSR1);
-    pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+    // A client that hangs up, or a closed stdout for --dry-run, must not kill the server with its
+    // motors on: sends use MSG_NOSIGNAL, and SIGPIPE is ignored for everything else.
+    ::signal(SIGPIPE, SIG_IGN);
+    // The stop signals are blocked from here on, in this thread and every thread started later (the
+    // GPIO driver's PWM thread), and taken by the watcher once the server exists. One arriving
+    // before that stays pending until then.
+    const sigset_t stop_signals = StopSignals();
+    pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
 
     std::unique_ptr<belt_model::MotorDriver> driver;
     if (dry_run_) {
@@ -84,28 +171,12 @@ class BeltServerCommand : public Command {
     std::cerr << "belt-server: listening on " << server.endpoint().ToString() << " ("
               << (options_.secret.empty() ? "no secret: loopback only" : "clients must prove the secret")
               << "), " << driver->motor_count() << " motors, " << driver->name()
-              << ", heartbeat timeout " << options_.heartbeat_timeout.count() << " ms" << std::endl;
+              << ", heartbeat timeout " << options_.heartbeat_timeout.count() << " ms, handshake timeout "
+              << options_.handshake_timeout.count() << " ms" << std::endl;
 
-    std::thread watcher([&server, signals] {
-      int sig = 0;
-      sigwait(&signals, &sig);
-      if (sig != SIGUSR1) {
-        std::cerr << "belt-server: " << (sig == SIGINT ? "SIGINT" : "SIGTERM")
-                  << ": turning motors off and stopping" << std::endl;
-        server.Stop();
-      }
-    });
-    auto stop_watcher = [&] {
-      pthread_kill(watcher.native_handle(), SIGUSR1);
-      watcher.join();
-    };
-    try {
-      server.Run();
-    } catch (...) {
-      stop_watcher();
-      throw;
-    }
-    stop_watcher();
+    SignalWatcher watcher(server);
+    server.Run();  // turns every motor off before it returns, or throws (the watcher then finishes)
+    watcher.Finish();
     return 0;
   }
 
@@ -116,6 +187,7 @@ class BeltServerCommand : public Command {
   bool dry_run_ = false;
   int motors_ = 6;
   int heartbeat_timeout_ms_ = 400;
+  int handshake_timeout_ms_ = 200;
   double pwm_hz_ = 100.0;
   bool active_low_ = false;
 };

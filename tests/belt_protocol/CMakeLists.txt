@@ -6,7 +6,9 @@ wayfinder_test(NAME belt_protocol_test
   LABELS belt)
 
 # The two commands as a user runs them (spawns `wayfinder belt-server --dry-run` on 127.0.0.1:0).
+# Signal tests hold a cue with belt_model::NetworkBelt while they signal the server.
 wayfinder_test(NAME belt_cli_test
   SOURCES belt_cli_test.cc
+  LIBS wayfinder::belt_model Threads::Threads
   LABELS belt)
 add_dependencies(belt_cli_test wayfinder)
