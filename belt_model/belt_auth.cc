@@ -65,8 +65,11 @@ std::string ReadSecretFile(const std::filesystem::path& path) {
   ss << in.rdbuf();
   if (!in && !in.eof()) throw wf::InputError("secret file " + path.string() + ": cannot read it");
   std::string secret = ss.str();
-  if (!secret.empty() && secret.back() == '\n') secret.pop_back();
-  if (!secret.empty() && secret.back() == '\r') secret.pop_back();
+  if (secret.ends_with("\r\n")) {
+    secret.resize(secret.size() - 2);
+  } else if (secret.ends_with('\n')) {
+    secret.pop_back();
+  }
   if (secret.size() < kMinSecretBytes) {
     throw wf::InputError("secret file " + path.string() + ": secret has " +
                          std::to_string(secret.size()) + " bytes, must have at least " +

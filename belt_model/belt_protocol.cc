@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <optional>
 #include <sstream>
@@ -43,6 +44,25 @@ uint32_t GetU32(const uint8_t* p) {
 
 bool IsPrintableAscii(std::string_view s) {
   return std::all_of(s.begin(), s.end(), [](char c) { return c >= 0x20 && c <= 0x7e; });
+}
+
+// User text as it goes into a one-line error message: bytes outside printable ASCII as \xNN, at
+// most 64 characters of it.
+std::string Quoted(std::string_view text) {
+  constexpr size_t kMaxShown = 64;
+  std::string out = "\"";
+  for (size_t i = 0; i < text.size() && i < kMaxShown; ++i) {
+    const unsigned char c = static_cast<unsigned char>(text[i]);
+    if (c >= 0x20 && c <= 0x7e) {
+      out += static_cast<char>(c);
+    } else {
+      char hex[8];
+      std::snprintf(hex, sizeof(hex), "\\x%02x", c);
+      out += hex;
+    }
+  }
+  if (text.size() > kMaxShown) out += "...";
+  return out + "\"";
 }
 
 // Payload encoders: one per message type, each the mirror of its decoder below.
@@ -394,7 +414,7 @@ bool Endpoint::is_loopback() const {
 std::string Endpoint::ToString() const { return address + ":" + std::to_string(port); }
 
 Endpoint ParseEndpoint(std::string_view text, std::string_view field) {
-  const std::string where = std::string(field) + " = \"" + std::string(text) + "\"";
+  const std::string where = std::string(field) + " = " + Quoted(text);
   const size_t colon = text.rfind(':');
   if (colon == std::string_view::npos || colon == 0 || colon + 1 == text.size()) {
     throw wf::InputError(where + ": expected ADDR:PORT, e.g. 127.0.0.1:" +
@@ -405,8 +425,8 @@ Endpoint ParseEndpoint(std::string_view text, std::string_view field) {
   if (e.address == "localhost") e.address = "127.0.0.1";
   in_addr a{};
   if (inet_pton(AF_INET, e.address.c_str(), &a) != 1) {
-    throw wf::InputError(where + ": \"" + e.address +
-                         "\" is not a dotted IPv4 address (e.g. 127.0.0.1, 0.0.0.0)");
+    throw wf::InputError(where + ": " + Quoted(e.address) +
+                         " is not a dotted IPv4 address (e.g. 127.0.0.1, 0.0.0.0)");
   }
   const std::string_view port_text = text.substr(colon + 1);
   unsigned port = 0;

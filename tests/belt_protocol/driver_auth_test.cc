@@ -147,6 +147,10 @@ TEST(BeltAuth, SecretFilesMustBePrivateAndLongEnough) {
   EXPECT_EQ(protocol::ReadSecretFile(write("ok", "0123456789abcdef\n", 0600)), "0123456789abcdef");
   EXPECT_EQ(protocol::ReadSecretFile(write("crlf", "0123456789abcdefXY\r\n", 0400)),
             "0123456789abcdefXY");
+  // One trailing newline goes, nothing else (found by fuzz/belt_endpoint: a lone '\r' was dropped).
+  EXPECT_EQ(protocol::ReadSecretFile(write("cr", "0123456789abcdef\r", 0600)), "0123456789abcdef\r");
+  EXPECT_EQ(protocol::ReadSecretFile(write("two", "0123456789abcdef\n\n", 0600)),
+            "0123456789abcdef\n");
   auto message = [](const std::filesystem::path& p) {
     try {
       protocol::ReadSecretFile(p);

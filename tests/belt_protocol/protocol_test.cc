@@ -303,6 +303,14 @@ TEST(BeltProtocol, EndpointsParseStrictly) {
   } catch (const wf::InputError& err) {
     EXPECT_NE(std::string(err.what()).find("--listen"), std::string::npos) << err.what();
   }
+  // Found by fuzz/belt_endpoint: the text is quoted with control bytes escaped, so the message stays
+  // one line.
+  try {
+    ParseEndpoint("short\n", "--listen");
+    FAIL() << "accepted";
+  } catch (const wf::InputError& err) {
+    EXPECT_STREQ(err.what(), "--listen = \"short\\x0a\": expected ADDR:PORT, e.g. 127.0.0.1:5710");
+  }
 }
 
 TEST(BeltProtocol, ErrorCodesHaveNames) {
