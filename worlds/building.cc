@@ -2,16 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <map>
 #include <optional>
-#include <set>
 
-#include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "common/error.h"
+#include "worlds/annotations.h"
 
 namespace worlds {
 namespace {
@@ -268,62 +266,6 @@ std::vector<WallBox> ExtractWalls(const cv::Mat& gray, double scale, const Build
   return Merge(std::move(walls), 3 * scale, 1e9, 2 * scale);
 }
 
-struct GraphNodeIn {
-  int id;
-  std::string name;
-  Eigen::Vector2d px;
-};
-
-std::vector<GraphNodeIn> ReadAnnotations(const std::filesystem::path& path, int width, int height) {
-  const std::string name = path.string();
-  std::ifstream in(path);
-  if (!in) throw wf::InputError(name + ": annotation file not found");
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(in);
-  } catch (const std::exception& e) {
-    throw wf::InputError(name + ": not valid JSON (" + std::string(e.what()).substr(0, 120) + ")");
-  }
-  if (!j.is_object()) throw wf::InputError(name + ": expected an object with \"nodes\" and \"edges\"");
-  for (const auto& [k, v] : j.items()) {
-    if (k != "nodes" && k != "edges" && k != "scale") {
-      throw wf::InputError(name + ": ." + k + ": unknown key (expected nodes, edges, scale)");
-    }
-  }
-  if (!j.contains("nodes") || !j["nodes"].is_array() || j["nodes"].empty()) {
-    throw wf::InputError(name + ": .nodes: missing or empty (expected [{id, name, x, y}, ...])");
-  }
-  std::vector<GraphNodeIn> nodes;
-  std::set<std::pair<int, std::string>> seen;
-  for (size_t i = 0; i < j["nodes"].size(); ++i) {
-    const auto& n = j["nodes"][i];
-    const std::string where = name + ": nodes[" + std::to_string(i) + "]";
-    if (!n.is_object() || !n.contains("id") || !n.contains("name") || !n.contains("x") ||
-        !n.contains("y") || !n["id"].is_number_integer() || !n["name"].is_string() ||
-        !n["x"].is_number() || !n["y"].is_number()) {
-      throw wf::InputError(where + ": expected {\"id\": int, \"name\": str, \"x\": px, \"y\": px}");
-    }
-    GraphNodeIn node{n["id"].get<int>(), n["name"].get<std::string>(),
-                     {n["x"].get<double>(), n["y"].get<double>()}};
-    if (!(node.px.x() >= 0 && node.px.x() <= width - 1 && node.px.y() >= 0 &&
-          node.px.y() <= height - 1)) {
-      throw wf::InputError(where + " (\"" + node.name + "\") at (" + Num(node.px.x()) + ", " +
-                           Num(node.px.y()) + ") px lies outside the " + std::to_string(width) +
-                           "x" + std::to_string(height) + " image");
-    }
-    // The shipped graphs repeat some nodes verbatim; keep one of each.
-    if (seen.insert({node.id, node.name}).second) nodes.push_back(node);
-  }
-  return nodes;
-}
-
-bool IsDoorName(const std::string& s) { return s.find("_door") != std::string::npos; }
-std::string DoorRoom(const std::string& s) { return s.substr(0, s.find("_door")); }
-bool IsRoomName(const std::string& s) {
-  return !s.empty() && std::all_of(s.begin(), s.end(), [](char c) { return std::isdigit(static_cast<unsigned char>(c)) || std::isupper(static_cast<unsigned char>(c)); }) &&
-         std::isdigit(static_cast<unsigned char>(s[0]));
-}
-
 // Removes all wall material inside the rectangle centred at c with axes (along, normal) and half
 // sizes (ha, hn). Walls parallel or perpendicular to `along` are clipped exactly; others are kept.
 std::vector<WallBox> ClearRectangle(const std::vector<WallBox>& walls, const Eigen::Vector2d& c,
@@ -572,35 +514,41 @@ BuildingModel BuildingModel::FromTruth(const PlanTruth& truth, const BuildingOpt
 BuildingModel BuildingModel::FromPlanImage(const std::filesystem::path& image,
                                            const std::filesystem::path& annotations,
                                            double scale, const BuildingOptions& options) {
+  return FromPlanImage(image, ReadPlanAnnotations(annotations), scale, options);
+}
+
+/* Rooms and hallway points are the annotation's nodes; each door node becomes a passage serving the
+   room the graph joins it to (AssignDoors: edges first, the door's name only where no edge says), and
+   that room node's position orients the door. */
+BuildingModel BuildingModel::FromPlanImage(const std::filesystem::path& image, const PlanAnnotations& annotations,
+                                           double scale, const BuildingOptions& options) {
   options.Validate();
   if (!(scale > 0.0 && scale <= 1.0)) {
     throw wf::InputError("scale_m_per_px = " + Num(scale) + ": must be in (0, 1] metres per pixel");
   }
   const cv::Mat gray = ReadPlanGray(image);
-  const std::vector<GraphNodeIn> nodes = ReadAnnotations(annotations, gray.cols, gray.rows);
+  annotations.CheckInsideImage(gray.cols, gray.rows);
   BuildingModel b;
   b.options_ = options;
-  b.source_ = "plan image " + image.filename().string() + " with " + annotations.filename().string() +
-              " at " + Num(scale) + " m/px";
+  b.source_ = "plan image " + image.filename().string() + " with " +
+              std::filesystem::path(annotations.source).filename().string() + " at " + Num(scale) + " m/px";
   std::vector<WallBox> walls = ExtractWalls(gray, scale, options, image.string());
   const auto world = [&](const Eigen::Vector2d& p) {
     return Eigen::Vector2d(p.x() * scale, (gray.rows - 1 - p.y()) * scale);
   };
-  std::map<std::string, Eigen::Vector2d> room_at;
-  for (const GraphNodeIn& n : nodes) {
-    if (IsDoorName(n.name)) continue;
-    if (IsRoomName(n.name)) {
+  for (const AnnotationNode& n : annotations.nodes) {
+    if (n.kind == AnnotationKind::kRoom) {
       b.rooms_.push_back({n.name, {}, world(n.px)});
-      room_at.emplace(n.name, world(n.px));
-    } else {
+    } else if (n.kind == AnnotationKind::kHallway) {
       b.corridor_points_m_.push_back(world(n.px));
     }
   }
-  for (const GraphNodeIn& n : nodes) {
-    if (!IsDoorName(n.name)) continue;
+  for (const DoorAssignment& assigned : AssignDoors(annotations)) {
+    const AnnotationNode& n = annotations.nodes[assigned.door];
+    const std::optional<Eigen::Vector2d> room_m =
+        assigned.room_node >= 0 ? std::optional(world(annotations.nodes[assigned.room_node].px)) : std::nullopt;
     DoorPassage o;
-    o.room = DoorRoom(n.name);
-    if (!IsRoomName(o.room)) o.room.clear();  // entrance_door, pantry_door: no number plate
+    o.room = assigned.room;  // empty for entrance_door, pantry_door: no number plate
     o.centre_m = world(n.px);
     o.width_m = options.door_width_m;
     double dist = 0;
@@ -615,8 +563,8 @@ BuildingModel BuildingModel::FromPlanImage(const std::filesystem::path& image,
     }
     // The room lies behind its door: the axis closest to room -> door is the door's normal (plans
     // handled here are axis-aligned), which is more reliable than the nearest wall at a corner.
-    if (auto it = room_at.find(o.room); it != room_at.end() && (o.centre_m - it->second).norm() > 1e-6) {
-      const Eigen::Vector2d v = o.centre_m - it->second;
+    if (room_m && (o.centre_m - *room_m).norm() > 1e-6) {
+      const Eigen::Vector2d v = o.centre_m - *room_m;
       o.to_corridor = std::abs(v.x()) >= std::abs(v.y()) ? Eigen::Vector2d(v.x() > 0 ? 1 : -1, 0)
                                                          : Eigen::Vector2d(0, v.y() > 0 ? 1 : -1);
       o.along = Perp(o.to_corridor);
@@ -649,7 +597,7 @@ BuildingModel BuildingModel::FromPlanImage(const std::filesystem::path& image,
         if ((gap = FindDrawnGap(walls, o.centre_m, other, options))) {
           o.along = other;
           o.to_corridor = Perp(other);
-          if (auto it = room_at.find(o.room); it != room_at.end() && (gap->centre_m - it->second).dot(o.to_corridor) < 0) {
+          if (room_m && (gap->centre_m - *room_m).dot(o.to_corridor) < 0) {
             o.to_corridor = -o.to_corridor;
           }
         }

@@ -23,6 +23,7 @@
 
 #include <Eigen/Core>
 
+#include "worlds/annotations.h"
 #include "worlds/plan_truth.h"
 
 namespace worlds {
@@ -118,11 +119,16 @@ class BuildingModel {
   // signs go beside the landmark's door when the truth names one. Throws wf::InputError on bad
   // truth/options.
   static BuildingModel FromTruth(const PlanTruth& truth, const BuildingOptions& options = {});
-  // (b) From a real plan image and its navigation-graph annotations (pixels of that image).
+  // (b) From a real plan image and its navigation-graph annotations (pixels of that image; read
+  // strictly, see worlds/annotations.h). Rooms are the room nodes; each door node serves the room the
+  // graph's edges join it to (AssignDoors), and that room node orients the door.
   // Throws wf::InputError: not an image, empty or all-white image, annotation nodes outside the
   // image, scale not in (0, 1] m/px, malformed annotations.
   static BuildingModel FromPlanImage(const std::filesystem::path& image,
                                      const std::filesystem::path& annotations,
+                                     double scale_m_per_px, const BuildingOptions& options = {});
+  // The same with annotations already read (ReadPlanAnnotations); checks they lie inside the image.
+  static BuildingModel FromPlanImage(const std::filesystem::path& image, const PlanAnnotations& annotations,
                                      double scale_m_per_px, const BuildingOptions& options = {});
 
   const std::vector<WallBox>& walls() const { return walls_; }

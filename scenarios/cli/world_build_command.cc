@@ -11,6 +11,7 @@
 #include "common/error.h"
 #include "scenarios/cli/command.h"
 #include "scenarios/world_output.h"
+#include "worlds/annotations.h"
 #include "worlds/building.h"
 #include "worlds/mjcf_writer.h"
 #include "worlds/occupancy_grid.h"
@@ -63,11 +64,18 @@ class WorldBuildCommand : public Command {
       }
       building = worlds::BuildingModel::FromTruth(truth, options);
     } else {
-      if (scale_ <= 0.0) {
+      if (scale_ == 0.0) {
         throw wf::InputError("--scale-m-per-px: missing; a real plan needs its scale in metres per pixel "
                              "(e.g. 0.016 for CS-corridor-labelled.png)");
       }
-      building = worlds::BuildingModel::FromPlanImage(plan_, annotations_, scale_, options);
+      if (!(scale_ > 0.0 && scale_ <= 1.0)) {
+        throw wf::InputError("--scale-m-per-px = " + std::to_string(scale_) + ": must be in (0, 1] metres per pixel");
+      }
+      // Read strictly before the image: a bad graph is reported whatever the plan; what it says is
+      // printed, since edges decide which room each door serves.
+      const worlds::PlanAnnotations annotations = worlds::ReadPlanAnnotations(annotations_);
+      building = worlds::BuildingModel::FromPlanImage(plan_, annotations, scale_, options);
+      std::printf("%s\n", worlds::AnnotationsSummary(annotations).c_str());
     }
     scenarios::WorldOutputOptions output;
     output.mjcf = mjcf_;
@@ -83,14 +91,24 @@ class WorldBuildCommand : public Command {
     for (std::string item; std::getline(in, item, ',');) f.push_back(item);
     worlds::ObstacleSpec o;
     o.shape = worlds::ObstacleSpec::Shape::kMesh;
+    // Whole fields only ("2x" is not 2), and finite: stod reads "nan" and "inf".
+    const auto number = [](const std::string& text) {
+      size_t used = 0;
+      const double v = std::stod(text, &used);
+      if (used != text.size() || !std::isfinite(v)) throw std::invalid_argument(text);
+      return v;
+    };
     try {
-      if (f.size() < 3 || f.size() > 5) throw std::invalid_argument(spec);
+      if (f.size() < 3 || f.size() > 5 || f[0].empty()) throw std::invalid_argument(spec);
       o.mesh_file = f[0];
-      o.xy_m = {std::stod(f[1]), std::stod(f[2])};
-      if (f.size() > 3) o.yaw_rad = std::stod(f[3]) * M_PI / 180.0;
-      if (f.size() > 4) o.mesh_scale = std::stod(f[4]);
+      o.xy_m = {number(f[1]), number(f[2])};
+      if (f.size() > 3) o.yaw_rad = number(f[3]) * M_PI / 180.0;
+      if (f.size() > 4) o.mesh_scale = number(f[4]);
     } catch (const std::exception&) {
-      throw wf::InputError("--mesh = \"" + spec + "\": expected FILE,x,y[,yaw_deg[,scale]] (metres, degrees)");
+      throw wf::InputError("--mesh = \"" + spec + "\": expected FILE,x,y[,yaw_deg[,scale]] (finite metres, degrees)");
+    }
+    if (!(o.mesh_scale > 0.0)) {
+      throw wf::InputError("--mesh = \"" + spec + "\": scale " + std::to_string(o.mesh_scale) + " must be > 0");
     }
     return o;
   }
