@@ -21,7 +21,25 @@ namespace {
 
 constexpr double kDegToRad = std::numbers::pi / 180.0;
 
-// "x,y,z,yaw,pitch" (metres, degrees).
+// Ranges of the numeric flags. Positions stay within 10 km of the origin: the renderer works in
+// single-precision floats, which resolve about a millimetre there. Pitch spans straight down to straight
+// up (the image x axis stays horizontal, so +-90 is well defined); beyond it the image would be upside
+// down. A field of view below 1 degree or above 170 gives focal lengths that overflow or a fisheye no
+// pinhole model describes.
+constexpr double kMaxPositionM = 1e4;
+constexpr double kMaxYawDeg = 360.0;
+constexpr double kMaxPitchDeg = 90.0;
+constexpr double kMinFovyDeg = 1.0, kMaxFovyDeg = 170.0;
+constexpr int kMaxImageSide = 4096;  // sim::RenderOptions' own limit
+
+std::string Num(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+// "x,y,z,yaw,pitch" (metres, degrees); every value finite and in range, else wf::InputError naming the
+// flag and the value.
 Eigen::Isometry3d ParseCameraPose(const std::string& text) {
   std::vector<double> v;
   std::stringstream in(text);
@@ -35,11 +53,26 @@ Eigen::Isometry3d ParseCameraPose(const std::string& text) {
       break;
     }
   }
-  if (v.size() != 5) {
+  if (v.size() != 5 || text.empty() || text.back() == ',') {
     throw wf::InputError("--camera-pose = \"" + text +
                          "\": expected x,y,z,yaw,pitch (metres, degrees), e.g. 0.5,0,1.6,0,-10");
   }
+  const char* names[5] = {"x", "y", "z", "yaw", "pitch"};
+  const double limits[5] = {kMaxPositionM, kMaxPositionM, kMaxPositionM, kMaxYawDeg, kMaxPitchDeg};
+  for (int i = 0; i < 5; ++i) {
+    if (!(std::isfinite(v[i]) && std::abs(v[i]) <= limits[i])) {
+      throw wf::InputError("--camera-pose = \"" + text + "\": " + names[i] + " = " + Num(v[i]) + ": must be in [" +
+                           Num(-limits[i]) + ", " + Num(limits[i]) + "]" + (i < 3 ? " m" : " degrees"));
+    }
+  }
   return sim::CameraPoseFromYawPitch({v[0], v[1], v[2]}, v[3] * kDegToRad, v[4] * kDegToRad);
+}
+
+void CheckSide(const char* flag, int pixels) {
+  if (pixels < 1 || pixels > kMaxImageSide) {
+    throw wf::InputError(std::string(flag) + " = " + std::to_string(pixels) + ": must be in [1, " +
+                         std::to_string(kMaxImageSide) + "] pixels");
+  }
 }
 
 class RenderCommand : public Command {
@@ -65,13 +98,17 @@ class RenderCommand : public Command {
   }
 
   int Run() override {
+    // Every flag is checked, by its own name, before the world is loaded.
     render_.shadows = !no_shadows_;
+    CheckSide("--width", render_.width);
+    CheckSide("--height", render_.height);
     render_.Validate();
     if (camera_.empty() && pose_.empty()) {
       throw wf::InputError("render: give --camera NAME or --camera-pose x,y,z,yaw,pitch");
     }
-    if (!(fovy_deg_ > 0.0 && fovy_deg_ < 180.0)) {
-      throw wf::InputError("--fovy-deg = " + std::to_string(fovy_deg_) + ": must be in (0, 180)");
+    if (!(fovy_deg_ >= kMinFovyDeg && fovy_deg_ <= kMaxFovyDeg)) {
+      throw wf::InputError("--fovy-deg = " + Num(fovy_deg_) + ": must be in [" + Num(kMinFovyDeg) + ", " +
+                           Num(kMaxFovyDeg) + "] degrees");
     }
     std::optional<Eigen::Isometry3d> T_world_camera;
     if (!pose_.empty()) T_world_camera = ParseCameraPose(pose_);

@@ -1,6 +1,7 @@
 // `wayfinder render` as a user runs it: outputs on success, one-line errors and exit 2 on bad input.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 
 #include <nlohmann/json.hpp>
@@ -72,15 +73,58 @@ TEST(RenderCli, BadInputGivesOneLineErrorsAndExit2) {
 
   ExpectOneLineError(RunWayfinder({"render", "--world", Demo(), "--camera", "corridor", "--width", "0",
                                    "--out", out.string()}),
-                     "render.width = 0: must be in [1, 4096]");
+                     "--width = 0: must be in [1, 4096] pixels");
   ExpectOneLineError(RunWayfinder({"render", "--world", Demo(), "--camera", "corridor", "--height",
                                    "100000", "--out", out.string()}),
-                     "render.height = 100000");
+                     "--height = 100000: must be in [1, 4096] pixels");
   ExpectOneLineError(RunWayfinder({"render", "--world", Demo(), "--camera-pose", "1,2,3", "--out", out.string()}),
                      "--camera-pose = \"1,2,3\": expected x,y,z,yaw,pitch");
 
   // Nothing was written by the failed runs.
   EXPECT_FALSE(std::filesystem::exists(out / "rgb.png"));
+}
+
+// Every numeric flag is finite and in range, checked before the world loads: a NaN pose once rendered
+// and wrote `null` into intrinsics.json.
+TEST(RenderCli, NonFiniteOrOutOfRangeNumbersNameTheFlag) {
+  const auto out = wftest::FreshTempDir("numbers");
+  const auto pose = [&](const std::string& p) {
+    return RunWayfinder({"render", "--world", Demo(), "--camera-pose", p, "--out", out.string()});
+  };
+  ExpectOneLineError(pose("nan,0,1.5,0,0"), "--camera-pose = \"nan,0,1.5,0,0\": x = nan: must be in [-10000, 10000] m");
+  ExpectOneLineError(pose("0,-inf,1.5,0,0"), "y = -inf: must be in [-10000, 10000] m");
+  ExpectOneLineError(pose("0,0,1e300,0,0"), "z = 1e+300: must be in [-10000, 10000] m");
+  ExpectOneLineError(pose("0,0,1.5,NAN,0"), "yaw = nan: must be in [-360, 360] degrees");
+  ExpectOneLineError(pose("0,0,1.5,0,91"), "pitch = 91: must be in [-90, 90] degrees");
+  ExpectOneLineError(pose("0,0,1.5,0,0,"), "expected x,y,z,yaw,pitch");
+  ExpectOneLineError(pose("0,0,1.5x,0,0"), "expected x,y,z,yaw,pitch");
+  for (const char* fovy : {"nan", "inf", "0", "0.5", "175", "-45"}) {
+    const auto r = RunWayfinder({"render", "--world", Demo(), "--camera-pose", "6.45,-1.0,1.5,90,0", "--fovy-deg",
+                                 fovy, "--out", out.string()});
+    EXPECT_EQ(r.exit_code, 2) << fovy << ": " << r.err;
+    EXPECT_NE(r.err.find("--fovy-deg"), std::string::npos) << fovy << ": " << r.err;
+  }
+  ExpectOneLineError(RunWayfinder({"render", "--world", Demo(), "--camera-pose", "6.45,-1.0,1.5,90,0", "--fovy-deg",
+                                   "0.5", "--out", out.string()}),
+                     "--fovy-deg = 0.5: must be in [1, 170] degrees");
+  ExpectOneLineError(RunWayfinder({"render", "--world", Demo(), "--camera", "corridor", "--width", "-3", "--out",
+                                   out.string()}),
+                     "--width = -3: must be in [1, 4096] pixels");
+  EXPECT_FALSE(std::filesystem::exists(out / "intrinsics.json"));
+  // The ends of each range are accepted: straight down from 10 km up a 1-degree view, and every number
+  // in intrinsics.json is finite.
+  const auto edge = RunWayfinder({"render", "--world", Demo(), "--camera-pose", "10000,-10000,10000,-360,-90",
+                                  "--fovy-deg", "1", "--width", "64", "--height", "48", "--out", out.string()});
+  ASSERT_EQ(edge.exit_code, 0) << edge.err;
+  std::ifstream in(out / "intrinsics.json");
+  const nlohmann::json k = nlohmann::json::parse(in);
+  for (const char* key : {"fx", "fy", "cx", "cy", "znear_m", "zfar_m"}) {
+    ASSERT_TRUE(k[key].is_number()) << key << " = " << k[key];
+  }
+  EXPECT_NEAR(k["fy"].get<double>(), 24.0 / std::tan(0.5 * M_PI / 180.0), 1e-6 * k["fy"].get<double>());
+  for (const auto& row : k["T_world_camera"]) {
+    for (const auto& v : row) EXPECT_TRUE(v.is_number()) << k["T_world_camera"];
+  }
 }
 
 TEST(RenderCli, UnwritableOutputFolderFailsBeforeWritingAnything) {
