@@ -1,6 +1,7 @@
 #include "scenarios/trajectory_eval.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <numbers>
 
@@ -35,8 +36,9 @@ void TrajectoryEvalOptions::Validate() const {
   if (!(max_dt_s > 0 && max_dt_s <= 1)) {
     throw wf::InputError("eval.max_dt_s = " + std::to_string(max_dt_s) + ": must be in (0, 1]");
   }
-  if (!(delta_s > 0 && std::isfinite(delta_s))) {
-    throw wf::InputError("eval.delta_s = " + std::to_string(delta_s) + ": must be > 0");
+  if (!(delta_s > 0 && delta_s <= kMaxDeltaS)) {
+    throw wf::InputError("eval.delta_s = " + std::to_string(delta_s) + ": must be in (0, " +
+                         std::to_string(static_cast<int>(kMaxDeltaS)) + "] s");
   }
   if (!(rpe_max_dt_s > 0 && rpe_max_dt_s <= 1)) {
     throw wf::InputError("eval.rpe_max_dt_s = " + std::to_string(rpe_max_dt_s) +
@@ -117,8 +119,12 @@ TrajectoryEvalResult EvaluateTrajectory(const sensors::Trajectory& gt, const sen
 
   std::vector<double> rpe_t, rpe_r;
   const sensors::Timestamp delta = Seconds(options.delta_s);
+  const sensors::Timestamp delta_tolerance = Seconds(options.max_dt_s);
   for (size_t i = 0; i < est.size(); ++i) {
+    // The pose closest to t_i + delta, kept only when it is within max_dt_s of it: past the end of the
+    // log the closest pose is the last one, less than delta after t_i.
     const size_t j = ClosestIndex(est, est[i].t + delta);
+    if (j == i || std::chrono::abs(est[j].t - (est[i].t + delta)) > delta_tolerance) continue;
     const size_t gi = ClosestIndex(gt, est[i].t), gj = ClosestIndex(gt, est[j].t);
     if (AbsSeconds(gt[gi].t, est[i].t) + AbsSeconds(gt[gj].t, est[j].t) > options.rpe_max_dt_s) {
       continue;

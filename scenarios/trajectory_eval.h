@@ -5,9 +5,14 @@
 // max_dt_s, best first, each stamp once), the estimate's positions are aligned to the ground truth's with
 // Horn's closed-form rigid alignment (rotation and translation, no scale), and the statistics are over the
 // residual position errors.
-// RPE: for each estimate pose i, j is the estimate pose closest in time to t_i + delta_s; each is matched
-// to the closest ground-truth pose, pairs whose two matches are together more than rpe_max_dt_s off are
-// skipped; the error is (E_i^-1 E_j)^-1 (G_i^-1 G_j), its translation norm and rotation angle.
+// RPE: for each estimate pose i, j is the estimate pose closest in time to t_i + delta_s, kept only when
+// |t_j - t_i - delta_s| <= max_dt_s (the association window: a pair must be delta_s apart to the same
+// tolerance as a matched pose; near the end of a log there is no such j, so a log of duration D at rate f
+// gives about (D - delta_s) f pairs, not one per pose). Each of i, j is matched to the closest
+// ground-truth pose; pairs whose two matches are together more than rpe_max_dt_s off are skipped. The
+// error is (E_i^-1 E_j)^-1 (G_i^-1 G_j), its translation norm and rotation angle. evaluate_rpe.py only
+// drops j = the last pose, which at 30 Hz keeps pairs up to 1/30 s short of delta_s; max_dt_s (0.02 s
+// by default) keeps every pair of a 30 Hz log whose partner exists (the closest stamp is within 1/60 s).
 #pragma once
 
 #include <Eigen/Geometry>
@@ -16,9 +21,11 @@
 
 namespace scenarios {
 
+constexpr double kMaxDeltaS = 86400.0;  // an RPE delta of more than a day is a typo
+
 struct TrajectoryEvalOptions {
-  double max_dt_s = 0.02;      // ATE association, (0, 1]
-  double delta_s = 1.0;        // RPE time delta, > 0
+  double max_dt_s = 0.02;      // ATE association and RPE delta tolerance, (0, 1]
+  double delta_s = 1.0;        // RPE time delta, (0, kMaxDeltaS]
   double rpe_max_dt_s = 0.01;  // (0, 1]
   void Validate() const;       // throws wf::InputError naming the field
 };

@@ -2,15 +2,23 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
+#include <sstream>
 
 #include <nlohmann/json.hpp>
 
 #include "common/atomic_file.h"
+#include "common/error.h"
 #include "scenarios/cli/command.h"
 #include "scenarios/trajectory_eval.h"
 
 namespace wfcli {
 namespace {
+
+std::string Num(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
 
 nlohmann::json StatsJson(const scenarios::ErrorStats& s) {
   return {{"count", s.count}, {"rmse", s.rmse}, {"mean", s.mean}, {"median", s.median},
@@ -23,14 +31,24 @@ class EvalTrajCommand : public Command {
     app.add_option("--gt", gt_, "ground truth, TUM format (timestamp tx ty tz qx qy qz qw)")
         ->required();
     app.add_option("--est", est_, "estimate, TUM format")->required();
-    app.add_option("--delta", options_.delta_s, "RPE time delta, seconds")->capture_default_str();
-    app.add_option("--max-dt", options_.max_dt_s, "ATE association window, seconds")
+    app.add_option("--delta", options_.delta_s, "RPE time delta, seconds, (0, 86400]")->capture_default_str();
+    app.add_option("--max-dt", options_.max_dt_s,
+                   "association window, seconds, (0, 1]: ATE pairs estimate and ground-truth poses this "
+                   "close; RPE pairs poses delta apart to within it")
         ->capture_default_str();
     app.add_option("--out", out_, "write the results as JSON to this file");
     app.footer("Example: wayfinder eval traj --gt groundtruth.txt --est estimate.txt --out ate.json");
   }
 
   int Run() override {
+    // The flags by their own names first; then the options' own check.
+    if (!(options_.delta_s > 0 && options_.delta_s <= scenarios::kMaxDeltaS)) {
+      throw wf::InputError("--delta = " + Num(options_.delta_s) + ": must be in (0, " + Num(scenarios::kMaxDeltaS) +
+                           "] seconds (the RPE time delta, eval.delta_s)");
+    }
+    if (!(options_.max_dt_s > 0 && options_.max_dt_s <= 1)) {
+      throw wf::InputError("--max-dt = " + Num(options_.max_dt_s) + ": must be in (0, 1] seconds");
+    }
     options_.Validate();
     const sensors::Trajectory gt = sensors::ReadTumTrajectory(gt_);
     const sensors::Trajectory est = sensors::ReadTumTrajectory(est_);

@@ -6,6 +6,8 @@
 #include <fstream>
 #include <random>
 
+#include <nlohmann/json.hpp>
+
 #include "common/error.h"
 #include "sensors/trajectory.h"
 #include "tests/support/test_support.h"
@@ -70,10 +72,37 @@ TEST(TrajectoryEval, ConstantDriftGivesKnownRpe) {
   TrajectoryEvalOptions o;
   o.delta_s = 1.0;
   const auto r = EvaluateTrajectory(gt, est, o);
-  // Pairs near the end have j closer than 1 s (TUM's definition takes the closest stamp).
+  // Every pair is 1 s apart (no shorter pairs at the end of the log), so every error is 5 cm.
+  EXPECT_EQ(r.rpe_trans_m.count, 570u);
+  EXPECT_NEAR(r.rpe_trans_m.min, 0.05, 1e-6);
   EXPECT_NEAR(r.rpe_trans_m.median, 0.05, 1e-6);
   EXPECT_NEAR(r.rpe_trans_m.max, 0.05, 1e-6);
   EXPECT_NEAR(r.rpe_rot_deg.max, 0.0, 1e-6);
+}
+
+// 200 poses at 30 Hz span 6.63 s: pose i has a partner exactly delta later only while i + 30 delta <=
+// 199. Past that the closest pose is the last one, short of delta by more than the max_dt_s tolerance.
+TEST(TrajectoryEval, RpePairsOnlyPosesDeltaApart) {
+  const auto gt = Circle(200, 30);
+  TrajectoryEvalOptions o;
+  o.delta_s = 1.0;
+  EXPECT_EQ(EvaluateTrajectory(gt, gt, o).rpe_trans_m.count, 170u);  // i = 0..169
+  EXPECT_EQ(EvaluateTrajectory(gt, gt, o).rpe_rot_deg.count, 170u);
+  o.delta_s = 0.5;
+  EXPECT_EQ(EvaluateTrajectory(gt, gt, o).rpe_trans_m.count, 185u);  // i = 0..184
+  // 0.51 s is 15.3 frames: the closest partner is 15 frames (0.01 s) off, within max_dt_s = 0.02 s,
+  // and the same 185 poses have one; with a 5 ms tolerance none does.
+  o.delta_s = 0.51;
+  EXPECT_EQ(EvaluateTrajectory(gt, gt, o).rpe_trans_m.count, 185u);
+  o.max_dt_s = 0.005;
+  EXPECT_EQ(EvaluateTrajectory(gt, gt, o).rpe_trans_m.count, 0u);
+  EXPECT_EQ(EvaluateTrajectory(gt, gt, o).matched, 200u);
+  // A delta longer than the log pairs nothing.
+  o = {};
+  o.delta_s = 7.0;
+  EXPECT_EQ(EvaluateTrajectory(gt, gt, o).rpe_trans_m.count, 0u);
+  o.delta_s = 1e9;
+  EXPECT_THROW(EvaluateTrajectory(gt, gt, o), wf::InputError);
 }
 
 TEST(TrajectoryEval, TooFewMatchesIsAnInputError) {
@@ -106,7 +135,26 @@ TEST(TrajectoryEval, CliPrintsTableAndWritesJson) {
                                          (dir / "r.json").string()});
   EXPECT_EQ(res.exit_code, 0) << res.err;
   EXPECT_NE(res.out.find("ATE (m)"), std::string::npos);
-  EXPECT_TRUE(std::filesystem::exists(dir / "r.json"));
+  ASSERT_TRUE(std::filesystem::exists(dir / "r.json"));
+  std::ifstream json_in(dir / "r.json");
+  const nlohmann::json j = nlohmann::json::parse(json_in);
+  EXPECT_EQ(j["matched"], 200);
+  EXPECT_EQ(j["rpe_trans_m"]["count"], 170);  // 6.63 s at 30 Hz, delta 1 s: (6.63 - 1) * 30 + 1 pairs
+  // Non-finite numbers are bad input naming the file and line.
+  for (const char* line : {"100.5 nan 0 0 0 0 0 1", "100.5 0 inf 0 0 0 0 1", "100.5 0 0 1e999 0 0 0 1",
+                           "100.5 0 0 0 0 0 0 -nan", "nan 0 0 0 0 0 0 1"}) {
+    std::ofstream(dir / "nonfinite.txt") << "# timestamp tx ty tz qx qy qz qw\n100.4 0 0 0 0 0 0 1\n" << line << "\n";
+    const auto r = wftest::RunWayfinder(
+        {"eval", "traj", "--gt", (dir / "gt.txt").string(), "--est", (dir / "nonfinite.txt").string()});
+    EXPECT_EQ(r.exit_code, 2) << line;
+    EXPECT_EQ(r.err.rfind("wayfinder: " + (dir / "nonfinite.txt").string() + ":3: ", 0), 0u) << line << ": " << r.err;
+  }
+  for (const char* delta : {"nan", "inf", "0", "-1", "1e9"}) {
+    const auto r = wftest::RunWayfinder({"eval", "traj", "--gt", (dir / "gt.txt").string(), "--est",
+                                         (dir / "est.txt").string(), "--delta", delta});
+    EXPECT_EQ(r.exit_code, 2) << delta;
+    EXPECT_NE(r.err.find("delta_s"), std::string::npos) << delta << ": " << r.err;
+  }
   std::ofstream(dir / "bad.txt") << "1.0 2 3\n";
   const auto bad = wftest::RunWayfinder(
       {"eval", "traj", "--gt", (dir / "bad.txt").string(), "--est", (dir / "est.txt").string()});
