@@ -74,6 +74,16 @@ cv::Mat DrawTrajectory(const ReportInput& in) {
   for (size_t i = 1; i < in.samples.size(); ++i) {
     cv::line(img, px(in.samples[i - 1].xy_m), px(in.samples[i].xy_m), green, std::max(2, thick - 1), cv::LINE_AA);
   }
+  // Where the stack believed the walker was (sensed localisation only): gaps where it was lost.
+  const bool sensed = in.metrics.localization_mode != "oracle";
+  const cv::Scalar magenta(200, 40, 200);
+  if (sensed) {
+    for (size_t i = 1; i < in.samples.size(); ++i) {
+      if (!in.samples[i - 1].estimate_valid || !in.samples[i].estimate_valid) continue;
+      cv::line(img, px(in.samples[i - 1].estimate_m), px(in.samples[i].estimate_m), magenta, std::max(1, thick / 2),
+               cv::LINE_AA);
+    }
+  }
   int step = 0;
   double next_t = 0;
   for (const ReportSample& s : in.samples) {
@@ -120,6 +130,7 @@ cv::Mat DrawTrajectory(const ReportInput& in) {
   item(blue, "parsed route");
   item(orange, "instant goals G0..");
   item(green, "walked (numbers every 5 s)");
+  if (sensed) item(magenta, "believed (" + in.metrics.localization_mode + ")");
   item(red, "obstacles / collisions");
   item(black, "start / goal radius");
   return out;
@@ -138,8 +149,10 @@ void WriteReportHtml(const std::filesystem::path& path, const ReportInput& in, c
        "img{max-width:100%;border:1px solid #ccc}pre{background:#f6f6f6;padding:8px;overflow-x:auto}</style></head><body>\n";
   h << "<h1>" << Escape(in.title) << " <span class=\"" << (m.passed ? "pass\">PASS" : "fail\">FAIL") << "</span></h1>\n";
   h << "<p>Outcome: <b>" << Escape(m.outcome) << "</b>" << (m.completed ? "" : " (run incomplete)")
-    << ". Localisation: <b>" << Escape(m.localization_mode) << "</b> (the stack read the walker's true pose; "
-    << Escape(m.registration) << ").</p>\n";
+    << ". Localisation: <b>" << Escape(m.localization_mode) << "</b> ("
+    << (m.localization_mode == "oracle" ? "the stack read the walker's true pose"
+                                        : "visual odometry from the true start pose; the magenta path is what the stack believed")
+    << "; " << Escape(m.registration) << ").</p>\n";
   for (const std::string& f : m.failed_criteria) h << "<p class=\"fail\">failed: " << Escape(f) << "</p>\n";
   h << "<h2>Metrics</h2><table>\n";
   auto row = [&](const std::string& k, const std::string& v) { h << "<tr><th>" << k << "</th><td>" << Escape(v) << "</td></tr>\n"; };

@@ -2,7 +2,8 @@
 //
 // trajectory.png: the plan image the stack parsed, with the parsed route (blue) and its numbered
 // instant goals (orange), the obstacles (red), start and goal, and the walked path (green) with step
-// numbers every few seconds, in the manner of the paper's figures 8 and 9, plus a legend.
+// numbers every few seconds, in the manner of the paper's figures 8 and 9, plus a legend; with a sensed
+// localisation mode (not oracle) also the path the stack believed (magenta) beside the true one.
 // report.html: self-contained (images as base64 data URIs, voice messages as <audio> data URIs), the
 // metrics table, the event log and a plot of distance to route and heading error over time. Opens in
 // a browser with no server.
@@ -30,6 +31,8 @@ struct ReportSample {
   Eigen::Vector2d xy_m = Eigen::Vector2d::Zero();
   double route_distance_m = 0;
   double cue_error_deg = 0;  // cue heading minus body heading
+  Eigen::Vector2d estimate_m = Eigen::Vector2d::Zero();  // where the stack believed the walker was
+  bool estimate_valid = false;
 };
 
 struct ReportInput {

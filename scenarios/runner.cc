@@ -20,6 +20,7 @@
 #include "common/folder_lock.h"
 #include "navstack/door_sign.h"
 #include "navstack/localization.h"
+#include "navstack/localization/vo_localizer.h"
 #include "navstack/navigator.h"
 #include "navstack/plan_parser.h"
 #include "scenarios/espeak_speech.h"
@@ -674,7 +675,7 @@ Metrics RunPrepared(const Scenario& sc, const RunOptions& ro, const Prepared& p,
   m.width = width;
   m.height = height;
   m.rate_hz = sc.rate_hz;
-  m.localization_mode = "oracle";
+  m.localization_mode = sc.localization;
   m.sensor_model = sc.sensor_model;
   m.recording = sc.save_frames;
   char reg[200];
@@ -691,7 +692,10 @@ Metrics RunPrepared(const Scenario& sc, const RunOptions& ro, const Prepared& p,
     events.flush();
   };
   log(0, "world", p.world_source + (p.cached ? " (cached: " : " (built: ") + p.world_xml.string() + ")");
-  log(0, "localization", "mode oracle: the stack reads the walker's true pose from the sim pose sensor");
+  log(0, "localization", sc.localization == "vo"
+                             ? "mode vo: visual odometry (ours) on the waist RGB-D stream alone, started from the true "
+                               "start pose"
+                             : "mode oracle: the stack reads the walker's true pose from the sim pose sensor");
   log(0, "registration", m.registration);
 
   // The stack parses the plan image into its own schema.
@@ -750,7 +754,14 @@ Metrics RunPrepared(const Scenario& sc, const RunOptions& ro, const Prepared& p,
   mj_forward(model.get(), data.get());
   sim::SimBelt belt(avatar);
   sim::SimPoseSensor pose_sensor(avatar);
-  navstack::OracleLocalizer localizer(pose_sensor);
+  // The stack's localisation: the sim's truth (oracle), or visual odometry started from the true start.
+  std::unique_ptr<navstack::Localizer> localizer;
+  if (sc.localization == "vo") {
+    localizer = std::make_unique<navstack::VoLocalizer>(navstack::CreateVisualOdometry(navstack::VoMethod::kWayfinder),
+                                                        avatar.pose().T_world_waist_camera);
+  } else {
+    localizer = std::make_unique<navstack::OracleLocalizer>(pose_sensor);
+  }
   belt_model::CuePolicyOptions copts;
   copts.encoding = sc.belt_policy == "funnelled" ? belt_model::CueEncoding::kFunnelled : belt_model::CueEncoding::kNearestMotor;
   copts.deadband_deg = sc.deadband_deg;
@@ -806,7 +817,7 @@ Metrics RunPrepared(const Scenario& sc, const RunOptions& ro, const Prepared& p,
   if (!speech.error().empty()) log(0, "voice", speech.error() + ": messages are logged without audio");
   navstack::NavigatorOptions nopts;
   nopts.guidance.body_radius_m = kBodyRadiusM;
-  navstack::Navigator nav(schema, registration, source, localizer, belt, policy, speech, nopts);
+  navstack::Navigator nav(schema, registration, source, *localizer, belt, policy, speech, nopts);
 
   auto flush_events = [&]() {
     for (const navstack::TimedEvent& e : nav.TakeEvents()) {
@@ -925,7 +936,8 @@ Metrics RunPrepared(const Scenario& sc, const RunOptions& ro, const Prepared& p,
         route_dist.push_back(rd);
         walked.push_back(truth.position_m);
         const double t_s = Seconds(now);
-        samples.push_back({t_s, truth.position_m, rd, navstack::WrapAngle(step->guidance.cue_heading_rad - truth.heading_rad) / kDeg});
+        samples.push_back({t_s, truth.position_m, rd, navstack::WrapAngle(step->guidance.cue_heading_rad - truth.heading_rad) / kDeg,
+                           step->estimate.position_m, step->estimate.valid});
         char line[512];
         std::snprintf(line, sizeof(line), "%.4f,%.4f,%.4f,%.2f,%.4f,%.4f,%.2f,%s,%.2f,%.2f,%d,%d,%d,%.3f,%.3f\n", t_s,
                       truth.position_m.x(), truth.position_m.y(), truth.heading_rad / kDeg, step->estimate.position_m.x(),
