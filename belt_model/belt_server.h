@@ -41,8 +41,8 @@ struct BeltServerOptions {
   // wake-up latency the motors are off well within the 500 ms the safety rule demands.
   std::chrono::milliseconds heartbeat_timeout{400};
   // A client must finish hello (and auth) within this of being accepted, [50, 1000] ms. Two round
-  // trips and one HMAC take about a millisecond on a LAN; the bound keeps a silent connection from
-  // holding the single-client belt for longer than a blink.
+  // trips and one HMAC take a few milliseconds over loopback; the bound keeps a silent connection
+  // from holding the single-client belt for longer than a blink.
   std::chrono::milliseconds handshake_timeout{200};
   // Failed handshakes allowed per source address (any connection that ends before it is authenticated:
   // wrong MAC, bad or unexpected frames, timeout, hang-up); further attempts are refused at accept.
