@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <vector>
 
 #include <opencv2/imgcodecs.hpp>
@@ -16,15 +17,19 @@ namespace sensors {
 
 namespace {
 
+struct PngHeader {
+  uint32_t width = 0, height = 0;
+  int bit_depth = 0, colour_type = 0;
+};
+
 /* The PNG header, read before anything is decoded so that a file claiming a huge image costs nothing:
    8 signature bytes, then the IHDR chunk (length 13, "IHDR", width and height big-endian, bit depth,
-   colour type). libpng checks the rest. */
-void CheckDepthPngHeader(std::span<const unsigned char> bytes, const std::string& source) {
+   colour type). libpng checks the rest. std::nullopt when the bytes are not a PNG at all. */
+std::optional<PngHeader> ReadPngHeader(std::span<const unsigned char> bytes,
+                                       const std::string& source) {
   static constexpr unsigned char kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
   static constexpr unsigned char kIhdr[8] = {0, 0, 0, 13, 'I', 'H', 'D', 'R'};
-  if (bytes.size() < 8 || !std::equal(kSignature, kSignature + 8, bytes.begin())) {
-    throw wf::InputError(source + ": not a PNG image");
-  }
+  if (bytes.size() < 8 || !std::equal(kSignature, kSignature + 8, bytes.begin())) return std::nullopt;
   if (bytes.size() < 26 || !std::equal(kIhdr, kIhdr + 8, bytes.begin() + 8)) {
     throw wf::InputError(source + ": not a readable PNG (no IHDR header)");
   }
@@ -32,26 +37,30 @@ void CheckDepthPngHeader(std::span<const unsigned char> bytes, const std::string
     return uint32_t{bytes[at]} << 24 | uint32_t{bytes[at + 1]} << 16 | uint32_t{bytes[at + 2]} << 8 |
            uint32_t{bytes[at + 3]};
   };
-  const uint32_t width = be32(16), height = be32(20);
-  const int bit_depth = bytes[24], colour_type = bytes[25];
-  if (width < 1 || height < 1 || width > kMaxDepthImageSide || height > kMaxDepthImageSide) {
-    throw wf::InputError(source + ": PNG header says " + std::to_string(width) + "x" +
-                         std::to_string(height) + " pixels: a depth image may have 1 to " +
-                         std::to_string(kMaxDepthImageSide) + " pixels a side");
+  return PngHeader{be32(16), be32(20), bytes[24], bytes[25]};
+}
+
+void CheckImageSize(const PngHeader& h, const std::string& source, const char* what) {
+  if (h.width < 1 || h.height < 1 || h.width > kMaxImageSide || h.height > kMaxImageSide) {
+    throw wf::InputError(source + ": PNG header says " + std::to_string(h.width) + "x" +
+                         std::to_string(h.height) + " pixels: " + what + " may have 1 to " +
+                         std::to_string(kMaxImageSide) + " pixels a side");
   }
-  if (bit_depth != 16 || colour_type != 0) {
-    const char* kind = colour_type == 0   ? "greyscale"
-                       : colour_type == 2 ? "RGB"
-                       : colour_type == 3 ? "palette"
-                       : colour_type == 4 ? "greyscale with alpha"
-                       : colour_type == 6 ? "RGB with alpha"
-                                          : "unknown colour type";
-    throw wf::InputError(source + ": PNG is " + std::to_string(bit_depth) + "-bit " + kind +
-                         ": a depth image must be 16-bit greyscale");
-  }
-  // cv::Mat takes the byte count as an int; a real 8192 x 8192 depth PNG is well under this.
+}
+
+// cv::imdecode with its exceptions (OpenCV's own size limit, decoder failures) as bad input.
+cv::Mat Decode(std::span<const unsigned char> bytes, int flags, const std::string& source) {
+  // cv::Mat takes the byte count as an int; a real 8192 x 8192 image file is well under this.
   if (bytes.size() > static_cast<size_t>(std::numeric_limits<int>::max())) {
     throw wf::InputError(source + ": file of " + std::to_string(bytes.size()) + " bytes is too large");
+  }
+  // imdecode takes a non-const Mat header but only reads it.
+  const cv::Mat buffer(1, static_cast<int>(bytes.size()), CV_8UC1,
+                       const_cast<unsigned char*>(bytes.data()));
+  try {
+    return bytes.empty() ? cv::Mat() : cv::imdecode(buffer, flags);
+  } catch (const cv::Exception& e) {
+    throw wf::InputError(source + ": cannot decode the image (" + e.err + ")");
   }
 }
 
@@ -107,20 +116,24 @@ cv::Mat ReadDepthPng(const std::filesystem::path& path, DepthScale scale) {
 
 cv::Mat DecodeDepthPng(std::span<const unsigned char> bytes, DepthScale scale,
                        const std::string& source) {
-  CheckDepthPngHeader(bytes, source);
-  // imdecode takes a non-const Mat header but only reads it.
-  const cv::Mat buffer(1, static_cast<int>(bytes.size()), CV_8UC1,
-                       const_cast<unsigned char*>(bytes.data()));
-  cv::Mat units;
-  try {
-    units = cv::imdecode(buffer, cv::IMREAD_UNCHANGED);
-  } catch (const cv::Exception& e) {
-    throw wf::InputError(source + ": cannot decode the PNG (" + e.err + ")");
+  const std::optional<PngHeader> header = ReadPngHeader(bytes, source);
+  if (!header) throw wf::InputError(source + ": not a PNG image");
+  CheckImageSize(*header, source, "a depth image");
+  if (header->bit_depth != 16 || header->colour_type != 0) {
+    const int c = header->colour_type;
+    const char* kind = c == 0   ? "greyscale"
+                       : c == 2 ? "RGB"
+                       : c == 3 ? "palette"
+                       : c == 4 ? "greyscale with alpha"
+                       : c == 6 ? "RGB with alpha"
+                                : "unknown colour type";
+    throw wf::InputError(source + ": PNG is " + std::to_string(header->bit_depth) + "-bit " + kind +
+                         ": a depth image must be 16-bit greyscale");
   }
+  const cv::Mat units = Decode(bytes, cv::IMREAD_UNCHANGED, source);
   if (units.empty()) throw wf::InputError(source + ": not a readable PNG (truncated or corrupt)");
   if (units.type() != CV_16UC1) {
-    throw wf::InputError(source +
-                         ": depth image must be 16-bit single-channel, got type " +
+    throw wf::InputError(source + ": depth image must be 16-bit single-channel, got type " +
                          cv::typeToString(units.type()));
   }
   return UnitsToDepth(units, scale);
@@ -160,8 +173,18 @@ cv::Mat ReadRgbImage(const std::filesystem::path& path) {
   if (!std::filesystem::is_regular_file(path)) {
     throw wf::InputError(path.string() + ": image not found");
   }
-  const cv::Mat bgr = cv::imread(path.string(), cv::IMREAD_COLOR);
-  if (bgr.empty()) throw wf::InputError(path.string() + ": not a readable image");
+  const std::string bytes = wf::ReadWholeFile(path);
+  return DecodeRgbImage(
+      std::span<const unsigned char>(reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size()),
+      path.string());
+}
+
+cv::Mat DecodeRgbImage(std::span<const unsigned char> bytes, const std::string& source) {
+  if (const std::optional<PngHeader> header = ReadPngHeader(bytes, source)) {
+    CheckImageSize(*header, source, "an image");
+  }
+  const cv::Mat bgr = Decode(bytes, cv::IMREAD_COLOR, source);
+  if (bgr.empty()) throw wf::InputError(source + ": not a readable image");
   cv::Mat rgb;
   cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
   return rgb;

@@ -6,6 +6,7 @@
 // false reading is made up.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <span>
 #include <string>
@@ -27,12 +28,12 @@ cv::Mat UnitsToDepth(const cv::Mat& depth_units, DepthScale scale);
 
 // Writes a 16-bit PNG atomically. Throws wf::InputError naming the path on failure.
 void WriteDepthPng(const std::filesystem::path& path, const cv::Mat& depth_m, DepthScale scale);
-// The most pixels a side that a depth image read may have: the header is checked before decoding, so
-// a file claiming a huge image is refused without allocating it.
-constexpr int kMaxDepthImageSide = 8192;
+// The most pixels a side that an image read here may have: a PNG's header is checked before decoding,
+// so a file claiming a huge image is refused without allocating it.
+constexpr uint32_t kMaxImageSide = 8192;
 
 // Reads a 16-bit greyscale PNG. Throws wf::InputError naming the path when the file is missing,
-// unreadable, not a PNG, not 16-bit greyscale, or larger than kMaxDepthImageSide a side.
+// unreadable, not a PNG, not 16-bit greyscale, or larger than kMaxImageSide a side.
 cv::Mat ReadDepthPng(const std::filesystem::path& path, DepthScale scale);
 // The same from the file's bytes; messages name `source`.
 cv::Mat DecodeDepthPng(std::span<const unsigned char> bytes, DepthScale scale,
@@ -46,8 +47,12 @@ void WriteDepthPreviewPng(const std::filesystem::path& path, const cv::Mat& dept
 
 // Writes an 8-bit RGB (R, G, B channel order) image as PNG atomically.
 void WriteRgbPng(const std::filesystem::path& path, const cv::Mat& rgb);
-// Reads a colour image as CV_8UC3 R, G, B. Throws wf::InputError naming the path when unreadable.
+// Reads a colour image (PNG, JPEG, any format OpenCV reads) as CV_8UC3 R, G, B. Throws wf::InputError
+// naming the path when unreadable or, for a PNG, larger than kMaxImageSide a side (other formats are
+// held to OpenCV's own limit, 2^30 pixels).
 cv::Mat ReadRgbImage(const std::filesystem::path& path);
+// The same from the file's bytes; messages name `source`.
+cv::Mat DecodeRgbImage(std::span<const unsigned char> bytes, const std::string& source);
 
 // Encodes `image` in the format of `path`'s extension (.png, .jpg, ...) and writes it atomically.
 void WriteImageAtomically(const std::filesystem::path& path, const cv::Mat& image);

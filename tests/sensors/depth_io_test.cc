@@ -160,5 +160,33 @@ TEST(DepthIo, OnlySixteenBitGreyPngIsDepth) {
   EXPECT_FLOAT_EQ(d.at<float>(2, 1), 1.0f);
 }
 
+// The colour reader had the same faults as the depth reader (cv::Exception for 100000 x 100000, 1.8 GB
+// for 30000 x 30000): a PNG's header is checked the same way; TUM logs read their RGB with it.
+TEST(DepthIo, ColourReaderRefusesHugeClaimedSizeNamingTheFile) {
+  const auto dir = wftest::FreshTempDir("huge_rgb");
+  std::ofstream(dir / "huge.png", std::ios::binary)
+      .write(reinterpret_cast<const char*>(kPng100000), sizeof kPng100000);
+  try {
+    ReadRgbImage(dir / "huge.png");
+    FAIL();
+  } catch (const wf::InputError& e) {
+    EXPECT_EQ(std::string(e.what()), (dir / "huge.png").string() +
+                                         ": PNG header says 100000x100000 pixels: an image may have "
+                                         "1 to 8192 pixels a side");
+  }
+  try {
+    DecodeRgbImage(kPng30000, "c.png");
+    FAIL();
+  } catch (const wf::InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "c.png: PNG header says 30000x30000 pixels: an image may have 1 to 8192 pixels a side");
+  }
+  std::vector<unsigned char> png;
+  cv::imencode(".png", cv::Mat(2, 3, CV_8UC3, cv::Scalar(1, 2, 3)), png);  // B, G, R
+  const cv::Mat rgb = DecodeRgbImage(png, "ok.png");
+  ASSERT_EQ(rgb.type(), CV_8UC3);
+  EXPECT_EQ(rgb.at<cv::Vec3b>(1, 2), cv::Vec3b(3, 2, 1));
+}
+
 }  // namespace
 }  // namespace sensors

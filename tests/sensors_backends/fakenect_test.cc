@@ -170,5 +170,19 @@ TEST_F(FakenectBadInput, CameraFileErrorsNameTheFileLineAndField) {
   }
 }
 
+// Found by fuzz/tum and fuzz/fakenect_index: a unix time of 11 whole digits overflowed int64
+// nanoseconds (undefined behaviour) instead of being bad input.
+TEST(FakenectIndex, UnixTimeBeyondInt64NanosecondsIsBadInput) {
+  std::istringstream in("r-1700000000.000000-0.ppm\nd-99999999999.000000-0.pgm\n");
+  try {
+    ReadFakenectIndex(in, "INDEX.txt");
+    FAIL();
+  } catch (const wf::InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "INDEX.txt:2: timestamp \"99999999999.000000\" is out of range: at most "
+              "9223372036.854775807 s");
+  }
+}
+
 }  // namespace
 }  // namespace sensors

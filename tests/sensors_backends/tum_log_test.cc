@@ -227,5 +227,11 @@ TEST_F(TumBadInput, InvalidIntrinsicsNameTheFileLineAndField) {
   }
 }
 
+// Found by fuzz/tum: a stamp of 11 whole digits overflowed int64 nanoseconds (undefined behaviour).
+TEST_F(TumBadInput, StampBeyondInt64NanosecondsIsBadInput) {
+  WriteText(dir_ / "rgb.txt", "# rgb\n99999999999.999999999 rgb/a.png\n");
+  ExpectError({"rgb.txt:2: timestamp \"99999999999.999999999\" is out of range"});
+}
+
 }  // namespace
 }  // namespace sensors
