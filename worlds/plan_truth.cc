@@ -1,5 +1,6 @@
 #include "worlds/plan_truth.h"
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 
@@ -172,10 +173,13 @@ std::string PlanTruthToJson(const PlanTruth& t) {
 PlanTruth PlanTruthFromJson(const std::string& text, const std::string& source_name) {
   const wf::StrictJson rd(source_name);
   json j;
+  // Any nlohmann exception: a number too large for a double is out_of_range, not a parse_error.
   try {
     j = json::parse(text);
-  } catch (const json::parse_error& e) {
-    throw wf::InputError(source_name + ": not valid JSON: " + e.what());
+  } catch (const json::exception& e) {
+    std::string what = e.what();
+    std::replace(what.begin(), what.end(), '\n', ' ');
+    throw wf::InputError(source_name + ": not valid JSON: " + what);
   }
   rd.Keys(j, "",
                {"image", "scale_m_per_px", "layout", "wall_style", "seed", "walls", "doors", "rooms",

@@ -287,4 +287,15 @@ TEST(WorldCli, MeshAndScaleFlagsAreFinite) {
   }
 }
 
+// A number too large for a double is nlohmann's out_of_range, not a parse_error: it once escaped the
+// plan truth reader and exited 3 ("unexpected error"). Found by fuzz/plan_truth.
+TEST(WorldCli, PlanTruthWithAnOverflowingNumberIsBadInput) {
+  const Inputs in = WriteInputs("cli_truth_overflow");
+  const auto bad = in.dir / "overflow.json";
+  std::ofstream(bad) << R"({"image": {"width": 1e999, "height": 10}})";
+  ExpectOneLineError(RunWayfinder({"world", "build", "--plan", in.plan.string(), "--truth", bad.string(), "--out",
+                                   (in.dir / "out").string()}),
+                     bad.string() + ": not valid JSON: [json.exception.out_of_range.406] number overflow");
+}
+
 }  // namespace
