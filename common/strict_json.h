@@ -4,6 +4,8 @@
 // expected an integer". Header-only: nlohmann/json and Eigen are header-only too.
 #pragma once
 
+#include <cstdint>
+#include <limits>
 #include <optional>
 #include <set>
 #include <string>
@@ -50,8 +52,13 @@ class StrictJson {
     if (!v.is_number()) Fail(path, "expected a number");
     return v.get<double>();
   }
+  // An integer that fits an int (a larger one would wrap silently in get<int>()).
   int Int(const json& v, const std::string& path) const {
     if (!v.is_number_integer()) Fail(path, "expected an integer");
+    const bool fits = v.is_number_unsigned() ? v.get<uint64_t>() <= static_cast<uint64_t>(std::numeric_limits<int>::max())
+                                             : v.get<int64_t>() >= std::numeric_limits<int>::min() &&
+                                                   v.get<int64_t>() <= std::numeric_limits<int>::max();
+    if (!fits) Fail(path, "expected an integer in [-2147483648, 2147483647]");
     return v.get<int>();
   }
   bool Bool(const json& v, const std::string& path) const {
