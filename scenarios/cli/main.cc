@@ -1,6 +1,7 @@
 // `wayfinder`: one executable, git-style subcommands. See command.h for how they are declared.
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <map>
 #include <sstream>
@@ -42,7 +43,6 @@ int main(int argc, char** argv) {
                "simulator that tests it."};
   app.set_version_flag("--version", std::string("wayfinder ") + WAYFINDER_VERSION);
   app.require_subcommand(1);
-  app.failure_message(CLI::FailureMessage::help);
 
   // Groups first (sorted by path, so "world" precedes "world generate"), then leaf commands.
   std::vector<const CommandSpec*> specs;
@@ -78,8 +78,22 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int status = app.exit(e);
-    return status == 0 ? 0 : 2;
+    // --help and --version print as CLI11 formats them; a bad flag or value is one line naming it.
+    if (e.get_exit_code() == 0) return app.exit(e);
+    if (argc == 1) {  // a bare `wayfinder`: the list of subcommands
+      std::fprintf(stderr, "%s", app.help().c_str());
+      return 2;
+    }
+    std::string what = e.what();
+    std::replace(what.begin(), what.end(), '\n', ' ');
+    std::string command = "wayfinder";
+    for (const CLI::App* sub = &app; sub;) {
+      const std::vector<const CLI::App*> parsed = sub->get_subcommands([](const CLI::App* a) { return a->parsed(); });
+      sub = parsed.empty() ? nullptr : parsed.front();
+      if (sub) command += " " + sub->get_name();
+    }
+    std::fprintf(stderr, "wayfinder: %s (see %s --help)\n", what.c_str(), command.c_str());
+    return 2;
   }
   try {
     for (auto& [sub, command] : commands) {
