@@ -60,24 +60,71 @@ function(wayfinder_fuzz_target)
   add_custom_target(${ARG_NAME} ALL DEPENDS "${out}")
 endfunction()
 
-# wayfinder_fuzz_test(NAME n FUZZER path SEEDS dir MAX_LEN bytes FIXTURE f): the ctest (label fuzz) that
-# runs a fuzz target for 5 s from a fixed -seed on a fresh working corpus beside the seed folder `dir`
-# (which the fixture `f` writes), with a 1 GiB memory limit and 5 s per input.
-function(wayfinder_fuzz_test)
-  cmake_parse_arguments(ARG "" "NAME;FUZZER;SEEDS;MAX_LEN;FIXTURE" "" ${ARGN})
-  set(work "${ARG_SEEDS}_work")
-  add_test(NAME ${ARG_NAME}
-    COMMAND sh -c "rm -rf '${work}' && mkdir -p '${work}' && exec '${ARG_FUZZER}' -seed=1 -max_total_time=5 -max_len=${ARG_MAX_LEN} -timeout=5 -rss_limit_mb=1024 -print_final_stats=1 '${work}' '${ARG_SEEDS}'")
-  set_tests_properties(${ARG_NAME} PROPERTIES
-    LABELS fuzz FIXTURES_REQUIRED ${ARG_FIXTURE} TIMEOUT 120)
-endfunction()
+# wayfinder_fuzz_topic(NAME n SOURCES a.cc ... [INCLUDES ...] [LINK_FLAGS ...] [COMPILE_FLAGS ...]
+#                      MAX_LEN bytes [SECONDS s] [RUNS n]
+#                      {SEED_WRITER make_seeds.cc [SEED_WRITER_LIBS ...] [SEED_WRITER_ARGS ...]
+#                       | SEED_COPY glob | SEED_DIR dir})
+# is one topic folder: the fuzz target <n>_fuzz (wayfinder_fuzz_target, the first four arguments) and
+# its ctests, label fuzz. fuzz.<n> runs the target for SECONDS (5) from the fixed -seed=1, or until
+# RUNS inputs when given, on a fresh working corpus (build/fuzz/<n>/corpus) plus the seed folder, with
+# inputs up to MAX_LEN bytes, a 1 GiB memory limit and 5 s per input. The seeds come from one of:
+#   SEED_WRITER: the program <n>_fuzz_seeds built from that source (with fuzz/seed_writer.h, linking
+#     SEED_WRITER_LIBS), which the fixture test fuzz.<n>_seeds runs as `<n>_fuzz_seeds SEEDS
+#     SEED_WRITER_ARGS...` to write build/fuzz/<n>/seeds;
+#   SEED_COPY: the fixture test fuzz.<n>_seeds copies the files matching the shell glob there instead;
+#   SEED_DIR: a checked-in folder, used as it is (no fixture).
+# Without clang with libFuzzer, fuzz.<n> is a stand-in that skips (exit 77) with a message.
+function(wayfinder_fuzz_topic)
+  cmake_parse_arguments(ARG "" "NAME;MAX_LEN;SECONDS;RUNS;SEED_WRITER;SEED_COPY;SEED_DIR"
+                        "SOURCES;INCLUDES;LINK_FLAGS;COMPILE_FLAGS;SEED_WRITER_LIBS;SEED_WRITER_ARGS"
+                        ${ARGN})
+  set(test "fuzz.${ARG_NAME}")
+  set(fuzzer "${ARG_NAME}_fuzz")
+  wayfinder_fuzz_target(NAME ${fuzzer} SOURCES ${ARG_SOURCES} INCLUDES ${ARG_INCLUDES}
+                        LINK_FLAGS ${ARG_LINK_FLAGS} COMPILE_FLAGS ${ARG_COMPILE_FLAGS})
+  if(NOT WAYFINDER_FUZZ_AVAILABLE)
+    add_test(NAME ${test}
+             COMMAND sh -c "echo 'clang++ with libFuzzer (clang, libclang-rt-14-dev) not found: skipping ${test}'; exit 77")
+    set_tests_properties(${test} PROPERTIES SKIP_RETURN_CODE 77 LABELS fuzz)
+    return()
+  endif()
 
-# wayfinder_fuzz_skip_test(NAME n): the stand-in ctest when fuzzing is unavailable.
-function(wayfinder_fuzz_skip_test)
-  cmake_parse_arguments(ARG "" "NAME" "" ${ARGN})
-  add_test(NAME ${ARG_NAME}
-           COMMAND sh -c "echo 'clang++ with libFuzzer (clang, libclang-rt-14-dev) not found: skipping ${ARG_NAME}'; exit 77")
-  set_tests_properties(${ARG_NAME} PROPERTIES SKIP_RETURN_CODE 77 LABELS fuzz)
+  set(fixture "${fuzzer}_seeds")
+  set(seeds "${CMAKE_CURRENT_BINARY_DIR}/seeds")
+  if(ARG_SEED_WRITER)
+    add_executable(${fixture} ${ARG_SEED_WRITER})
+    target_include_directories(${fixture} PRIVATE "${PROJECT_SOURCE_DIR}")
+    target_link_libraries(${fixture} PRIVATE ${ARG_SEED_WRITER_LIBS})
+    target_compile_options(${fixture} PRIVATE -Wall -Wextra)
+    add_test(NAME ${test}_seeds COMMAND ${fixture} "${seeds}" ${ARG_SEED_WRITER_ARGS})
+  elseif(ARG_SEED_COPY)
+    add_test(NAME ${test}_seeds
+             COMMAND sh -c "rm -rf '${seeds}' && mkdir -p '${seeds}' && cp ${ARG_SEED_COPY} '${seeds}'/")
+  elseif(ARG_SEED_DIR)
+    set(seeds "${ARG_SEED_DIR}")
+    set(fixture "")
+  else()
+    message(FATAL_ERROR "wayfinder_fuzz_topic(${ARG_NAME}): give SEED_WRITER, SEED_COPY or SEED_DIR")
+  endif()
+  if(fixture)
+    set_tests_properties(${test}_seeds PROPERTIES LABELS fuzz FIXTURES_SETUP ${fixture})
+  endif()
+
+  if(NOT ARG_SECONDS)
+    set(ARG_SECONDS 5)
+  endif()
+  set(runs "")
+  if(ARG_RUNS)
+    set(runs "-runs=${ARG_RUNS} ")
+  endif()
+  # A fresh working corpus each run (fixed -seed): new inputs go there, the seeds stay as they are.
+  set(work "${CMAKE_CURRENT_BINARY_DIR}/corpus")
+  add_test(NAME ${test}
+    COMMAND sh -c "rm -rf '${work}' && mkdir -p '${work}' && exec '${WAYFINDER_FUZZ_${fuzzer}}' -seed=1 -max_total_time=${ARG_SECONDS} ${runs}-max_len=${ARG_MAX_LEN} -timeout=5 -rss_limit_mb=1024 -print_final_stats=1 '${work}' '${seeds}'")
+  set_tests_properties(${test} PROPERTIES LABELS fuzz TIMEOUT 120)
+  if(fixture)
+    set_tests_properties(${test} PROPERTIES FIXTURES_REQUIRED ${fixture})
+  endif()
 endfunction()
 
 # Header folders of the system libraries the parsers include, for INCLUDES (OpenCV's are in

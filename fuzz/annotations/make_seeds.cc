@@ -2,24 +2,14 @@
 // the reader (door by edge, by name, none; verbatim repeats; scale; each kind of bad field), and copies
 // the *.json graphs of a data folder when one is given and exists (../shared/data/floorplans_cmuq; its
 // files are never committed). Usage: make_seeds DIR [DATA_DIR]
-#include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <string>
 #include <vector>
 
+#include "fuzz/seed_writer.h"
+
 int main(int argc, char** argv) {
-  if (argc != 2 && argc != 3) {
-    std::fprintf(stderr, "usage: %s DIR [DATA_DIR]\n", argv[0]);
-    return 2;
-  }
-  const std::filesystem::path dir = argv[1];
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  int n = 0;
-  const auto write = [&](const std::string& text) {
-    std::ofstream(dir / ("seed_" + std::to_string(n++) + ".json"), std::ios::binary) << text;
-  };
+  fuzz::SeedWriter seeds(argc, argv, "DATA_DIR");
   const std::string nodes =
       R"("nodes":[{"id":1,"name":"601","x":100,"y":150},{"id":2,"name":"602","x":300.5,"y":150},)"
       R"({"id":3,"name":"601_door","x":200,"y":150},{"id":3,"name":"601_door","x":200,"y":150},)"
@@ -32,7 +22,7 @@ int main(int argc, char** argv) {
       R"({"nodes":[{"id":0,"name":"hallway","x":0,"y":0}],"edges":[]})",
       R"({"edges":[{"id_2":2,"id_1":1}],"nodes":[{"y":5,"x":4,"name":"1_door","id":1},{"y":1,"x":2,"name":"1","id":2}]})",
   };
-  for (const std::string& g : good) write(g);
+  for (const std::string& g : good) seeds.Write(g, ".json");
   const std::vector<std::string> bad = {
       "{" + nodes + R"(,"edges":"garbage"})",
       "{" + nodes + R"(,"edges":[{"id_1":3,"id_2":999}]})",
@@ -49,12 +39,13 @@ int main(int argc, char** argv) {
       "[]",
       "{\"nodes\":[{\"id\":1,\"name\":\"\xff\",\"x\":1,\"y\":2}],\"edges\":[]}",
   };
-  for (const std::string& g : bad) write(g);
-  if (argc == 3 && std::filesystem::is_directory(argv[2])) {
-    for (const auto& e : std::filesystem::directory_iterator(argv[2])) {
-      if (e.path().extension() == ".json") std::filesystem::copy_file(e.path(), dir / ("data_" + e.path().filename().string()));
+  for (const std::string& g : bad) seeds.Write(g, ".json");
+  if (seeds.data_dir()) {
+    for (const auto& e : std::filesystem::directory_iterator(*seeds.data_dir())) {
+      if (e.path().extension() == ".json") {
+        std::filesystem::copy_file(e.path(), seeds.dir() / ("data_" + e.path().filename().string()));
+      }
     }
   }
-  std::printf("wrote %d generated seeds to %s\n", n, dir.c_str());
-  return 0;
+  return seeds.Finish();
 }

@@ -2,29 +2,21 @@
 // (NetworkBelt) encodes them, each after the flags byte: a full session with the right MAC (then a
 // command and a heartbeat), wrong MACs, a replayed MAC for another nonce, wrong versions, frames out
 // of order, and broken frames. Usage: make_seeds DIR
-#include <cstdio>
-#include <filesystem>
-#include <fstream>
+#include <cstdint>
 #include <string>
 #include <vector>
 
 #include "belt_model/belt_auth.h"
 #include "belt_model/belt_protocol.h"
 #include "fuzz/belt_handshake/handshake_fuzz_fixture.h"
+#include "fuzz/seed_writer.h"
 
 using namespace belt_model;
 using namespace belt_model::protocol;
 using namespace belt_handshake_fuzz;
 
 int main(int argc, char** argv) {
-  if (argc != 2) {
-    std::fprintf(stderr, "usage: %s DIR\n", argv[0]);
-    return 2;
-  }
-  const std::filesystem::path dir = argv[1];
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  int n = 0;
+  fuzz::SeedWriter seeds(argc, argv);
   auto write = [&](uint8_t flags, const std::vector<Payload>& frames, bool truncate_last = false) {
     std::vector<uint8_t> bytes = {flags};
     uint32_t sequence = 1;
@@ -33,8 +25,7 @@ int main(int argc, char** argv) {
       bytes.insert(bytes.end(), f.begin(), f.end());
     }
     if (truncate_last) bytes.resize(bytes.size() - 3);
-    std::ofstream(dir / ("seed_" + std::to_string(n++)), std::ios::binary)
-        .write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+    seeds.Write(bytes);
   };
 
   Hello hello;
@@ -63,9 +54,7 @@ int main(int argc, char** argv) {
     write(flags, {hello, Heartbeat{}});
     write(flags, {hello, right}, true);
   }
-  std::vector<uint8_t> garbage = {kFlagSecret, 'G', 'E', 'T', ' ', '/', ' ', 'H', 'T', 'T', 'P'};
-  std::ofstream(dir / ("seed_" + std::to_string(n++)), std::ios::binary)
-      .write(reinterpret_cast<const char*>(garbage.data()), static_cast<std::streamsize>(garbage.size()));
-  std::printf("make_seeds: %d seeds in %s\n", n, dir.c_str());
-  return 0;
+  const std::vector<uint8_t> garbage = {kFlagSecret, 'G', 'E', 'T', ' ', '/', ' ', 'H', 'T', 'T', 'P'};
+  seeds.Write(garbage);
+  return seeds.Finish();
 }

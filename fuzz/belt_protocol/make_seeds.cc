@@ -1,29 +1,17 @@
 // Writes the seed corpus for belt_protocol_fuzz: one valid frame of every message type, a few
 // sessions (several frames back to back) and typical broken frames. Usage: make_seeds DIR
-#include <cstdio>
-#include <filesystem>
-#include <fstream>
-#include <string>
+#include <cstdint>
+#include <span>
 #include <vector>
 
 #include "belt_model/belt_protocol.h"
+#include "fuzz/seed_writer.h"
 
 using namespace belt_model;
 using namespace belt_model::protocol;
 
 int main(int argc, char** argv) {
-  if (argc != 2) {
-    std::fprintf(stderr, "usage: %s DIR\n", argv[0]);
-    return 2;
-  }
-  const std::filesystem::path dir = argv[1];
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  int n = 0;
-  auto write = [&](const std::vector<uint8_t>& bytes) {
-    std::ofstream(dir / ("seed_" + std::to_string(n++)), std::ios::binary)
-        .write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
-  };
+  fuzz::SeedWriter seeds(argc, argv);
 
   Hello hello;
   hello.client_nonce.fill(0x5a);
@@ -53,22 +41,21 @@ int main(int argc, char** argv) {
   std::vector<uint8_t> session;
   for (const Message& m : messages) {
     const std::vector<uint8_t> f = EncodeFrame(m);
-    write(f);
+    seeds.Write(f);
     session.insert(session.end(), f.begin(), f.end());
     std::vector<uint8_t> bad_crc = f;
     bad_crc.back() ^= 0x01;
-    write(bad_crc);
-    write(std::vector<uint8_t>(f.begin(), f.end() - 3));  // truncated
+    seeds.Write(bad_crc);
+    seeds.Write(std::span(f).first(f.size() - 3));  // truncated
   }
-  write(session);
+  seeds.Write(session);
   std::vector<uint8_t> oversized = EncodeFrame({1, Heartbeat{}});
   oversized[10] = 0x01;
   oversized[11] = 0x01;
-  write(oversized);
+  seeds.Write(oversized);
   std::vector<uint8_t> version = EncodeFrame({1, Heartbeat{}});
   version[4] = 2;
-  write(version);
-  write({'G', 'E', 'T', ' ', '/', ' ', 'H', 'T', 'T', 'P', '/', '1', '.', '1'});
-  std::printf("make_seeds: %d seeds in %s\n", n, dir.c_str());
-  return 0;
+  seeds.Write(version);
+  seeds.Write("GET / HTTP/1.1");
+  return seeds.Finish();
 }

@@ -7,12 +7,13 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
-#include <string>
+#include <span>
 #include <vector>
 
 #include <opencv2/imgcodecs.hpp>
 #include <zlib.h>
+
+#include "fuzz/seed_writer.h"
 
 namespace fs = std::filesystem;
 
@@ -54,23 +55,11 @@ std::vector<unsigned char> ClaimedSizePng(uint32_t width, uint32_t height) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 2 && argc != 3) {
-    std::fprintf(stderr, "usage: %s DIR [TUM_LOG_DIR]\n", argv[0]);
-    return 2;
-  }
-  const fs::path dir = argv[1];
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  int n = 0;
-  auto write = [&](const std::vector<unsigned char>& bytes) {
-    std::ofstream(dir / ("seed_" + std::to_string(n++)), std::ios::binary)
-        .write(reinterpret_cast<const char*>(bytes.data()),
-               static_cast<std::streamsize>(bytes.size()));
-  };
+  fuzz::SeedWriter seeds(argc, argv, "TUM_LOG_DIR");
   auto encode = [&](const cv::Mat& m, std::vector<int> params = {}) {
     std::vector<unsigned char> png;
     cv::imencode(".png", m, png, params);
-    write(png);
+    seeds.Write(png);
     return png;
   };
 
@@ -89,13 +78,13 @@ int main(int argc, char** argv) {
   encode(cv::Mat(4, 4, CV_8UC3, cv::Scalar(1, 2, 3)));
   encode(cv::Mat(4, 4, CV_16UC3, cv::Scalar(1000, 2000, 3000)));
   encode(cv::Mat(4, 4, CV_16UC4, cv::Scalar(1000, 2000, 3000, 65535)));
-  write(ClaimedSizePng(100000, 100000));
-  write(ClaimedSizePng(32, 24));
-  write(std::vector<unsigned char>(ramp_png.begin(), ramp_png.begin() + ramp_png.size() / 2));
-  write(std::vector<unsigned char>(ramp_png.begin(), ramp_png.begin() + 33));  // header only
+  seeds.Write(ClaimedSizePng(100000, 100000));
+  seeds.Write(ClaimedSizePng(32, 24));
+  seeds.Write(std::span(ramp_png).first(ramp_png.size() / 2));
+  seeds.Write(std::span(ramp_png).first(33));  // header only
 
-  if (argc == 3) {
-    const fs::path depth_dir = fs::path(argv[2]) / "depth";
+  if (seeds.data_dir()) {
+    const fs::path depth_dir = *seeds.data_dir() / "depth";
     std::vector<fs::path> frames;
     if (fs::is_directory(depth_dir)) {
       for (const auto& e : fs::directory_iterator(depth_dir)) frames.push_back(e.path());
@@ -108,9 +97,8 @@ int main(int argc, char** argv) {
       if (!real.empty() && real.cols >= 64 && real.rows >= 48) {
         encode(real(cv::Rect(real.cols / 2 - 32, real.rows / 2 - 24, 64, 48)).clone());
       }
-      fs::copy_file(frames.front(), dir / "shared_depth.png");
+      fs::copy_file(frames.front(), seeds.dir() / "shared_depth.png");
     }
   }
-  std::printf("make_seeds: %d generated seeds in %s\n", n, dir.c_str());
-  return 0;
+  return seeds.Finish();
 }

@@ -1,27 +1,15 @@
 // Writes the seed corpus for plan_truth_fuzz: the truths of small generated plans (each layout, one in
 // snapshot mode so H_snapshot_plan is set), a hand-made two-room truth with every optional field, and
 // typical broken variants. Usage: make_seeds DIR
-#include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <string>
-#include <vector>
 
+#include "fuzz/seed_writer.h"
 #include "worlds/plan_generator.h"
 #include "worlds/plan_truth.h"
 
 int main(int argc, char** argv) {
-  if (argc != 2) {
-    std::fprintf(stderr, "usage: %s DIR\n", argv[0]);
-    return 2;
-  }
-  const std::filesystem::path dir = argv[1];
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  int n = 0;
-  const auto write = [&](const std::string& text) {
-    std::ofstream(dir / ("seed_" + std::to_string(n++) + ".json"), std::ios::binary) << text;
-  };
+  fuzz::SeedWriter seeds(argc, argv);
+  const auto write = [&](const std::string& text) { seeds.Write(text, ".json"); };
   for (const char* layout : {"double", "L", "T", "loop"}) {
     worlds::PlanGeneratorOptions o;
     o.seed = 3;
@@ -66,6 +54,5 @@ int main(int argc, char** argv) {
   replace("\"seed\": 7", "\"seed\": 99999999999999999999");
   replace("\"width\": 400", "\"width\": 0");
   write(small.substr(0, small.size() / 2));
-  std::printf("wrote %d seeds to %s\n", n, dir.c_str());
-  return 0;
+  return seeds.Finish();
 }

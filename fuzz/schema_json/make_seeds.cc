@@ -1,15 +1,12 @@
 // Writes the seed corpus for schema_json_fuzz: schemas as SchemaToJson writes them (a hand-made one
 // with every node kind, a larger seeded one, an empty one) and typical broken files. Usage:
 // make_seeds DIR
-#include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <random>
 #include <string>
 
+#include "fuzz/seed_writer.h"
 #include "navstack/schema.h"
 
-namespace fs = std::filesystem;
 using navstack::NodeKind;
 
 namespace {
@@ -61,29 +58,19 @@ navstack::Schema SeededSchema(unsigned seed, int rooms) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 2) {
-    std::fprintf(stderr, "usage: %s DIR\n", argv[0]);
-    return 2;
-  }
-  const fs::path dir = argv[1];
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  int n = 0;
-  auto write = [&](const std::string& text) {
-    std::ofstream(dir / ("seed_" + std::to_string(n++)), std::ios::binary) << text;
-  };
+  fuzz::SeedWriter seeds(argc, argv);
   const std::string hand = navstack::SchemaToJson(HandSchema());
-  write(hand);
-  write(navstack::SchemaToJson(SeededSchema(7, 12)));
+  seeds.Write(hand);
+  seeds.Write(navstack::SchemaToJson(SeededSchema(7, 12)));
   navstack::Schema::Parts empty;
   empty.image_width = empty.image_height = 1;
-  write(navstack::SchemaToJson(navstack::Schema::Build(empty, "seed")));
+  seeds.Write(navstack::SchemaToJson(navstack::Schema::Build(empty, "seed")));
   // Broken ones: the failures the reader names.
-  write(hand.substr(0, hand.size() / 2));
+  seeds.Write(hand.substr(0, hand.size() / 2));
   auto replaced = [&](const std::string& what, const std::string& with) {
     std::string s = hand;
     s.replace(s.find(what), what.size(), with);
-    write(s);
+    seeds.Write(s);
   };
   replaced("\"rooms\"", "\"roomz\"");
   replaced("\"edges\": [", "\"edges\": [[0, 99, 1.0],");
@@ -92,8 +79,7 @@ int main(int argc, char** argv) {
   replaced("\"scale_m_per_px\": 0.1", "\"scale_m_per_px\": 1e999");
   replaced("\"kind\": \"door\"", "\"kind\": \"window\"");
   replaced("\"id\": 1", "\"id\": 1.5");
-  write("[]");
-  write("{\"image\": {\"width\": 1, \"height\": 1}}");
-  std::printf("make_seeds: %d seeds in %s\n", n, dir.c_str());
-  return 0;
+  seeds.Write("[]");
+  seeds.Write("{\"image\": {\"width\": 1, \"height\": 1}}");
+  return seeds.Finish();
 }
