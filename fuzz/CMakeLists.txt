@@ -37,7 +37,8 @@ function(wayfinder_fuzz_target)
     return()
   endif()
   # Every header under the repository may be included; depend on them so edits rebuild the target.
-  set(header_globs "${PROJECT_SOURCE_DIR}/common/*.h" "${PROJECT_SOURCE_DIR}/belt_model/*.h")
+  set(header_globs "${PROJECT_SOURCE_DIR}/common/*.h" "${PROJECT_SOURCE_DIR}/belt_model/*.h"
+                   "${PROJECT_SOURCE_DIR}/fuzz/*.h")
   foreach(src IN LISTS ARG_SOURCES)
     get_filename_component(src_dir "${src}" DIRECTORY)
     list(APPEND header_globs "${src_dir}/*.h")

@@ -19,16 +19,12 @@
 #include <nlohmann/json.hpp>
 
 #include "common/error.h"
+#include "fuzz/fuzz_check.h"
 #include "worlds/annotations.h"
 
 namespace {
 
-void Check(bool ok, const char* what) {
-  if (!ok) {
-    std::fprintf(stderr, "annotations_fuzz: property failed: %s\n", what);
-    std::abort();
-  }
-}
+using fuzz::Check;
 
 void CheckContract(const worlds::PlanAnnotations& a) {
   Check(!a.nodes.empty(), "nodes not empty");

@@ -23,6 +23,7 @@
 #include "belt_model/belt_auth.h"
 #include "belt_model/belt_protocol.h"
 #include "common/error.h"
+#include "fuzz/fuzz_check.h"
 
 namespace {
 
@@ -31,12 +32,7 @@ using belt_model::protocol::kMinSecretBytes;
 using belt_model::protocol::ParseEndpoint;
 using belt_model::protocol::ReadSecretFile;
 
-void Check(bool ok, const char* what) {
-  if (!ok) {
-    std::fprintf(stderr, "belt_endpoint_fuzz: property failed: %s\n", what);
-    std::abort();
-  }
-}
+using fuzz::Check;
 
 bool OneLine(const std::string& message) { return message.find_first_of("\n\r") == std::string::npos; }
 

@@ -25,6 +25,7 @@
 #include "belt_model/belt_auth.h"
 #include "belt_model/belt_protocol.h"
 #include "fuzz/belt_handshake/handshake_fuzz_fixture.h"
+#include "fuzz/fuzz_check.h"
 
 namespace {
 
@@ -32,12 +33,7 @@ using namespace belt_model::protocol;
 using namespace belt_handshake_fuzz;
 using State = ServerHandshake::State;
 
-void Check(bool ok, const char* what) {
-  if (!ok) {
-    std::fprintf(stderr, "belt_handshake_fuzz: property failed: %s\n", what);
-    std::abort();
-  }
-}
+using fuzz::Check;
 
 // The MAC as docs/belt_protocol.md defines it, straight from nettle.
 Mac SpecMac(const Nonce& client_nonce) {

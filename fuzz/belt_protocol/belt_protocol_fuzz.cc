@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "belt_model/belt_protocol.h"
+#include "fuzz/fuzz_check.h"
 
 namespace {
 
@@ -21,12 +22,7 @@ using belt_model::protocol::DecodeResult;
 using belt_model::protocol::EncodeFrame;
 using belt_model::protocol::FrameReader;
 
-void Check(bool ok, const char* what) {
-  if (!ok) {
-    std::fprintf(stderr, "belt_protocol_fuzz: property failed: %s\n", what);
-    std::abort();
-  }
-}
+using fuzz::Check;
 
 struct Outcome {
   DecodeResult::Status status;

@@ -23,24 +23,15 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "common/error.h"
+#include "fuzz/fuzz_check.h"
 #include "sensors/depth_io.h"
 
 namespace {
 
-void Check(bool ok, const char* what) {
-  if (!ok) {
-    std::fprintf(stderr, "depth_png_fuzz: property failed: %s\n", what);
-    std::abort();
-  }
-}
+using fuzz::Check;
+using fuzz::CheckMessage;
 
 constexpr int kMaxSide = static_cast<int>(sensors::kMaxImageSide);
-
-void CheckMessage(const wf::InputError& e, const std::string& source) {
-  const std::string m = e.what();
-  Check(m.rfind(source + ":", 0) == 0, "message starts with the source name");
-  Check(m.find('\n') == std::string::npos, "message is one line");
-}
 
 void FuzzRgb(std::span<const unsigned char> bytes) {
   cv::Mat rgb;

@@ -17,23 +17,14 @@
 #include <vector>
 
 #include "common/error.h"
+#include "fuzz/fuzz_check.h"
 #include "sensors/fakenect.h"
 #include "sensors/trajectory.h"
 
 namespace {
 
-void Check(bool ok, const char* what) {
-  if (!ok) {
-    std::fprintf(stderr, "fakenect_index_fuzz: property failed: %s\n", what);
-    std::abort();
-  }
-}
-
-void CheckMessage(const wf::InputError& e, const std::string& source) {
-  const std::string m = e.what();
-  Check(m.rfind(source + ":", 0) == 0, "message starts with the source name");
-  Check(m.find('\n') == std::string::npos, "message is one line");
-}
+using fuzz::Check;
+using fuzz::CheckMessage;
 
 void FuzzIndex(const std::string& text) {
   std::istringstream in(text);

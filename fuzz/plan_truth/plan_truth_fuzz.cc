@@ -12,16 +12,12 @@
 #include <string>
 
 #include "common/error.h"
+#include "fuzz/fuzz_check.h"
 #include "worlds/plan_truth.h"
 
 namespace {
 
-void Check(bool ok, const char* what) {
-  if (!ok) {
-    std::fprintf(stderr, "plan_truth_fuzz: property failed: %s\n", what);
-    std::abort();
-  }
-}
+using fuzz::Check;
 
 }  // namespace
 

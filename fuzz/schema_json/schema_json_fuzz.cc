@@ -18,16 +18,12 @@
 #include <nlohmann/json.hpp>
 
 #include "common/error.h"
+#include "fuzz/fuzz_check.h"
 #include "navstack/schema.h"
 
 namespace {
 
-void Check(bool ok, const char* what) {
-  if (!ok) {
-    std::fprintf(stderr, "schema_json_fuzz: property failed: %s\n", what);
-    std::abort();
-  }
-}
+using fuzz::Check;
 
 }  // namespace
 
@@ -37,9 +33,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   try {
     s = navstack::SchemaFromJson(text, "schema.json");
   } catch (const wf::InputError& e) {
-    const std::string m = e.what();
-    Check(m.rfind("schema.json:", 0) == 0, "message starts with the source name");
-    Check(m.find('\n') == std::string::npos, "message is one line");
+    fuzz::CheckMessage(e, "schema.json");
     return 0;
   }
   const std::string out = navstack::SchemaToJson(s);

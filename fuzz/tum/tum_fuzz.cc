@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "common/error.h"
+#include "fuzz/fuzz_check.h"
 #include "sensors/trajectory.h"
 #include "sensors/tum_log.h"
 
@@ -32,18 +33,8 @@ namespace {
 
 using sensors::Timestamp;
 
-void Check(bool ok, const char* what) {
-  if (!ok) {
-    std::fprintf(stderr, "tum_fuzz: property failed: %s\n", what);
-    std::abort();
-  }
-}
-
-void CheckMessage(const wf::InputError& e, const std::string& source) {
-  const std::string m = e.what();
-  Check(m.rfind(source + ":", 0) == 0, "message starts with the source name");
-  Check(m.find('\n') == std::string::npos, "message is one line");
-}
+using fuzz::Check;
+using fuzz::CheckMessage;
 
 // associate.py's greedy matching, the slow obvious way.
 std::vector<std::pair<size_t, size_t>> BruteForceAssociate(const std::vector<Timestamp>& a,
