@@ -28,6 +28,11 @@ void FeatureVo::KdTreeDeleter::operator()(KdTree* tree) const { delete tree; }
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+// A pair slot for a feature near a model feature but outside the association gate: neither an
+// update nor a new feature (most are the same point measured badly; inserting them would fill the
+// model with duplicates that crowd out the features worth keeping).
+constexpr int kAmbiguous = -2;
 double MsSince(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
@@ -109,6 +114,8 @@ void FeatureVoOptions::Validate() const {
         "must be > 0");
   Check(icp_stop_rotation_rad > 0, "icp_stop_rotation_rad", icp_stop_rotation_rad, "must be > 0");
   Check(association_chi2 > 0, "association_chi2", association_chi2, "must be > 0");
+  Check(new_feature_chi2 >= association_chi2, "new_feature_chi2", new_feature_chi2,
+        "must be >= association_chi2");
   Check(min_features >= 3, "min_features", min_features, "must be >= 3");
   Check(min_correspondences >= 3, "min_correspondences", min_correspondences, "must be >= 3");
   Check(zero_velocity_max_sigma >= 0, "zero_velocity_max_sigma", zero_velocity_max_sigma,
@@ -120,11 +127,18 @@ void FeatureVoOptions::Validate() const {
   Check(max_sightings_counted >= 1 && max_sightings_counted <= 100000, "max_sightings_counted",
         max_sightings_counted, "must be in [1, 100000]");
   Check(seconds_per_sighting > 0, "seconds_per_sighting", seconds_per_sighting, "must be > 0");
+  Check(working_set_s >= 0, "working_set_s", working_set_s, "must be >= 0");
+  Check(drift_m_per_s >= 0, "drift_m_per_s", drift_m_per_s, "must be >= 0");
   limits.Validate();
 }
 
 FeatureVo::FeatureVo(const FeatureVoOptions& options) : options_(options) {
   options_.Validate();
+}
+
+long FeatureVo::ModelFeaturesBornBefore(long frame) const {
+  return std::count_if(model_.begin(), model_.end(),
+                       [frame](const ModelFeature& m) { return m.birth_frame < frame; });
 }
 
 void FeatureVo::DoReset() {
@@ -312,14 +326,22 @@ bool FeatureVo::Align(const std::vector<Feature>& features, Eigen::Isometry3d* T
     for (size_t i = 0; i < n; ++i) {
       if (nn[i] < 0) continue;
       const ModelFeature& m = model_[nn[i]];
-      const Eigen::Matrix3d info = (r * features[i].cov_camera * r.transpose() + m.cov_world).inverse();
+      const Eigen::Matrix3d c = r * features[i].cov_camera * r.transpose() + m.cov_world;
+      const Eigen::Matrix3d info = c.inverse();
       const Eigen::Vector3d e = q[i] - m.p_world;
       const Eigen::Vector3d info_e = info * e;
-      const double di = e.dot(info_e);
-      if (di > o.association_chi2) continue;
+      // The gate allows for the odometry's drift since the feature was last seen, so that a view
+      // seen again after a while re-matches (and pulls the pose back to) its old features.
+      const double drift_m = o.drift_m_per_s * std::max(0.0, now_s_ - m.last_seen_s);
+      const double di = drift_m > 0 ? e.dot((c + Eigen::Matrix3d::Identity() * (drift_m * drift_m)).ldlt().solve(e))
+                                     : e.dot(info_e);
+      if (di > o.association_chi2) {
+        if (di < o.new_feature_chi2) (*pairs)[i] = kAmbiguous;
+        continue;
+      }
       (*pairs)[i] = nn[i];
       ++used;
-      chi2 += di;
+      chi2 += e.dot(info_e);
       Eigen::Matrix<double, 3, 6> j;
       j.leftCols<3>() = Eigen::Matrix3d::Identity();
       j.rightCols<3>() = -Skew(q[i] - centre);
@@ -373,7 +395,7 @@ void FeatureVo::UpdateModel(const std::vector<Feature>& features, const Eigen::I
       ++m.sightings;
       m.last_seen_s = now_s;
       matched_births_.push_back(m.birth_frame);
-    } else {
+    } else if (pairs[i] != kAmbiguous) {
       ++inserted_;
       ModelFeature m;
       m.p_world = z;
@@ -393,8 +415,10 @@ void FeatureVo::Evict(double now_s) {
   std::vector<std::pair<double, size_t>> score(model_.size());
   for (size_t i = 0; i < model_.size(); ++i) {
     const ModelFeature& m = model_[i];
-    score[i] = {std::min(m.sightings, o.max_sightings_counted) -
-                    (now_s - m.last_seen_s) / o.seconds_per_sighting,
+    const double age_s = now_s - m.last_seen_s;
+    // The working set (seen within working_set_s) goes only when nothing older is left to drop.
+    score[i] = {std::min(m.sightings, o.max_sightings_counted) - age_s / o.seconds_per_sighting +
+                    (age_s < o.working_set_s ? 1e9 : 0.0),
                 i};
   }
   const size_t drop = model_.size() - cap;
@@ -412,6 +436,7 @@ VoResult FeatureVo::DoTrack(const sensors::RgbdFrame& frame) {
   const FeatureVoOptions& o = options_;
   VoResult res;
   const double now_s = frame.timestamp.count() * 1e-9;
+  now_s_ = now_s;
   auto t0 = Clock::now();
   const std::vector<Feature> features = ExtractFeatures(frame);
   res.ms.features_ms = MsSince(t0);
@@ -459,7 +484,12 @@ VoResult FeatureVo::DoTrack(const sensors::RgbdFrame& frame) {
   Eigen::Isometry3d T = guess;
   std::vector<int> pairs;
   std::string why;
-  const bool aligned = Align(features, &T, &pairs, &res.covariance, &why);
+  bool aligned = Align(features, &T, &pairs, &res.covariance, &why);
+  if (!aligned && have_velocity_) {
+    // The motion changed abruptly (a turn began or ended): try again from zero motion.
+    T = T_last_;
+    aligned = Align(features, &T, &pairs, &res.covariance, &why);
+  }
   res.ms.icp_ms = MsSince(t0);
   if (!aligned) return lost(why);
   res.correspondences =

@@ -9,14 +9,15 @@
 //     at a depth edge the mixture spreads along the ray, so edge points weigh little.
 //  2. ICP against the model (3-D points in the world frame, searched with FLANN's single kd-tree,
 //     rebuilt each frame): start from a constant-velocity prediction (zero motion after a lost or
-//     stationary frame), nearest neighbours within max_correspondence_m, weighted closed-form rigid
+//     stationary frame, and again from zero motion when the first try fails), nearest neighbours within max_correspondence_m, weighted closed-form rigid
 //     fit (Eigen SVD) per iteration, then iterations gated by the Mahalanobis distance of each pair.
 //  3. Zero velocity: when the frame's motion moves its matched features by less than
 //     zero_velocity_max_sigma of their own noise (RMS of the Mahalanobis distances), the pose is held.
 //  4. Kalman update of every model feature a frame feature falls within the association gate of, the
 //     rest inserted as new features; beyond max_model_features the least-seen are dropped (score =
-//     times seen, capped, minus seconds since last seen / seconds_per_sighting), so a view the walker
-//     comes back to after a while still holds the features it was first mapped with.
+//     times seen, capped, minus seconds since last seen / seconds_per_sighting; features of the
+//     last working_set_s go last), so a view the walker comes back to after a while still holds the
+//     features it was first mapped with (the paper drops the oldest, which forgets them).
 // Lost: too few features with depth, too few correspondences, or a motion MotionLimits rejects; the
 // model is then not touched.
 #pragma once
@@ -53,6 +54,12 @@ struct FeatureVoOptions {
   double icp_stop_rotation_rad = 1e-4;  // > 0
   // Mahalanobis gate of a pair (feature, model feature): chi-square, 3 dof, 99 %.
   double association_chi2 = 11.34;      // > 0
+  // A feature becomes a new model feature only when its nearest model feature is beyond this
+  // (4 x the gate: ~6.7 sigma); in between it is left out, so the model holds few duplicates.
+  double new_feature_chi2 = 45.0;       // >= association_chi2
+  // The association gate of a model feature unseen for t seconds widens by drift_m_per_s * t (as a
+  // sigma): the drift bound, 1 % of the distance, at a 1.2 m/s walk.
+  double drift_m_per_s = 0.012;         // >= 0
   int min_features = 30;                // fewer features with depth: lost, >= 3
   int min_correspondences = 15;         // fewer pairs: lost, >= 3
   // Zero velocity: RMS Mahalanobis displacement of the matched features below this holds the pose.
@@ -62,6 +69,9 @@ struct FeatureVoOptions {
   double model_process_noise_m = 0.001; // added to a model feature's sigma at each update, >= 0
   int max_sightings_counted = 30;       // [1, 100000]
   double seconds_per_sighting = 2.0;    // eviction score, > 0
+  // Features seen within this long are the current view's working set: dropped only when every
+  // older one is gone (else a full model of well-seen old features would starve a fast turn).
+  double working_set_s = 1.0;           // >= 0
   MotionLimits limits;
   void Validate() const;  // throws wf::InputError naming the field, e.g. "vo.max_features = 0: ..."
 };
@@ -75,6 +85,8 @@ class FeatureVo : public VisualOdometry {
   // model feature matched by the last ok frame was inserted.
   const std::vector<long>& last_matched_birth_frames() const { return matched_births_; }
   size_t model_size() const { return model_.size(); }
+  // Model features inserted before frame `frame` (0-based, since Reset) that are still held.
+  long ModelFeaturesBornBefore(long frame) const;
   const FeatureVoOptions& options() const { return options_; }
 
  private:
@@ -123,6 +135,7 @@ class FeatureVo : public VisualOdometry {
   double last_motion_dt_s_ = 0;
   std::vector<long> matched_births_;
   int inserted_ = 0;  // by the last UpdateModel
+  double now_s_ = 0;  // the frame being tracked
   cv::Mat grey_, mask_;  // reused buffers
 };
 

@@ -5,3 +5,8 @@ wayfinder_test(NAME vo_test
   LIBS wayfinder::navstack wayfinder::sensors wayfinder::scenarios opencv_imgcodecs opencv_imgproc
   LABELS data)
 add_dependencies(vo_test wayfinder)
+# Sequences rendered in a generated building through the Kinect model (EGL).
+wayfinder_test(NAME vo_sim_test
+  SOURCES vo_sim_test.cc
+  LIBS wayfinder::navstack wayfinder::scenarios wayfinder::sim wayfinder::worlds
+  LABELS egl)

@@ -38,7 +38,7 @@ TumOutcome RunTum(VoMethod method) {
 }
 
 // The issue's target on real Kinect data: ATE RMSE at most 1.5 cm over the 32 associated frames, none
-// lost. Measured: ours 7.1 mm; OpenCV rgbd 7.0, icp 5.4, rgbd-icp 6.5 mm (see the closing note).
+// lost. Measured: ours 7.6 mm; OpenCV rgbd 7.0, icp 5.4, rgbd-icp 6.5 mm (see the closing note).
 TEST(VoTum, Fr1XyzEndToEndWithinTheIssuesAte) {
   WF_REQUIRE_SHARED_DATA("tum_fr1_xyz");
   const TumOutcome ours = RunTum(VoMethod::kWayfinder);
