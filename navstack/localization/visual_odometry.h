@@ -50,8 +50,8 @@ struct VoResult {
   std::string reason;  // empty when ok, else e.g. "too few features: 4 < 30"
   // ok: the estimate; lost: the last good pose.
   Eigen::Isometry3d T_world_camera = Eigen::Isometry3d::Identity();
-  // Covariance of a small world-frame perturbation [dx dy dz (m), d_roll d_pitch d_yaw (rad)] applied
-  // on the left (T = exp(d) * T_world_camera). For ours it is the alignment's uncertainty against the
+  // Covariance of a small perturbation [dp (m); d_theta (rad)], both on world axes, of the camera's
+  // centre c and orientation R: c = c + dp, R = exp(d_theta) R. For ours it is the alignment's uncertainty against the
   // model (inflated by the residuals when they exceed the noise model); the OpenCV methods give none, so
   // theirs is a fixed 1 cm / 1 degree per frame diagonal. Lost frames carry 1e6 on the diagonal.
   Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Identity() * 1e6;
