@@ -43,4 +43,22 @@ class OracleLocalizer : public Localizer {
   const PoseSensor& sensor_;
 };
 
+// The walker's pose from a localizer that tracks a body-mounted camera (visual odometry tracks the
+// waist camera, not the body): T_world_body = T_world_camera * T_body_camera^-1, where T_body_camera
+// is the mount (body frame: x forward, y left, z up, origin on the floor under the body's centre;
+// camera frame OpenCV's). The estimate's position and heading are the body's on the floor plane;
+// T_world_camera, time and valid are the inner localizer's.
+class MountedCameraLocalizer : public Localizer {
+ public:
+  // `inner` must not be null.
+  MountedCameraLocalizer(std::unique_ptr<Localizer> inner, const Eigen::Isometry3d& T_body_camera);
+  PoseEstimate Update(const sensors::RgbdFrame& frame) override;
+  std::string mode() const override { return inner_->mode(); }
+  Localizer& inner() { return *inner_; }
+
+ private:
+  std::unique_ptr<Localizer> inner_;
+  Eigen::Isometry3d T_camera_body_;
+};
+
 }  // namespace navstack

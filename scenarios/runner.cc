@@ -757,8 +757,15 @@ Metrics RunPrepared(const Scenario& sc, const RunOptions& ro, const Prepared& p,
   // The stack's localisation: the sim's truth (oracle), or visual odometry started from the true start.
   std::unique_ptr<navstack::Localizer> localizer;
   if (sc.localization == "vo") {
-    localizer = std::make_unique<navstack::VoLocalizer>(navstack::CreateVisualOdometry(navstack::VoMethod::kWayfinder),
-                                                        avatar.pose().T_world_waist_camera);
+    // The odometry tracks the waist camera; the walker is where the mount puts the body.
+    const sim::AvatarPose start = avatar.pose();
+    Eigen::Isometry3d T_world_body = Eigen::Isometry3d::Identity();
+    T_world_body.linear() = Eigen::AngleAxisd(start.heading_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    T_world_body.translation() << start.position_m.x(), start.position_m.y(), 0.0;
+    localizer = std::make_unique<navstack::MountedCameraLocalizer>(
+        std::make_unique<navstack::VoLocalizer>(navstack::CreateVisualOdometry(navstack::VoMethod::kWayfinder),
+                                                start.T_world_waist_camera),
+        T_world_body.inverse() * start.T_world_waist_camera);
   } else {
     localizer = std::make_unique<navstack::OracleLocalizer>(pose_sensor);
   }
