@@ -72,7 +72,7 @@ TEST(Scenario, UnknownKeyNamesFileAndKey) {
 
 TEST(Scenario, OutOfRangeValueNamesTheField) {
   EXPECT_THROW(LoadScenario(Write("r.yaml", std::string(kSmall) + "pass: {goal_radius_m: -1}\n")), wf::InputError);
-  EXPECT_THROW(LoadScenario(Write("l.yaml", std::string(kSmall) + "localization: vo\n")), wf::InputError);
+  EXPECT_THROW(LoadScenario(Write("l.yaml", std::string(kSmall) + "localization: gps\n")), wf::InputError);
 }
 
 TEST(RunCli, BadInputExitsTwoWithOneLine) {
