@@ -11,6 +11,7 @@
 #include "common/atomic_file.h"
 #include "common/error.h"
 #include "scenarios/cli/command.h"
+#include "scenarios/cli/log_flags.h"
 #include "scenarios/sensor_sources.h"
 #include "sensors/depth_stats.h"
 
@@ -46,18 +47,13 @@ class SensorsCompareCommand : public Command {
     app.add_option("--sim", sim_, "simulated frames: a folder or source spec")->required();
     app.add_option("--frames", frames_, "frames to read from each")->capture_default_str();
     app.add_option("--out", out_, "also write the table as JSON");
-    depth_scale_opt_ = app.add_option("--depth-scale", depth_scale_,
-                                      "depth units per metre of the --real TUM log (1000 for millimetres; "
-                                      "default: the log's depth_scale.txt, else 5000)");
-    app.add_option("--intrinsics", intrinsics_,
-                   "FX,FY,CX,CY of the --real TUM log or fakenect dump (default: the log's intrinsics.txt)");
+    log_flags_.Add(app, "the --real TUM log");
   }
 
   int Run() override {
     std::string real_name, sim_name;
     scenarios::SourceSpecOptions so;
-    if (depth_scale_opt_->count() > 0) so.depth_units_per_m = scenarios::CheckDepthScaleFlag(depth_scale_);
-    if (!intrinsics_.empty()) so.intrinsics = scenarios::ParseIntrinsicsFlag(intrinsics_);
+    log_flags_.Apply(so);
     const sensors::DepthStats r = Collect(real_, frames_, &real_name, so);
     const sensors::DepthStats s = Collect(sim_, frames_, &sim_name);
     nlohmann::json j = {{"real", real_name}, {"sim", sim_name}};
@@ -110,9 +106,7 @@ class SensorsCompareCommand : public Command {
  private:
   std::string real_, sim_, out_;
   long frames_ = 30;
-  CLI::Option* depth_scale_opt_ = nullptr;
-  double depth_scale_ = 0;
-  std::string intrinsics_;
+  LogFlags log_flags_;
 };
 
 }  // namespace

@@ -7,6 +7,7 @@
 
 #include "common/error.h"
 #include "scenarios/cli/command.h"
+#include "scenarios/cli/log_flags.h"
 #include "scenarios/sensor_sources.h"
 
 namespace wfcli {
@@ -18,19 +19,14 @@ class SensorsInfoCommand : public Command {
     app.add_option("source", source_, "sim:WORLD.xml:CAMERA | tum:DIR | fakenect:DIR | kinect[:N] | oni:FILE")
         ->required();
     app.add_option("--frames", frames_, "read at most this many frames")->capture_default_str();
-    depth_scale_opt_ = app.add_option("--depth-scale", depth_scale_,
-                                      "depth units per metre of a TUM log (1000 for millimetres; "
-                                      "default: the log's depth_scale.txt, else 5000)");
-    app.add_option("--intrinsics", intrinsics_,
-                   "FX,FY,CX,CY of a TUM log or fakenect dump (default: the log's intrinsics.txt)");
+    log_flags_.Add(app);
   }
 
   int Run() override {
     if (frames_ <= 0) throw wf::InputError("--frames = " + std::to_string(frames_) + ": must be > 0");
     scenarios::SourceSpecOptions so;
     so.max_frames = frames_;
-    if (depth_scale_opt_->count() > 0) so.depth_units_per_m = scenarios::CheckDepthScaleFlag(depth_scale_);
-    if (!intrinsics_.empty()) so.intrinsics = scenarios::ParseIntrinsicsFlag(intrinsics_);
+    log_flags_.Apply(so);
     auto source = scenarios::OpenSource(source_, so);
     const sensors::CameraIntrinsics k = source->intrinsics();
     long n = 0, missing = 0, pixels = 0, posed = 0;
@@ -70,9 +66,7 @@ class SensorsInfoCommand : public Command {
  private:
   std::string source_;
   long frames_ = 1000;
-  CLI::Option* depth_scale_opt_ = nullptr;
-  double depth_scale_ = 0;
-  std::string intrinsics_;
+  LogFlags log_flags_;
 };
 
 }  // namespace

@@ -6,6 +6,7 @@
 
 #include "common/error.h"
 #include "scenarios/cli/command.h"
+#include "scenarios/cli/log_flags.h"
 #include "scenarios/sensor_sources.h"
 #include "sensors/fakenect.h"
 #include "sensors/kinect_model.h"
@@ -30,11 +31,7 @@ class SensorsRecordCommand : public Command {
         ->capture_default_str();
     app.add_flag("--kinect-model", kinect_model_, "pass frames through the Kinect v1 model");
     app.add_option("--seed", seed_, "seed of the Kinect model")->capture_default_str();
-    depth_scale_opt_ = app.add_option("--depth-scale", depth_scale_,
-                                      "depth units per metre of a TUM log (1000 for millimetres; "
-                                      "default: the log's depth_scale.txt, else 5000)");
-    app.add_option("--intrinsics", intrinsics_,
-                   "FX,FY,CX,CY of a TUM log or fakenect dump (default: the log's intrinsics.txt)");
+    log_flags_.Add(app);
     app.footer(
         "Example: wayfinder sensors record --source sim:worlds/demo/demo.xml:corridor "
         "--kinect-model --frames 30 --out out/sim_tum");
@@ -48,8 +45,7 @@ class SensorsRecordCommand : public Command {
     }
     scenarios::SourceSpecOptions so;
     so.max_frames = frames_;
-    if (depth_scale_opt_->count() > 0) so.depth_units_per_m = scenarios::CheckDepthScaleFlag(depth_scale_);
-    if (!intrinsics_.empty()) so.intrinsics = scenarios::ParseIntrinsicsFlag(intrinsics_);
+    log_flags_.Apply(so);
     std::unique_ptr<sensors::RgbdSource> source = scenarios::OpenSource(source_, so);
     if (kinect_model_) {
       source = std::make_unique<sensors::KinectModelSource>(
@@ -68,9 +64,7 @@ class SensorsRecordCommand : public Command {
   long frames_ = 0;
   bool kinect_model_ = false;
   unsigned seed_ = 1;
-  CLI::Option* depth_scale_opt_ = nullptr;
-  double depth_scale_ = 0;
-  std::string intrinsics_;
+  LogFlags log_flags_;
 };
 
 }  // namespace

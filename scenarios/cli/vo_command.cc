@@ -10,6 +10,7 @@
 #include "navstack/localization/visual_odometry.h"
 #include "navstack/localization/vo_run.h"
 #include "scenarios/cli/command.h"
+#include "scenarios/cli/log_flags.h"
 #include "scenarios/sensor_sources.h"
 #include "sensors/trajectory.h"
 
@@ -28,11 +29,7 @@ class VoCommand : public Command {
     app.add_option("--stats", stats_, "per-run statistics and the lost frames, JSON");
     app.add_option("--frames", frames_, "at most this many frames (0 = until the source ends)")
         ->capture_default_str();
-    depth_scale_opt_ = app.add_option("--depth-scale", depth_scale_,
-                                      "depth units per metre of a TUM log (1000 for millimetres; "
-                                      "default: the log's depth_scale.txt, else 5000)");
-    app.add_option("--intrinsics", intrinsics_,
-                   "FX,FY,CX,CY of a TUM log or fakenect dump (default: the log's intrinsics.txt)");
+    log_flags_.Add(app);
     app.footer(
         "The trajectory starts at the first frame's ground-truth pose when the source has one, else at\n"
         "identity. Then: wayfinder eval traj --gt DIR/groundtruth.txt --est est.txt\n"
@@ -48,8 +45,7 @@ class VoCommand : public Command {
     }
     scenarios::SourceSpecOptions so;
     so.max_frames = frames_;
-    if (depth_scale_opt_->count() > 0) so.depth_units_per_m = scenarios::CheckDepthScaleFlag(depth_scale_);
-    if (!intrinsics_.empty()) so.intrinsics = scenarios::ParseIntrinsicsFlag(intrinsics_);
+    log_flags_.Apply(so);
     auto source = scenarios::OpenSource(source_, so);
     auto vo = navstack::CreateVisualOdometry(method);
     const navstack::VoRun run = navstack::RunVisualOdometry(*source, *vo, frames_);
@@ -90,10 +86,9 @@ class VoCommand : public Command {
   }
 
  private:
-  std::string source_, method_ = "wayfinder", out_, stats_, intrinsics_;
+  std::string source_, method_ = "wayfinder", out_, stats_;
   long frames_ = 0;
-  CLI::Option* depth_scale_opt_ = nullptr;
-  double depth_scale_ = 0;
+  LogFlags log_flags_;
 };
 
 }  // namespace
