@@ -701,6 +701,10 @@ PlanParse PlanParser::Parse(const cv::Mat& image) {
   std::vector<int> room_read;
   std::vector<Eigen::Vector2d> hall_probes;  // input pixels, hallway space in front of each door
   cv::Mat swing_hall(walls.size(), CV_8UC1, cv::Scalar(0));  // sectors of doors opening outwards
+  // Their parts clear of the room's wall by more than kLeafReachPx: the corridor space on the other
+  // side of the leaf or arc (a corridor that opposite doors cut in two) is found from there.
+  constexpr int kLeafReachPx = 3;
+  cv::Mat swing_reach(walls.size(), CV_8UC1, cv::Scalar(0));
   std::map<int, Eigen::Vector2d> landmark_entry;  // read index -> entry, input pixels
   // Rooms first, then landmark spaces: a landmark whose space is where rooms' doors open (a lift
   // open to the corridor) is in the hallway and has no door of its own to find.
@@ -863,7 +867,15 @@ PlanParse PlanParser::Parse(const cv::Mat& image) {
             }
           }
           hall_probes.push_back(ToE(to_input(probe)));
-          if (!inside) swing_hall(B) |= S;
+          if (!inside) {
+            swing_hall(B) |= S;
+            cv::Mat reach = swing_reach(B);
+            for (int y = 0; y < B.height; ++y) {
+              for (int x = 0; x < B.width; ++x) {
+                if (S.at<uchar>(y, x) && depth_of(side, x, y) >= thick + kLeafReachPx) reach.at<uchar>(y, x) = 255;
+              }
+            }
+          }
           room.door_px = ToE(to_input(door));
           room.entry_px = ToE(to_input(entry));
           out.doors.push_back({room.label, *room.door_px, ToE(to_input(hinge)), ToE(to_input(latch)), *room.entry_px});
@@ -912,6 +924,24 @@ PlanParse PlanParser::Parse(const cv::Mat& image) {
     if (r.entry_px) mark({r.entry_px->x(), r.entry_px->y()}, 1);
   }
   for (const Eigen::Vector2d& p : hall_probes) mark({p.x(), p.y()}, 1);
+  {
+    // Corridor space beyond a door's leaf or arc: free space without a room number or a landmark's
+    // own space, within kLeafReachPx of a sector's part clear of the wall (so never across the room's
+    // own wall), and not the outdoors around the building (space reaching the image border).
+    cv::Mat touched;
+    cv::dilate(swing_reach, touched, cv::getStructuringElement(cv::MORPH_RECT, {2 * kLeafReachPx + 1, 2 * kLeafReachPx + 1}));
+    for (int y = 0; y < touched.rows; ++y) {
+      const uchar* t = touched.ptr<uchar>(y);
+      const int* fl = free_labels.ptr<int>(y);
+      for (int x = 0; x < touched.cols; ++x) {
+        const int l = fl[x];
+        if (!t[x] || l <= 0 || hallway[l] || rooms_in[l] || landmarks_in[l]) continue;
+        const int* st = fstats.ptr<int>(l);
+        const bool border = st[0] == 0 || st[1] == 0 || st[0] + st[2] == walls.cols || st[1] + st[3] == walls.rows;
+        if (!border) hallway[l] = 1;
+      }
+    }
+  }
   // Words that name corridor space make their space hallway; a landmark in its own room (MEN,
   // STAIRS, ...) or outside (EXIT) does not: the graph must not run through it.
   for (const SchemaLandmark& l : parts.landmarks) {

@@ -44,6 +44,11 @@ void RouteOptions::Validate() const {
 
 namespace {
 
+// Side way points searched for doors hanging off a path node, and how far a door hangs (in its own
+// door-to-entry legs, about 0.7 m each: the corridor's half width and the spur into the door's recess).
+constexpr int kMaxSideHops = 16;
+constexpr double kDoorReach = 3.0;
+
 /* Dijkstra from the start node a to b; the path is then walked once to pick the instant goals (doors,
  * turns of more than the threshold, the destination) and the landmarks whose nodes hang off the path.
  * `from` names the start in messages. */
@@ -142,12 +147,36 @@ Route RouteBetween(const Schema& s, int a, int b, const std::string& from, const
         }
       }
       // Landmarks hanging off this way point (directly, or through one side way point such as a
-      // skeleton spur into a door's swing), and other rooms' doors or entries reached from it.
+      // skeleton spur into a door's swing), and other rooms' doors or entries reached from it through
+      // unlabelled way points off the path (a spur of several skeleton segments into a door's recess)
+      // no farther than a door's reach: three times that door's own door-to-entry leg.
       std::vector<int> near;
-      for (auto [v, w] : s.Neighbours(id)) {
-        near.push_back(v);
-        if (nodes[v].kind == NodeKind::kHallway && nodes[v].label.empty() && !on_path.count(v)) {
-          for (auto [v2, w2] : s.Neighbours(v)) near.push_back(v2);
+      {
+        std::vector<std::pair<int, std::pair<int, double>>> stack = {{id, {0, 0.0}}};  // node, (hops, px)
+        std::set<int> seen = {id};
+        while (!stack.empty()) {
+          const auto [u, hd] = stack.back();
+          stack.pop_back();
+          for (auto [v, w] : s.Neighbours(u)) {
+            if (on_path.count(v) || seen.count(v)) continue;
+            seen.insert(v);
+            const int hops = hd.first + 1;
+            const double along = hd.second + w;
+            const SchemaNode& nv = nodes[v];
+            if (nv.kind == NodeKind::kHallway && nv.label.empty()) {
+              if (hops < kMaxSideHops) stack.push_back({v, {hops, along}});
+              continue;
+            }
+            if (nv.kind == NodeKind::kLandmark) {
+              if (hops <= 2) near.push_back(v);
+              continue;
+            }
+            double leg = 0.0;  // the door's own door-to-entry leg
+            for (auto [x, wx] : s.Neighbours(v)) {
+              if (nodes[x].label == nv.label && nodes[x].kind != nv.kind && nodes[x].kind != NodeKind::kRoom) leg = wx;
+            }
+            if (hops <= 2 || along <= kDoorReach * leg) near.push_back(v);
+          }
         }
       }
       for (int v : near) {

@@ -161,6 +161,55 @@ TEST(GeneratedPlanRoutes, StayOffWallsAndOutOfTheLiftAndStairs) {
               sum_error / compared, worst_error);
 }
 
+// Every pair of rooms routes, on the corridor, as long as the truth's route within 5 % on average
+// and 25 % at worst. The README's example floor (seed 7, L, 30 rooms: opposite doors swinging out
+// closed the corridor between 603 and 604, once "not connected") and one plan of each other layout
+// and wall style.
+struct RouteCase {
+  unsigned seed;
+  const char* layout;
+  const char* style;
+  int rooms;
+};
+class GeneratedPlanAllPairs : public ::testing::TestWithParam<RouteCase> {};
+
+TEST_P(GeneratedPlanAllPairs, EveryRoomPairRoutesOffTheWalls) {
+  const RouteCase c = GetParam();
+  worlds::PlanGeneratorOptions o;
+  o.seed = c.seed;
+  o.layout = c.layout;
+  o.wall_style = c.style;
+  o.rooms = c.rooms;
+  const worlds::GeneratedPlan plan = worlds::GeneratePlan(o);
+  navstack::PlanParser parser;
+  const navstack::PlanParse parse = parser.Parse(plan.image);
+  const navstack::Schema truth_schema = scenarios::TruthSchema(plan.truth);
+  int pairs = 0;
+  double sum_error = 0, worst_error = 0;
+  std::string worst;
+  for (const worlds::Room& a : plan.truth.rooms) {
+    for (const worlds::Room& b : plan.truth.rooms) {
+      if (a.label >= b.label) continue;
+      const std::string what = a.label + " -> " + b.label;
+      const navstack::Route rp = navstack::PlanRoute(parse.schema, a.label, b.label);
+      ASSERT_TRUE(rp.ok()) << what << ": " << rp.message;
+      EXPECT_EQ(PathPixelsInWalls(parse.schema, rp, plan.truth), 0) << what;
+      const navstack::Route rt = navstack::PlanRoute(truth_schema, a.label, b.label);
+      ASSERT_TRUE(rt.ok()) << what << ": " << rt.message;
+      const double e = std::abs(rp.length_px - rt.length_px) / rt.length_px;
+      sum_error += e, ++pairs;
+      if (e > worst_error) worst_error = e, worst = what;
+    }
+  }
+  EXPECT_EQ(pairs, c.rooms * (c.rooms - 1) / 2);
+  EXPECT_LT(sum_error / pairs, 0.05) << "mean relative length error";
+  EXPECT_LT(worst_error, 0.25) << "worst relative length error, " << worst;
+}
+
+INSTANTIATE_TEST_SUITE_P(Layouts, GeneratedPlanAllPairs,
+                         ::testing::Values(RouteCase{7, "L", "solid", 30}, RouteCase{1, "double", "double", 20}, RouteCase{3, "T", "solid", 20},
+                                           RouteCase{4, "loop", "solid", 20}, RouteCase{6, "L", "double", 20}));
+
 INSTANTIATE_TEST_SUITE_P(Clean, GeneratedPlan,
                          ::testing::Values(Case{1, "double", "solid", false}, Case{2, "L", "double", false},
                                            Case{3, "T", "solid", false}, Case{4, "loop", "double", false}));
