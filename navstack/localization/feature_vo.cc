@@ -129,6 +129,9 @@ void FeatureVoOptions::Validate() const {
   Check(seconds_per_sighting > 0, "seconds_per_sighting", seconds_per_sighting, "must be > 0");
   Check(working_set_s >= 0, "working_set_s", working_set_s, "must be >= 0");
   Check(drift_m_per_s >= 0, "drift_m_per_s", drift_m_per_s, "must be >= 0");
+  Check(restart_after_lost_frames >= 1 && restart_after_lost_frames <= 1000,
+        "restart_after_lost_frames", restart_after_lost_frames, "must be in [1, 1000]");
+  Check(velocity_window_s > 0, "velocity_window_s", velocity_window_s, "must be > 0");
   limits.Validate();
 }
 
@@ -148,6 +151,49 @@ void FeatureVo::DoReset() {
   have_pose_ = false;
   have_velocity_ = false;
   matched_births_.clear();
+  lost_run_ = 0;
+  recent_.clear();
+  anchor_cov_.setZero();
+}
+
+Eigen::Vector3d FeatureVo::RecentVelocity() const {
+  if (recent_.size() < 2 || recent_.back().first <= recent_.front().first) return Eigen::Vector3d::Zero();
+  return (recent_.back().second - recent_.front().second) /
+         (recent_.back().first - recent_.front().first);
+}
+
+void FeatureVo::Restart(const std::vector<Feature>& features, double now_s, VoResult* res) {
+  const MotionLimits& l = options_.limits;
+  const double gap_s = std::max(0.0, now_s - t_last_s_);
+  Eigen::Vector3d v = RecentVelocity();
+  if (v.norm() > l.max_speed_mps) v *= l.max_speed_mps / v.norm();
+  Eigen::Isometry3d T = T_last_;
+  T.translation() += v * std::min(gap_s, l.max_gap_s);
+  // One sigma = the most a walker can move and turn in the gap (not capped: past max_gap_s the
+  // uncertainty keeps growing even though the prediction stops).
+  const double sp = l.translation_floor_m + l.max_speed_mps * gap_s;
+  const double sr = std::min(l.rotation_floor_rad + l.max_turn_rate_rad_s * gap_s, M_PI);
+  Eigen::Matrix<double, 6, 1> var;
+  var << sp * sp, sp * sp, sp * sp, sr * sr, sr * sr, sr * sr;
+  anchor_cov_ += Eigen::Matrix<double, 6, 6>(var.asDiagonal());
+  model_.clear();
+  tree_.reset();
+  UpdateModel(features, T, std::vector<int>(features.size(), -1), now_s);
+  matched_births_.clear();
+  res->status = VoStatus::kOk;
+  res->restarted = true;
+  res->reason = "restarted after " + std::to_string(lost_run_) + " lost frames";
+  res->T_world_camera = T;
+  res->covariance = anchor_cov_ + Eigen::Matrix<double, 6, 6>::Identity() * 1e-12;
+  res->model_size = static_cast<int>(model_.size());
+  res->inserted = inserted_;
+  T_last_ = T;
+  t_last_s_ = now_s;
+  have_velocity_ = false;  // the next frame starts from zero motion against the fresh model
+  recent_.clear();
+  recent_.push_back({now_s, T.translation()});
+  lost_run_ = 0;
+  ++frame_index_;
 }
 
 // Corners, then each corner's 3-D point and covariance. The depth mixture over the 3x3 neighbourhood
@@ -447,7 +493,16 @@ VoResult FeatureVo::DoTrack(const sensors::RgbdFrame& frame) {
     res.reason = why;
     res.model_size = static_cast<int>(model_.size());
     have_velocity_ = false;  // the next frame starts from a zero-motion guess
+    ++lost_run_;
     ++frame_index_;
+    return res;
+  };
+  // After a run of losses the old model may no longer line up with any prediction: restart.
+  auto lost_or_restart = [&](const std::string& why) {
+    if (lost_run_ < o.restart_after_lost_frames) return lost(why);
+    const auto t_restart = Clock::now();
+    Restart(features, now_s, &res);
+    res.ms.update_ms = MsSince(t_restart);
     return res;
   };
   if (res.features < o.min_features) {
@@ -463,6 +518,8 @@ VoResult FeatureVo::DoTrack(const sensors::RgbdFrame& frame) {
     T_last_ = start_pose();
     t_last_s_ = now_s;
     have_pose_ = true;
+    recent_.assign(1, {now_s, T_last_.translation()});
+    lost_run_ = 0;
     res.status = VoStatus::kOk;
     res.T_world_camera = T_last_;
     res.covariance = Eigen::Matrix<double, 6, 6>::Identity() * 1e-12;
@@ -477,25 +534,34 @@ VoResult FeatureVo::DoTrack(const sensors::RgbdFrame& frame) {
 
   const double dt = now_s - t_last_s_;
   Eigen::Isometry3d guess = T_last_;
+  bool moved_guess = false;
   if (have_velocity_ && last_motion_dt_s_ > 0) {
     guess = T_last_ * ScaleMotion(last_motion_, std::clamp(dt / last_motion_dt_s_, 0.0, 3.0));
+    moved_guess = true;
+  } else if (lost_run_ > 0) {
+    // After a loss the walker most likely walked on: the mean recent velocity over the gap.
+    guess.translation() += RecentVelocity() * std::min(dt, o.limits.max_gap_s);
+    moved_guess = true;
   }
   t0 = Clock::now();
   Eigen::Isometry3d T = guess;
   std::vector<int> pairs;
   std::string why;
   bool aligned = Align(features, &T, &pairs, &res.covariance, &why);
-  if (!aligned && have_velocity_) {
-    // The motion changed abruptly (a turn began or ended): try again from zero motion.
+  // After a run of losses the zero-motion guess is the hypothesis that already failed (the walker
+  // moved on while the pose was held); ICP from it can settle on a wrong part of the old model.
+  if (!aligned && moved_guess && lost_run_ < o.restart_after_lost_frames) {
+    // The motion changed abruptly (a turn began or ended, the walker stopped): try again from zero
+    // motion.
     T = T_last_;
     aligned = Align(features, &T, &pairs, &res.covariance, &why);
   }
   res.ms.icp_ms = MsSince(t0);
-  if (!aligned) return lost(why);
+  if (!aligned) return lost_or_restart(why);
   res.correspondences =
       static_cast<int>(std::count_if(pairs.begin(), pairs.end(), [](int p) { return p >= 0; }));
   const std::string implausible = o.limits.Check(T_last_, T, dt);
-  if (!implausible.empty()) return lost(implausible);
+  if (!implausible.empty()) return lost_or_restart(implausible);
 
   // Zero velocity: how far the motion since the last good frame moves the matched features, in
   // units of their own noise.
@@ -528,6 +594,10 @@ VoResult FeatureVo::DoTrack(const sensors::RgbdFrame& frame) {
   }
   T_last_ = T;
   t_last_s_ = now_s;
+  lost_run_ = 0;
+  recent_.push_back({now_s, T.translation()});
+  while (recent_.size() > 2 && now_s - recent_[1].first >= o.velocity_window_s) recent_.erase(recent_.begin());
+  res.covariance += anchor_cov_;
   res.status = VoStatus::kOk;
   res.T_world_camera = T;
   res.model_size = static_cast<int>(model_.size());

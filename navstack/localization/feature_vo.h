@@ -8,8 +8,9 @@
 //     pixel noise and the axial noise sigma_z = depth_sigma_per_m2 * z^2 (1.425e-3 for a Kinect);
 //     at a depth edge the mixture spreads along the ray, so edge points weigh little.
 //  2. ICP against the model (3-D points in the world frame, searched with FLANN's single kd-tree,
-//     rebuilt each frame): start from a constant-velocity prediction (zero motion after a lost or
-//     stationary frame, and again from zero motion when the first try fails), nearest neighbours within max_correspondence_m, weighted closed-form rigid
+//     rebuilt each frame): start from a constant-velocity prediction (after a lost frame the mean
+//     recent velocity over the gap, after a stationary frame zero motion, and again from zero motion
+//     when the first try fails), nearest neighbours within max_correspondence_m, weighted closed-form rigid
 //     fit (Eigen SVD) per iteration, then iterations gated by the Mahalanobis distance of each pair.
 //  3. Zero velocity: when the frame's motion moves its matched features by less than
 //     zero_velocity_max_sigma of their own noise (RMS of the Mahalanobis distances), the pose is held.
@@ -20,6 +21,16 @@
 //     features it was first mapped with (the paper drops the oldest, which forgets them).
 // Lost: too few features with depth, too few correspondences, or a motion MotionLimits rejects; the
 // model is then not touched.
+// Recovery: after restart_after_lost_frames consecutive lost frames, the first frame with enough
+// features that still does not align to the model (the walker kept moving while the pose was held,
+// so the model no longer lines up with any prediction) restarts tracking: the old model is dropped
+// and a fresh one is built from this frame's features at the best pose available, the last good
+// pose moved on at the mean velocity of the last velocity_window_s of good frames over the gap
+// (the gap capped at limits.max_gap_s, the speed at limits.max_speed_mps; the orientation is held,
+// since a walker's turn rate does not persist). That frame is ok with restarted = true, the reason
+// "restarted after N lost frames" and a covariance inflated by what a walker can move and turn in
+// the gap (MotionLimits' bound as one sigma); every later frame keeps that inflation, since the new
+// model is anchored no better than that.
 #pragma once
 
 #include <cstdint>
@@ -72,6 +83,9 @@ struct FeatureVoOptions {
   // Features seen within this long are the current view's working set: dropped only when every
   // older one is gone (else a full model of well-seen old features would starve a fast turn).
   double working_set_s = 1.0;           // >= 0
+  // Recovery (see above).
+  int restart_after_lost_frames = 3;    // [1, 1000]
+  double velocity_window_s = 0.5;       // mean velocity of good poses over this long, > 0
   MotionLimits limits;
   void Validate() const;  // throws wf::InputError naming the field, e.g. "vo.max_features = 0: ..."
 };
@@ -125,7 +139,18 @@ class FeatureVo : public VisualOdometry {
     void operator()(KdTree* tree) const;
   };
   std::unique_ptr<KdTree, KdTreeDeleter> tree_;
+  // Restart from the predicted pose after a loss (see above); fills res.
+  void Restart(const std::vector<Feature>& features, double now_s, VoResult* res);
+  // Mean world-frame velocity of the camera centre over the good poses held in recent_.
+  Eigen::Vector3d RecentVelocity() const;
+
   long frame_index_ = 0;
+  int lost_run_ = 0;  // consecutive lost frames since the last good one
+  // Good poses of the last velocity_window_s (time s, camera centre), oldest first.
+  std::vector<std::pair<double, Eigen::Vector3d>> recent_;
+  // Added to every ok frame's covariance: how well the model itself is anchored (zero until a
+  // restart, then what the walker could move in the gap).
+  Eigen::Matrix<double, 6, 6> anchor_cov_ = Eigen::Matrix<double, 6, 6>::Zero();
   bool have_pose_ = false;
   Eigen::Isometry3d T_last_ = Eigen::Isometry3d::Identity();  // last good pose
   double t_last_s_ = 0;

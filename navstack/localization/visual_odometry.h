@@ -12,7 +12,8 @@
 // world the caller chose through Reset(); the first tracked frame sits at that pose.
 // Failure is a status: `lost` with a reason (too few features or correspondences, an alignment that
 // did not converge, a motion no walking person makes) and the pose of the last good frame. The caller
-// decides what to do; the next frame is tracked again from the last good pose.
+// decides what to do; the next frame is tracked again from the last good pose (ours restarts
+// tracking when the model cannot be re-matched after a loss: see feature_vo.h).
 #pragma once
 
 #include <chrono>
@@ -47,7 +48,7 @@ struct VoStageTimes {
 struct VoResult {
   std::chrono::nanoseconds time{0};
   VoStatus status = VoStatus::kLost;
-  std::string reason;  // empty when ok, else e.g. "too few features: 4 < 30"
+  std::string reason;  // lost: why, e.g. "too few features: 4 < 30"; ok: empty or a restart note
   // ok: the estimate; lost: the last good pose.
   Eigen::Isometry3d T_world_camera = Eigen::Isometry3d::Identity();
   // Covariance of a small perturbation [dp (m); d_theta (rad)], both on world axes, of the camera's
@@ -55,6 +56,9 @@ struct VoResult {
   // model (inflated by the residuals when they exceed the noise model); the OpenCV methods give none, so
   // theirs is a fixed 1 cm / 1 degree per frame diagonal. Lost frames carry 1e6 on the diagonal.
   Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Identity() * 1e6;
+  // Tracking restarted on this frame after a loss (ours only): a fresh model at a predicted pose,
+  // status ok, reason "restarted after N lost frames", covariance inflated by the gap's motion.
+  bool restarted = false;
   bool stationary = false;  // zero velocity detected: the pose was held (ours only)
   int features = 0;         // features with valid depth this frame (ours only)
   int correspondences = 0;  // matched to the model in the final ICP iteration (ours only)

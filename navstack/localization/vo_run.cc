@@ -24,6 +24,7 @@ VoSummary Summarize(const std::vector<VoResult>& results) {
     ++s.frames;
     (r.status == VoStatus::kOk ? s.ok : s.lost) += 1;
     if (r.stationary) ++s.stationary;
+    if (r.restarted) ++s.restarted;
     s.mean_ms.features_ms += r.ms.features_ms;
     s.mean_ms.index_ms += r.ms.index_ms;
     s.mean_ms.icp_ms += r.ms.icp_ms;

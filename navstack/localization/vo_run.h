@@ -21,6 +21,7 @@ VoRun RunVisualOdometry(sensors::RgbdSource& source, VisualOdometry& vo, long ma
 
 struct VoSummary {
   long frames = 0, ok = 0, lost = 0, stationary = 0;
+  long restarted = 0;  // ok frames that restarted tracking after a loss (ours only)
   VoStageTimes mean_ms;  // per frame, over all frames
   double max_total_ms = 0;
 };

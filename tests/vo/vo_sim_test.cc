@@ -86,7 +86,8 @@ struct SimRun {
   double path_length_m = 0;
 };
 SimRun RunPath(const std::vector<PathPoint>& path, double rate_hz, FeatureVo& vo,
-               const std::function<void(long, const VoResult&)>& each = nullptr) {
+               const std::function<void(long, const VoResult&)>& each = nullptr,
+               const std::function<void(long, sensors::RgbdFrame&)>& alter = nullptr) {
   Building& b = TheBuilding();
   sensors::KinectModelOptions ko;
   ko.timestamp_jitter_s = 0;
@@ -106,6 +107,7 @@ SimRun RunPath(const std::vector<PathPoint>& path, double rate_hz, FeatureVo& vo
     f.depth_m = clean.depth_m.clone();
     f.timestamp = std::chrono::nanoseconds(static_cast<int64_t>(1e9 + i * 1e9 / rate_hz));
     kinect.Apply(f, rng);
+    if (alter) alter(static_cast<long>(i), f);
     if (i == 0) vo.Reset(T);
     VoResult r = vo.Track(f);
     if (each) each(static_cast<long>(i), r);
@@ -248,6 +250,105 @@ TEST(VoSim, BackAtTheStartViewAfterTwentySecondsItReMatchesTheFirstFeatures) {
   const Eigen::Isometry3d& gt = r.run.truth.back().T_world_camera;
   // Re-matching the old features closes the loop: measured 0.09 degrees after the full turn.
   EXPECT_LT(Eigen::AngleAxisd(est.linear().transpose() * gt.linear()).angle() * 180 / kPi, 0.5);
+}
+
+// The walker brushes an obstacle that fills the view for 1 s (uniform red, nearer than the Kinect
+// reads: every frame lost) while walking on at 1.2 m/s, turning by `turn_rad` meanwhile (a
+// sidestep). Returns the run, the first ok frame after the block and the restart frame (-1: none).
+struct BlockedRun {
+  SimRun sim;
+  long resumed = -1, restarted = -1;
+  double restart_sigma_m = 0, restart_sigma_rad = 0;
+  long born_before_restart = -1;
+  double blind_m = 0;
+  double walked_after_m = 0;  // from the resumed frame to the end
+  double worst_after_m = 0;   // position error from the resumed frame on
+  double error_at_resume_m = 0;
+};
+constexpr long kBlockFrom = 60, kBlockTo = 90;  // [from, to) at 30 Hz: 1 s
+BlockedRun WalkWithTheViewBlocked(double turn_rad) {
+  Building& b = TheBuilding();
+  const Eigen::Vector2d d = (b.b - b.a).normalized();
+  constexpr double kRate = 30;
+  std::vector<PathPoint> path;
+  Walk(&path, b.a + 0.5 * d, b.a + 6.5 * d, kRate);
+  for (size_t i = kBlockFrom; i < path.size(); ++i) {
+    path[i].yaw_rad += turn_rad * std::min(1.0, double(i - kBlockFrom) / (kBlockTo - kBlockFrom));
+  }
+  FeatureVo vo;
+  BlockedRun out;
+  out.sim = RunPath(
+      path, kRate, vo,
+      [&](long i, const VoResult& res) {
+        if (i >= kBlockTo && out.resumed < 0 && res.status == VoStatus::kOk) {
+          out.resumed = i;
+        }
+        if (!res.restarted) return;
+        EXPECT_EQ(res.status, VoStatus::kOk);
+        EXPECT_NE(res.reason.find("restarted after"), std::string::npos) << res.reason;
+        if (out.restarted >= 0) return;
+        out.restarted = i;
+        out.restart_sigma_m = std::sqrt(res.covariance.topLeftCorner<3, 3>().diagonal().minCoeff());
+        out.restart_sigma_rad = std::sqrt(res.covariance.bottomRightCorner<3, 3>().diagonal().minCoeff());
+        out.born_before_restart = vo.ModelFeaturesBornBefore(i);
+      },
+      [&](long i, sensors::RgbdFrame& f) {
+        if (i < kBlockFrom || i >= kBlockTo) return;
+        f.rgb.setTo(cv::Scalar(200, 30, 30));
+        f.depth_m.setTo(0.25f);
+      });
+  for (long i = kBlockFrom; i < kBlockTo && i < long(path.size()); ++i) {
+    EXPECT_EQ(out.sim.run.results[i].status, VoStatus::kLost) << "#" << i;
+  }
+  if (out.resumed < 0) return out;
+  out.blind_m = 1.2 * (out.resumed - kBlockFrom + 1) / kRate;
+  out.walked_after_m = 1.2 * (long(path.size()) - 1 - out.resumed) / kRate;
+  for (size_t i = out.resumed; i < out.sim.run.results.size(); ++i) {
+    const double e = (out.sim.run.results[i].T_world_camera.translation() -
+                      out.sim.run.truth[i].T_world_camera.translation()).norm();
+    if (long(i) == out.resumed) out.error_at_resume_m = e;
+    out.worst_after_m = std::max(out.worst_after_m, e);
+    EXPECT_EQ(out.sim.run.results[i].status, VoStatus::kOk) << "#" << i << " " << out.sim.run.results[i].reason;
+  }
+  std::printf("blocked view, turn %.0f deg: resumed #%ld, restarted #%ld, %.2f m blind, error %.3f m at "
+              "resume, worst %.3f m after (restart sigma %.2f m %.1f deg)\n",
+              turn_rad * 180 / kPi, out.resumed, out.restarted, out.blind_m, out.error_at_resume_m,
+              out.worst_after_m, out.restart_sigma_m, out.restart_sigma_rad * 180 / kPi);
+  return out;
+}
+
+// Walking straight on: the mean recent velocity carried over the gap puts the old model back within
+// the correspondence gate, so the very first frame after the block re-matches it (no restart).
+// Bound: the prediction's error over 1 s, the gait's 2 cm sway, under a tenth of the 1.2 m walked
+// blind (holding the pose would be off by all of it and never re-match: the old code). Measured:
+// 1.6 cm at the resumed frame, 94 of 295 features paired.
+TEST(VoSim, AfterOneSecondBlindWalkingStraightTheOldModelIsReMatched) {
+  const BlockedRun r = WalkWithTheViewBlocked(0.0);
+  EXPECT_EQ(r.resumed, kBlockTo) << LostFrames(r.sim.run);
+  EXPECT_EQ(r.restarted, -1);
+  EXPECT_LT(r.worst_after_m, 0.1 * r.blind_m);
+}
+
+// Turning 30 degrees while blind: no prediction lines the old model up, so within
+// restart_after_lost_frames frames tracking restarts on a fresh model (the old one dropped) at the
+// velocity-moved pose with the heading held. Bounds: the restart frame's covariance covers what a
+// walker can do in the gap (at least max_speed x 1 s and max_turn_rate x 1 s as one sigma); the
+// error at the restart is below a fifth of the 1.2 m walked blind; afterwards the held heading's
+// 30 degree error swings the track by at most sin(30 deg) of the distance walked since (2.4 m), so
+// it stays below that plus the blind distance's fifth. Measured: 5 cm at the restart, 1.28 m worst.
+TEST(VoSim, AfterOneSecondBlindTurningTrackingRestartsOnAFreshModel) {
+  const double turn = 30 * kPi / 180;
+  const BlockedRun r = WalkWithTheViewBlocked(turn);
+  ASSERT_GE(r.resumed, kBlockTo) << LostFrames(r.sim.run);
+  EXPECT_LE(r.resumed, kBlockTo + 3) << LostFrames(r.sim.run);
+  EXPECT_EQ(r.restarted, r.resumed);
+  EXPECT_EQ(Summarize(r.sim.run.results).restarted, 1);
+  EXPECT_EQ(r.born_before_restart, 0);
+  const MotionLimits limits;
+  EXPECT_GT(r.restart_sigma_m, limits.max_speed_mps * 1.0);
+  EXPECT_GT(r.restart_sigma_rad, std::min(limits.max_turn_rate_rad_s * 1.0, kPi - 1e-9));
+  EXPECT_LT(r.error_at_resume_m, 0.2 * r.blind_m);
+  EXPECT_LT(r.worst_after_m, 0.2 * r.blind_m + std::sin(turn) * r.walked_after_m);
 }
 
 }  // namespace
