@@ -54,15 +54,18 @@ class VoCommand : public Command {
                                 std::string("visual odometry (wayfinder vo --method ") +
                                     navstack::ToString(method) + ") of " + source->name());
     const navstack::VoSummary s = navstack::Summarize(run.results);
-    std::printf("%s on %s: %ld frames, %ld ok, %ld lost, %ld stationary; %.2f ms per frame (%.0f fps)\n",
-                navstack::ToString(method), source->name().c_str(), s.frames, s.ok, s.lost,
+    std::printf("%s on %s: %ld frames, %ld ok (%ld restarted tracking after a loss), %ld lost, %ld stationary; "
+                "%.2f ms per frame (%.0f fps)\n",
+                navstack::ToString(method), source->name().c_str(), s.frames, s.ok, s.restarted, s.lost,
                 s.stationary, s.mean_ms.total_ms,
                 s.mean_ms.total_ms > 0 ? 1000.0 / s.mean_ms.total_ms : 0.0);
     if (!stats_.empty()) {
-      nlohmann::json lost = nlohmann::json::array();
+      nlohmann::json lost = nlohmann::json::array(), restarted = nlohmann::json::array();
       for (const navstack::VoResult& r : run.results) {
         if (r.status == navstack::VoStatus::kLost) {
           lost.push_back({{"t", sensors::FormatTumTimestamp(r.time)}, {"reason", r.reason}});
+        } else if (r.restarted) {
+          restarted.push_back({{"t", sensors::FormatTumTimestamp(r.time)}, {"reason", r.reason}});
         }
       }
       const nlohmann::json j = {
@@ -71,6 +74,7 @@ class VoCommand : public Command {
           {"frames", s.frames},
           {"ok", s.ok},
           {"lost", s.lost},
+          {"restarted", s.restarted},
           {"stationary", s.stationary},
           {"mean_ms",
            {{"features", s.mean_ms.features_ms},
@@ -79,7 +83,8 @@ class VoCommand : public Command {
             {"update", s.mean_ms.update_ms},
             {"total", s.mean_ms.total_ms}}},
           {"max_total_ms", s.max_total_ms},
-          {"lost_frames", lost}};
+          {"lost_frames", lost},
+          {"restarted_frames", restarted}};
       wf::WriteFileAtomically(stats_, j.dump(2) + "\n");
     }
     return 0;
