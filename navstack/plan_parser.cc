@@ -412,6 +412,8 @@ void PlanParseOptions::Validate() const {
   ocr.Validate();
 }
 
+int MinPlanSidePx(const PlanParseOptions& options) { return 4 * options.min_char_px; }
+
 PlanParser::PlanParser(const PlanParseOptions& options) : options_(options) {
   options_.Validate();
   reader_ = std::make_unique<TextReader>(options_.ocr);
@@ -421,6 +423,12 @@ PlanParser::~PlanParser() = default;
 
 PlanParse PlanParser::Parse(const cv::Mat& image) {
   if (image.empty()) throw wf::InputError("plan image is empty (0 pixels)");
+  const int min_side = MinPlanSidePx(options_);
+  if (image.cols < min_side || image.rows < min_side) {
+    throw wf::InputError("plan image is " + std::to_string(image.cols) + "x" + std::to_string(image.rows) +
+                         " pixels: too small to hold a plan (at least " + std::to_string(min_side) + "x" +
+                         std::to_string(min_side) + " expected)");
+  }
   PlanParse out;
   const auto t0 = Clock::now();
   auto t = t0;

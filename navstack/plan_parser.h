@@ -78,13 +78,18 @@ class PlanParser {
   explicit PlanParser(const PlanParseOptions& options = {});
   ~PlanParser();
   // `image`: CV_8UC1, CV_8UC3 (BGR) or CV_8UC4 (BGRA, composited on white). Throws wf::InputError
-  // when it is empty or of another type. A plan without readable text gives a schema without rooms.
+  // when it is empty, of another type, or smaller than MinPlanSidePx on a side (too small to hold a
+  // room number and its room). A plan without readable text gives a schema without rooms.
   PlanParse Parse(const cv::Mat& image);
 
  private:
   PlanParseOptions options_;
   std::unique_ptr<TextReader> reader_;
 };
+
+// The smallest width and height a plan image may have: a room around a number of three characters
+// of the smallest printed height, about 4 * options.min_char_px.
+int MinPlanSidePx(const PlanParseOptions& options);
 
 // Detections drawn on the image (rooms green, landmarks blue, doors red with hinge, entries orange,
 // hallway graph cyan), like the paper's Fig. 2. Returns a BGR image.

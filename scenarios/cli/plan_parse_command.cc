@@ -39,7 +39,13 @@ class PlanParseCommand : public Command {
     if (image.depth() != CV_8U) image.convertTo(img8, CV_8U, image.depth() == CV_16U ? 1.0 / 257.0 : 1.0);
     wf::EnsureWritableDirectory(std::filesystem::absolute(out_).parent_path());
     navstack::PlanParser parser(options_);
-    const navstack::PlanParse parse = parser.Parse(img8);
+    const navstack::PlanParse parse = [&] {
+      try {
+        return parser.Parse(img8);
+      } catch (const wf::InputError& e) {
+        throw wf::InputError(image_ + ": " + e.what());  // name the file
+      }
+    }();
     if (list_texts_) {
       for (const auto& t : parse.texts) {
         std::printf("  %-8s %-12s conf %3.0f %s at %.0f,%.0f\n",

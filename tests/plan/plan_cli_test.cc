@@ -24,6 +24,13 @@ TEST(PlanCli, BadInputGivesOneLineErrors) {
   ExpectError(RunWayfinder({"plan", "parse", (dir / "none.png").string(), "--out", out}), 2, "no such image");
   std::ofstream((dir / "empty.png").string()).close();
   ExpectError(RunWayfinder({"plan", "parse", (dir / "empty.png").string(), "--out", out}), 2, "not a readable image");
+  // Too small to hold a plan: a one-line message, exit 2 (a 1x1 image once ended in an OpenCV
+  // assertion with exit 3).
+  for (const cv::Size size : {cv::Size(1, 1), cv::Size(7, 5), cv::Size(400, 31)}) {
+    const std::string tiny = (dir / "tiny.png").string();
+    cv::imwrite(tiny, cv::Mat(size, CV_8UC1, cv::Scalar(255)));
+    ExpectError(RunWayfinder({"plan", "parse", tiny, "--out", out}), 2, "too small to hold a plan (at least 32x32");
+  }
   cv::imwrite((dir / "blank.png").string(), cv::Mat(200, 300, CV_8UC1, cv::Scalar(255)));
   ExpectError(RunWayfinder({"plan", "parse", (dir / "blank.png").string(), "--out", out}), 2, "no room numbers found");
   EXPECT_FALSE(std::filesystem::exists(out));
