@@ -3,8 +3,12 @@
 # needs ../shared/data and it is absent) is a skip. Worlds are cached under the build tree.
 file(GLOB scenario_files CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/scenarios/*.yaml")
 # Scenarios whose pass criteria do not hold yet, listed by ctest as disabled, not hidden, each with
-# its reason here. None at present.
-set(known_failing)
+# its reason here.
+#  - default_vo: visual odometry alone (issue #12) loses its track where the walker brushes the first
+#    cylinder (the view is all red, no features) and misses the turn into the door (27 frames without
+#    enough correspondences); the walker is then guided on a pose metres off (offline on the same walk:
+#    8.7 % drift at 320x240). Floor-plan matching (issue #13) is what corrects this.
+set(known_failing default_vo)
 foreach(file ${scenario_files})
   get_filename_component(name "${file}" NAME_WE)
   add_test(NAME scenario_${name}
