@@ -54,10 +54,10 @@ class VoCommand : public Command {
                                 std::string("visual odometry (wayfinder vo --method ") +
                                     navstack::ToString(method) + ") of " + source->name());
     const navstack::VoSummary s = navstack::Summarize(run.results);
-    std::printf("%s on %s: %ld frames, %ld ok (%ld restarted tracking after a loss), %ld lost, %ld stationary; "
+    std::printf("%s on %s: %ld frames, %ld ok, %ld lost, %ld stationary, %ld restarted tracking after a loss; "
                 "%.2f ms per frame (%.0f fps)\n",
-                navstack::ToString(method), source->name().c_str(), s.frames, s.ok, s.restarted, s.lost,
-                s.stationary, s.mean_ms.total_ms,
+                navstack::ToString(method), source->name().c_str(), s.frames, s.ok, s.lost, s.stationary,
+                s.restarted, s.mean_ms.total_ms,
                 s.mean_ms.total_ms > 0 ? 1000.0 / s.mean_ms.total_ms : 0.0);
     if (!stats_.empty()) {
       nlohmann::json lost = nlohmann::json::array(), restarted = nlohmann::json::array();

@@ -75,6 +75,7 @@ TEST(VoTum, WayfinderVoCommandWritesTheTrajectoryAndStats) {
   EXPECT_EQ(sensors::ReadTumTrajectory(est).size(), 32u);
   const std::string j = wftest::ReadFile(stats);
   EXPECT_NE(j.find("\"lost_frames\": []"), std::string::npos) << j;
+  EXPECT_NE(j.find("\"restarted_frames\": []"), std::string::npos) << j;
   const auto e = wftest::RunWayfinder({"eval", "traj", "--gt",
                                        (wftest::SharedDataDir() / "tum_fr1_xyz/groundtruth.txt").string(),
                                        "--est", est.string()});
