@@ -2,9 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
-#include <cstdint>
 #include <fstream>
-#include <limits>
 #include <set>
 #include <sstream>
 
@@ -22,17 +20,6 @@ using nlohmann::json;
 std::string Lower(std::string s) {
   for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return s;
-}
-
-// wf::StrictJson::Int converts with get<int>(), which wraps 4294967397 to 101: refuse what an int cannot
-// hold first. (This belongs in StrictJson::Int, for every strict reader.)
-int Int32(const wf::StrictJson& r, const json& v, const std::string& path) {
-  constexpr int64_t kMin = std::numeric_limits<int>::min(), kMax = std::numeric_limits<int>::max();
-  const bool out_of_range = v.is_number_unsigned() ? v.get<uint64_t>() > static_cast<uint64_t>(kMax)
-                            : v.is_number_integer() ? v.get<int64_t>() < kMin || v.get<int64_t>() > kMax
-                                                    : false;
-  if (out_of_range) r.Fail(path, "expected an integer in [-2147483648, 2147483647]");
-  return r.Int(v, path);
 }
 
 json Px(const Eigen::Vector2d& p) { return json::array({p.x(), p.y()}); }
@@ -170,8 +157,8 @@ Schema SchemaFromJson(const std::string& text, const std::string& source) {
   r.Keys(j, "schema", {"image", "scale_m_per_px", "rooms", "landmarks", "graph"});
   Schema::Parts p;
   r.Keys(j["image"], "image", {"width", "height"});
-  p.image_width = Int32(r, j["image"]["width"], "image.width");
-  p.image_height = Int32(r, j["image"]["height"], "image.height");
+  p.image_width = r.Int(j["image"]["width"], "image.width");
+  p.image_height = r.Int(j["image"]["height"], "image.height");
   if (!j["scale_m_per_px"].is_null()) {
     p.scale_m_per_px = r.Number(j["scale_m_per_px"], "scale_m_per_px");
     if (!(p.scale_m_per_px > 0)) r.Fail("scale_m_per_px", "must be > 0 or null");
@@ -198,7 +185,7 @@ Schema SchemaFromJson(const std::string& text, const std::string& source) {
     const std::string f = "graph.nodes[" + std::to_string(i) + "]";
     r.Keys(nodes[i], f, {"id", "kind", "label", "px"});
     SchemaNode n;
-    n.id = Int32(r, nodes[i]["id"], f + ".id");
+    n.id = r.Int(nodes[i]["id"], f + ".id");
     const std::string kind = r.String(nodes[i]["kind"], f + ".kind");
     if (kind == "room") n.kind = NodeKind::kRoom;
     else if (kind == "door") n.kind = NodeKind::kDoor;
@@ -214,7 +201,7 @@ Schema SchemaFromJson(const std::string& text, const std::string& source) {
     const std::string f = "graph.edges[" + std::to_string(i) + "]";
     const json& e = edges[i];
     if (!e.is_array() || e.size() != 3) r.Fail(f, "expected [id, id, length_px]");
-    p.edges.push_back({Int32(r, e[0], f + "[0]"), Int32(r, e[1], f + "[1]"), r.Number(e[2], f + "[2]")});
+    p.edges.push_back({r.Int(e[0], f + "[0]"), r.Int(e[1], f + "[1]"), r.Number(e[2], f + "[2]")});
   }
   return Schema::Build(std::move(p), source);
 }

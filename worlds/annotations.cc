@@ -2,16 +2,15 @@
 
 #include <algorithm>
 #include <cctype>
-#include <climits>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <map>
 #include <set>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
 
+#include "common/atomic_file.h"
 #include "common/error.h"
 #include "common/strict_json.h"
 
@@ -37,21 +36,6 @@ bool IsRoomName(const std::string& s) {
 std::string RoomNamedByDoor(const std::string& door_name) {
   const std::string prefix = door_name.substr(0, door_name.find("_door"));
   return IsRoomName(prefix) ? prefix : std::string();
-}
-
-// An integer that fits an int: StrictJson::Int would wrap 2^40 silently.
-int Id(const wf::StrictJson& rd, const json& v, const std::string& path) {
-  if (!v.is_number_integer()) rd.Fail(path, "expected an integer");
-  const bool fits = v.is_number_unsigned() ? v.get<uint64_t>() <= static_cast<uint64_t>(INT_MAX)
-                                           : v.get<int64_t>() >= INT_MIN && v.get<int64_t>() <= INT_MAX;
-  if (!fits) rd.Fail(path, v.dump() + ": an id must fit a 32-bit integer");
-  return static_cast<int>(v.get<int64_t>());
-}
-
-double Finite(const wf::StrictJson& rd, const json& v, const std::string& path) {
-  const double x = rd.Number(v, path);
-  if (!std::isfinite(x)) rd.Fail(path, "expected a finite number");
-  return x;
 }
 
 std::string OneLine(std::string s) {
@@ -107,7 +91,7 @@ PlanAnnotations ParsePlanAnnotations(const std::string& text, const std::string&
   if (j.contains("scale")) {
     const json& s = j["scale"];
     if (!s.is_array() || s.size() != 2) rd.Fail("scale", "expected [a, b], two positive numbers");
-    const Eigen::Vector2d v(Finite(rd, s[0], "scale[0]"), Finite(rd, s[1], "scale[1]"));
+    const Eigen::Vector2d v(rd.Number(s[0], "scale[0]"), rd.Number(s[1], "scale[1]"));
     for (int k = 0; k < 2; ++k) {
       if (!(v[k] > 0)) rd.Fail("scale[" + std::to_string(k) + "]", Num(v[k]) + ": must be > 0");
     }
@@ -122,10 +106,10 @@ PlanAnnotations ParsePlanAnnotations(const std::string& text, const std::string&
     const json& n = nodes[i];
     rd.Keys(n, at, {"id", "name", "x", "y"});
     AnnotationNode node;
-    node.id = Id(rd, n["id"], at + ".id");
+    node.id = rd.Int(n["id"], at + ".id");
     node.name = rd.String(n["name"], at + ".name");
     if (node.name.empty()) rd.Fail(at + ".name", "must not be empty");
-    node.px = {Finite(rd, n["x"], at + ".x"), Finite(rd, n["y"], at + ".y")};
+    node.px = {rd.Number(n["x"], at + ".x"), rd.Number(n["y"], at + ".y")};
     node.kind = AnnotationKindOf(node.name);
     node.json_index = static_cast<int>(i);
     if (auto it = index_of_id.find(node.id); it != index_of_id.end()) {
@@ -151,7 +135,7 @@ PlanAnnotations ParsePlanAnnotations(const std::string& text, const std::string&
     int ends[2];
     for (int k = 0; k < 2; ++k) {
       const std::string key = k == 0 ? "id_1" : "id_2";
-      const int id = Id(rd, edges[i][key], at + "." + key);
+      const int id = rd.Int(edges[i][key], at + "." + key);
       const auto it = index_of_id.find(id);
       if (it == index_of_id.end()) rd.Fail(at + "." + key, std::to_string(id) + ": no node with this id");
       ends[k] = it->second;
@@ -171,11 +155,7 @@ PlanAnnotations ParsePlanAnnotations(const std::string& text, const std::string&
 }
 
 PlanAnnotations ReadPlanAnnotations(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw wf::InputError(path.string() + ": annotation file not found or unreadable");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ParsePlanAnnotations(ss.str(), path.string());
+  return ParsePlanAnnotations(wf::ReadWholeFile(path), path.string());
 }
 
 std::vector<DoorAssignment> AssignDoors(const PlanAnnotations& a) {

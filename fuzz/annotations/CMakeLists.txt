@@ -4,7 +4,8 @@
 wayfinder_fuzz_topic(NAME annotations
   SOURCES "${CMAKE_CURRENT_SOURCE_DIR}/annotations_fuzz.cc"
           "${PROJECT_SOURCE_DIR}/worlds/annotations.cc"
-  INCLUDES /usr/include/eigen3
+          "${PROJECT_SOURCE_DIR}/common/atomic_file.cc"
+  INCLUDES ${WAYFINDER_FUZZ_EIGEN_INCLUDES}
   MAX_LEN 32768
   SEED_WRITER make_seeds.cc
   SEED_WRITER_ARGS "${PROJECT_SOURCE_DIR}/../shared/data/floorplans_cmuq")

@@ -4,7 +4,7 @@ wayfinder_fuzz_topic(NAME plan_truth
   SOURCES "${CMAKE_CURRENT_SOURCE_DIR}/plan_truth_fuzz.cc"
           "${PROJECT_SOURCE_DIR}/worlds/plan_truth.cc"
           "${PROJECT_SOURCE_DIR}/common/atomic_file.cc"
-  INCLUDES /usr/include/eigen3
+  INCLUDES ${WAYFINDER_FUZZ_EIGEN_INCLUDES}
   MAX_LEN 131072
   SEED_WRITER make_seeds.cc
   SEED_WRITER_LIBS wayfinder::worlds)

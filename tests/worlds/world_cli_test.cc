@@ -152,7 +152,7 @@ TEST(WorldCli, AnnotationsAreReadStrictlyWithJsonPaths) {
   expect(R"({"nodes":[{"id":1,"name":"601","x":"100","y":150}],"edges":[]})", "nodes[0].x: expected a number");
   expect(R"({"nodes":[{"id":1.5,"name":"601","x":100,"y":150}],"edges":[]})", "nodes[0].id: expected an integer");
   expect(R"({"nodes":[{"id":4294967297,"name":"601","x":100,"y":150}],"edges":[]})",
-         "nodes[0].id: 4294967297: an id must fit a 32-bit integer");
+         "nodes[0].id: expected an integer in [-2147483648, 2147483647]");
   expect(R"({"nodes":[{"id":1,"name":"","x":100,"y":150}],"edges":[]})", "nodes[0].name: must not be empty");
   expect(R"({"nodes":[{"id":1,"name":"601","x":100,"y":150,"z":0}],"edges":[]})", "nodes[0].z: unknown key");
   expect(R"({"nodes":[{"id":1,"name":"601","x":100,"y":150},{"id":1,"name":"602","x":300,"y":150}],"edges":[]})",
