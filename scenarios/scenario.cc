@@ -4,7 +4,6 @@
 #include <cmath>
 #include <map>
 #include <set>
-#include <sstream>
 #include <string_view>
 
 #include <yaml-cpp/yaml.h>
@@ -20,13 +19,6 @@ namespace {
 // Flow collections nested deeper than this are refused before yaml-cpp parses them (its recursive
 // parser would run out of stack); a scenario needs three levels.
 constexpr int kMaxNesting = 32;
-
-std::string Number(double v) {
-  std::ostringstream s;
-  s.precision(12);
-  s << v;
-  return s.str();
-}
 
 // Strict reading: every map is checked against its allowed keys (and for keys given twice, which
 // yaml-cpp would otherwise resolve silently to the first), every scalar converted and range-checked
@@ -94,8 +86,8 @@ class Reader {
   }
   void Range(double v, double lo, double hi, const std::string& key, bool lo_open = false) const {
     if (!(lo_open ? v > lo : v >= lo) || !(v <= hi)) {
-      Fail(key + " = " + Number(v), std::string("must be in ") + (lo_open ? "(" : "[") + Number(lo) + ", " +
-                                         Number(hi) + "]");
+      Fail(key + " = " + NumberText(v), std::string("must be in ") + (lo_open ? "(" : "[") + NumberText(lo) + ", " +
+                                         NumberText(hi) + "]");
     }
   }
 
@@ -135,9 +127,7 @@ class Reader {
               Fail(t.key + " = " + c, "must be one of " + t.RangeText() + " (" + Line(v) + ")");
             }
             out = c;
-          } else if constexpr (std::is_same_v<V, std::optional<double>>) {
-            out = number(false);
-          } else if constexpr (std::is_same_v<V, double>) {
+          } else if constexpr (std::is_same_v<V, double> || std::is_same_v<V, std::optional<double>>) {
             out = number(false);
           } else {
             out = static_cast<V>(number(true));

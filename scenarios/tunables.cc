@@ -4,14 +4,14 @@
 #include <sstream>
 
 namespace scenarios {
-namespace {
-
-std::string Number(double v) {
+std::string NumberText(double v) {
   std::ostringstream s;
   s.precision(12);
   s << v;
   return s.str();
 }
+
+namespace {
 
 Tunable Real(std::string key, std::string unit, double min, double max, bool min_open, std::string doc,
              double Scenario::*field) {
@@ -151,7 +151,7 @@ std::string Tunable::RangeText() const {
       for (const std::string& c : choices) s += (s.empty() ? "" : " | ") + c;
       return s;
     }
-    default: return (min_open ? "(" : "[") + Number(min) + ", " + Number(max) + "]";
+    default: return (min_open ? "(" : "[") + NumberText(min) + ", " + NumberText(max) + "]";
   }
 }
 
@@ -165,9 +165,9 @@ std::string Tunable::ValueText(const Scenario& s) const {
         } else if constexpr (std::is_same_v<V, std::string>) {
           return v;
         } else if constexpr (std::is_same_v<V, std::optional<double>>) {
-          return v ? Number(*v) : "none";
+          return v ? NumberText(*v) : "none";
         } else {
-          return Number(static_cast<double>(v));
+          return NumberText(static_cast<double>(v));
         }
       },
       field);

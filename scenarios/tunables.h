@@ -19,6 +19,9 @@
 namespace scenarios {
 
 enum class TunableType { kReal, kInteger, kBool, kChoice };
+// A number as the tables and messages write it: shortest form, up to 12 significant digits
+// (4294967295, 0.05, 1.2).
+std::string NumberText(double v);
 std::string ToString(TunableType type);
 
 struct Tunable {

@@ -40,8 +40,11 @@ void WriteStderr(const char* text) {
   [[maybe_unused]] const ssize_t n = write(2, text, std::strlen(text));
 }
 
+// Written before any signal can arrive (a handler may not format text).
+char g_grace_message[128];
+
 extern "C" void OnGraceExpired(int) {
-  WriteStderr("\nwayfinder: the run did not stop within 10 s of the signal; exiting without metrics.json\n");
+  WriteStderr(g_grace_message);
   _exit(128 + g_signal.load());
 }
 
@@ -55,6 +58,8 @@ extern "C" void OnStopSignal(int sig) {
 }
 
 void InstallStopHandlers() {
+  std::snprintf(g_grace_message, sizeof(g_grace_message),
+                "\nwayfinder: the run did not stop within %u s of the signal; exiting without metrics.json\n", kGraceS);
   struct sigaction sa {};
   sa.sa_handler = OnStopSignal;
   sigemptyset(&sa.sa_mask);
