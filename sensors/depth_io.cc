@@ -82,9 +82,13 @@ cv::Mat DepthToUnits(const cv::Mat& depth_m, DepthScale scale) {
 }
 
 cv::Mat UnitsToDepth(const cv::Mat& depth_units, DepthScale scale) {
-  WF_DEMAND(depth_units.type() == CV_16UC1);
+  return UnitsToDepth(depth_units, UnitsPerMetre(scale));
+}
+
+cv::Mat UnitsToDepth(const cv::Mat& depth_units, double units_per_m) {
+  WF_DEMAND(depth_units.type() == CV_16UC1 && units_per_m > 0);
   cv::Mat depth_m;
-  depth_units.convertTo(depth_m, CV_32FC1, 1.0 / UnitsPerMetre(scale));
+  depth_units.convertTo(depth_m, CV_32FC1, 1.0 / units_per_m);
   return depth_m;
 }
 
@@ -105,17 +109,24 @@ void WriteDepthPng(const std::filesystem::path& path, const cv::Mat& depth_m, De
 }
 
 cv::Mat ReadDepthPng(const std::filesystem::path& path, DepthScale scale) {
+  return ReadDepthPng(path, UnitsPerMetre(scale));
+}
+
+cv::Mat ReadDepthPng(const std::filesystem::path& path, double units_per_m) {
   if (!std::filesystem::is_regular_file(path)) {
     throw wf::InputError(path.string() + ": depth image not found");
   }
   const std::string bytes = wf::ReadWholeFile(path);
   return DecodeDepthPng(
       std::span<const unsigned char>(reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size()),
-      scale, path.string());
+      units_per_m, path.string());
 }
 
-cv::Mat DecodeDepthPng(std::span<const unsigned char> bytes, DepthScale scale,
-                       const std::string& source) {
+cv::Mat DecodeDepthPng(std::span<const unsigned char> bytes, DepthScale scale, const std::string& source) {
+  return DecodeDepthPng(bytes, UnitsPerMetre(scale), source);
+}
+
+cv::Mat DecodeDepthPng(std::span<const unsigned char> bytes, double units_per_m, const std::string& source) {
   const std::optional<PngHeader> header = ReadPngHeader(bytes, source);
   if (!header) throw wf::InputError(source + ": not a PNG image");
   CheckImageSize(*header, source, "a depth image");
@@ -136,7 +147,7 @@ cv::Mat DecodeDepthPng(std::span<const unsigned char> bytes, DepthScale scale,
     throw wf::InputError(source + ": depth image must be 16-bit single-channel, got type " +
                          cv::typeToString(units.type()));
   }
-  return UnitsToDepth(units, scale);
+  return UnitsToDepth(units, units_per_m);
 }
 
 cv::Mat DepthPreview(const cv::Mat& depth_m, double min_m, double max_m) {

@@ -25,6 +25,7 @@ constexpr double UnitsPerMetre(DepthScale s) { return static_cast<int>(s); }
 // CV_32FC1 metres <-> CV_16UC1 units. Rounds to the nearest unit.
 cv::Mat DepthToUnits(const cv::Mat& depth_m, DepthScale scale);
 cv::Mat UnitsToDepth(const cv::Mat& depth_units, DepthScale scale);
+cv::Mat UnitsToDepth(const cv::Mat& depth_units, double units_per_m);  // any unit, e.g. another dataset's
 
 // Writes a 16-bit PNG atomically. Throws wf::InputError naming the path on failure.
 void WriteDepthPng(const std::filesystem::path& path, const cv::Mat& depth_m, DepthScale scale);
@@ -35,9 +36,11 @@ constexpr uint32_t kMaxImageSide = 8192;
 // Reads a 16-bit greyscale PNG. Throws wf::InputError naming the path when the file is missing,
 // unreadable, not a PNG, not 16-bit greyscale, or larger than kMaxImageSide a side.
 cv::Mat ReadDepthPng(const std::filesystem::path& path, DepthScale scale);
+cv::Mat ReadDepthPng(const std::filesystem::path& path, double units_per_m);
 // The same from the file's bytes; messages name `source`.
 cv::Mat DecodeDepthPng(std::span<const unsigned char> bytes, DepthScale scale,
                        const std::string& source);
+cv::Mat DecodeDepthPng(std::span<const unsigned char> bytes, double units_per_m, const std::string& source);
 
 // A colour-mapped preview (turbo map, near = red, far = blue), pixels with no reading black. The range
 // is [min_m, max_m]; pass max_m <= min_m to take it from the valid pixels. Returns CV_8UC3 BGR.

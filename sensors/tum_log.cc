@@ -205,10 +205,7 @@ std::optional<RgbdFrame> TumSource::DoNext() {
     throw wf::InputError(rgb_where + e.what());
   }
   try {
-    f.depth_m = ReadDepthPng(dir_ / de.file, DepthScale::kTum);
-    if (depth_units_per_m_ != UnitsPerMetre(DepthScale::kTum)) {
-      f.depth_m *= UnitsPerMetre(DepthScale::kTum) / depth_units_per_m_;
-    }
+    f.depth_m = ReadDepthPng(dir_ / de.file, depth_units_per_m_);
   } catch (const wf::InputError& e) {
     throw wf::InputError(depth_where + e.what());
   }
