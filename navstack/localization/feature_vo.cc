@@ -282,9 +282,8 @@ void FeatureVo::BuildIndex() {
 }
 
 void FeatureVo::NearestModel(const std::vector<Eigen::Vector3d>& points_world, double max_dist_m,
-                             std::vector<int>* index, std::vector<double>* dist2) {
+                             std::vector<int>* index) {
   index->assign(points_world.size(), -1);
-  dist2->assign(points_world.size(), 0.0);
   if (!tree_) return;
   const float max_d2 = static_cast<float>(max_dist_m * max_dist_m);
   for (size_t i = 0; i < points_world.size(); ++i) {
@@ -298,7 +297,6 @@ void FeatureVo::NearestModel(const std::vector<Eigen::Vector3d>& points_world, d
     tree_->index.findNeighbors(rs, q, tree_->search);
     if (idx >= 0 && d2 <= max_d2) {
       (*index)[i] = idx;
-      (*dist2)[i] = d2;
     }
   }
 }
@@ -317,7 +315,7 @@ bool FeatureVo::Align(const std::vector<Feature>& features, Eigen::Isometry3d* T
   const FeatureVoOptions& o = options_;
   const size_t n = features.size();
   std::vector<Eigen::Vector3d> q(n), a, b;
-  std::vector<double> w, d2;
+  std::vector<double> w;
   std::vector<int> nn;
   auto too_few = [&](int used) {
     *reason = "too few correspondences: " + std::to_string(used) + " < " +
@@ -327,7 +325,7 @@ bool FeatureVo::Align(const std::vector<Feature>& features, Eigen::Isometry3d* T
   int it = 0;
   for (; it < o.max_icp_iterations; ++it) {
     for (size_t i = 0; i < n; ++i) q[i] = *T * features[i].p_camera;
-    NearestModel(q, o.max_correspondence_m, &nn, &d2);
+    NearestModel(q, o.max_correspondence_m, &nn);
     a.clear();
     b.clear();
     w.clear();
@@ -361,7 +359,7 @@ bool FeatureVo::Align(const std::vector<Feature>& features, Eigen::Isometry3d* T
   for (bool last = false; !last; ++it) {
     last = it + 1 >= o.max_icp_iterations;
     for (size_t i = 0; i < n; ++i) q[i] = *T * features[i].p_camera;
-    NearestModel(q, o.max_correspondence_m, &nn, &d2);
+    NearestModel(q, o.max_correspondence_m, &nn);
     pairs->assign(n, -1);
     hessian.setZero();
     Eigen::Matrix<double, 6, 1> gradient = Eigen::Matrix<double, 6, 1>::Zero();

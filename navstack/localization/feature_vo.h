@@ -123,7 +123,7 @@ class FeatureVo : public VisualOdometry {
   void BuildIndex();
   // Nearest model feature of each point (world frame); -1 when none within `max_dist_m`.
   void NearestModel(const std::vector<Eigen::Vector3d>& points_world, double max_dist_m,
-                    std::vector<int>* index, std::vector<double>* dist2);
+                    std::vector<int>* index);
   // ICP from `T_guess`; false with a reason when it fails. Fills the final pairs (-1 = none).
   bool Align(const std::vector<Feature>& features, Eigen::Isometry3d* T, std::vector<int>* pairs,
              Eigen::Matrix<double, 6, 6>* covariance, std::string* reason);

@@ -4,12 +4,10 @@
 
 namespace navstack {
 
-VoRun RunVisualOdometry(sensors::RgbdSource& source, VisualOdometry& vo, long max_frames) {
+VoRun RunVisualOdometry(sensors::RgbdSource& source, VisualOdometry& vo) {
   VoRun run;
-  for (long n = 0; max_frames <= 0 || n < max_frames; ++n) {
-    std::optional<sensors::RgbdFrame> f = source.Next();
-    if (!f) break;
-    if (n == 0) vo.Reset(f->T_world_camera.value_or(Eigen::Isometry3d::Identity()));
+  for (std::optional<sensors::RgbdFrame> f = source.Next(); f; f = source.Next()) {
+    if (run.results.empty()) vo.Reset(f->T_world_camera.value_or(Eigen::Isometry3d::Identity()));
     VoResult r = vo.Track(*f);
     if (r.status == VoStatus::kOk) run.estimate.push_back({f->timestamp, r.T_world_camera});
     if (f->T_world_camera) run.truth.push_back({f->timestamp, *f->T_world_camera});

@@ -15,9 +15,9 @@ struct VoRun {
   sensors::Trajectory truth;       // the frames' own poses, where the source knows them
 };
 
-// Reads up to `max_frames` frames (0 = until the source ends). The odometry is reset at the first
+// Reads frames until the source ends (a source opened with a frame limit ends there). The odometry is reset at the first
 // frame's own pose when it has one (so estimate and truth share a frame), else at identity.
-VoRun RunVisualOdometry(sensors::RgbdSource& source, VisualOdometry& vo, long max_frames = 0);
+VoRun RunVisualOdometry(sensors::RgbdSource& source, VisualOdometry& vo);
 
 struct VoSummary {
   long frames = 0, ok = 0, lost = 0, stationary = 0;

@@ -48,7 +48,7 @@ class VoCommand : public Command {
     log_flags_.Apply(so);
     auto source = scenarios::OpenSource(source_, so);
     auto vo = navstack::CreateVisualOdometry(method);
-    const navstack::VoRun run = navstack::RunVisualOdometry(*source, *vo, frames_);
+    const navstack::VoRun run = navstack::RunVisualOdometry(*source, *vo);  // the source ends at --frames
     if (run.results.empty()) throw wf::InputError(source_ + ": no frames");
     sensors::WriteTumTrajectory(out_, run.estimate,
                                 std::string("visual odometry (wayfinder vo --method ") +
