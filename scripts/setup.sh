@@ -15,7 +15,7 @@ packages=(
   # simulation and rendering
   libmujoco-dev libqhull-dev libegl-dev libegl-mesa0 libgl-dev libgl1-mesa-dri libgles-dev libglm-dev
   # vision, geometry, assets, fonts
-  libopencv-dev libopencv-contrib-dev libeigen3-dev libpcl-dev libassimp-dev libfreetype-dev fonts-dejavu-core
+  libopencv-dev libopencv-contrib-dev libeigen3-dev libpcl-dev libassimp-dev libfreetype-dev fonts-dejavu-core fonts-dejavu-extra fonts-liberation2
   # OCR and voice
   libtesseract-dev tesseract-ocr-eng libespeak-ng-dev espeak-ng-data
   # sensors on the rig
