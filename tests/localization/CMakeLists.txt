@@ -1,3 +1,7 @@
 wayfinder_test(NAME localization_test
   SOURCES mounted_camera_localizer_test.cc
   LIBS wayfinder::navstack)
+# The plan matcher; one case matches against a generated plan (worlds::GeneratePlan).
+wayfinder_test(NAME plan_matcher_test
+  SOURCES plan_matcher_test.cc
+  LIBS wayfinder::navstack wayfinder::worlds opencv_imgproc)
