@@ -233,15 +233,25 @@ void ValidateScan(const PlanScan& scan) {
 struct Candidate {
   int k = 0, ox = 0, oy = 0;
   double score = 0;
+  long r2 = 0;  // ox^2 + oy^2: cells from the prior, squared
+  int dk = 0;   // |k - centre|: steps from the prior heading
 };
 
-// Higher score first; ties to the smallest (rotation, y, x).
+// The order of leaves: higher score first; among equal scores the one nearest the prior (a view
+// along a featureless corridor, or a plan of thin lines, ties many poses exactly), then the
+// smallest turn, then the smallest (rotation, y, x). A total order, so that branch and bound and
+// exhaustive search pick the same leaf.
 bool Better(const Candidate& a, const Candidate& b) {
   if (a.score != b.score) return a.score > b.score;
+  if (a.r2 != b.r2) return a.r2 < b.r2;
+  if (a.dk != b.dk) return a.dk < b.dk;
   if (a.k != b.k) return a.k < b.k;
   if (a.oy != b.oy) return a.oy < b.oy;
   return a.ox < b.ox;
 }
+
+// Smallest |v| over [lo, hi].
+long MinAbs(int lo, int hi) { return lo > 0 ? lo : (hi < 0 ? -hi : 0); }
 
 }  // namespace
 
@@ -305,6 +315,10 @@ struct PlanMatcher::Search {
     ++scored;
     return ScoreCells(xs[k], ys[k], depth, ox, oy);
   }
+  Candidate Make(int depth, int k, int ox, int oy) {
+    return {k, ox, oy, ScoreAt(depth, k, ox, oy), static_cast<long>(ox) * ox + static_cast<long>(oy) * oy,
+            std::abs(k - k_centre)};
+  }
 
   double Theta(int k) const { return WrapAngle(prior.theta_rad + (k - k_centre) * step); }
   Pose2 PoseOf(const Candidate& c) const {
@@ -318,8 +332,20 @@ struct PlanMatcher::Search {
            std::abs(WrapAngle(pa.theta_rad - pb.theta_rad)) > m.options_.mode_separation_rad;
   }
 
-  double Bound() const {
-    return static_cast<int>(modes.size()) == num_modes ? modes.back().score : min_score;
+  // Whether no leaf under `c` (depth `depth`, covering offsets [ox, ox + 2^depth) clipped to the
+  // window) can enter the modes: its bound is below the last kept mode's score (or min_score while
+  // fewer are kept), or equal to it with every leaf under it later in the order.
+  bool Pruned(const Candidate& c, int depth) const {
+    if (static_cast<int>(modes.size()) < num_modes) return c.score < min_score;
+    const Candidate& last = modes.back();
+    if (c.score != last.score) return c.score < last.score;
+    const int w = (1 << depth) - 1;
+    const long mx = MinAbs(c.ox, std::min(c.ox + w, max_ox)),
+               my = MinAbs(c.oy, std::min(c.oy + w, max_oy));
+    const long r2 = mx * mx + my * my;
+    if (r2 != last.r2) return r2 > last.r2;
+    if (c.dk != last.dk) return c.dk > last.dk;
+    return depth == 0 && !Better(c, last);
   }
 
   // A leaf: kept when it is among the num_modes best distinct leaves so far.
@@ -339,7 +365,11 @@ struct PlanMatcher::Search {
   void Descend(std::vector<Candidate>* candidates, int depth) {
     std::sort(candidates->begin(), candidates->end(), Better);
     for (const Candidate& c : *candidates) {
-      if (c.score < Bound()) break;  // sorted: every later one is lower still
+      if (Pruned(c, depth)) {
+        // Sorted by score: once below the bound, every later one is too.
+        if (static_cast<int>(modes.size()) < num_modes || c.score < modes.back().score) break;
+        continue;
+      }
       if (depth == 0) {
         Offer(c);
         continue;
@@ -351,9 +381,7 @@ struct PlanMatcher::Search {
         if (c.ox + dx > max_ox) continue;
         for (int dy : {0, h}) {
           if (c.oy + dy > max_oy) continue;
-          Candidate child{c.k, c.ox + dx, c.oy + dy, 0};
-          child.score = ScoreAt(depth - 1, child.k, child.ox, child.oy);
-          children.push_back(child);
+          children.push_back(Make(depth - 1, c.k, c.ox + dx, c.oy + dy));
         }
       }
       Descend(&children, depth - 1);
@@ -438,8 +466,7 @@ PlanMatch PlanMatcher::Run(const PlanScan& scan, const Pose2& prior_in, const Se
     for (int k = 0; k < s.rotations; ++k) {
       for (int oy = s.min_oy; oy <= s.max_oy; ++oy) {
         for (int ox = s.min_ox; ox <= s.max_ox; ++ox) {
-          Candidate c{k, ox, oy, s.ScoreAt(0, k, ox, oy)};
-          s.Offer(c);
+          s.Offer(s.Make(0, k, ox, oy));
         }
       }
     }
@@ -455,7 +482,7 @@ PlanMatch PlanMatcher::Run(const PlanScan& scan, const Pose2& prior_in, const Se
     for (int k = 0; k < s.rotations; ++k) {
       for (int oy = s.min_oy; oy <= s.max_oy; oy += stride) {
         for (int ox = s.min_ox; ox <= s.max_ox; ox += stride) {
-          coarse.push_back({k, ox, oy, s.ScoreAt(depth, k, ox, oy)});
+          coarse.push_back(s.Make(depth, k, ox, oy));
         }
       }
     }

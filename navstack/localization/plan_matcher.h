@@ -31,7 +31,10 @@
 //     children at depth - 1, scored, sorted and searched in turn; a candidate whose bound is below
 //     the bound so far (the best leaf's score, or with num_modes > 1 the last kept mode's) ends its
 //     list. Leaves (depth 0) are exact scores, the same as MatchExhaustive computes, so the best pose
-//     is exactly the exhaustive search's (ties go to the smallest (rotation, y, x) index in both).
+//     is exactly the exhaustive search's. Equal scores are common (a view along a featureless
+//     corridor; thin plan lines saturate whole cells): they go to the pose nearest the prior, then
+//     the smallest turn from it, in both searches, and a candidate whose bound only equals the
+//     bound so far is still searched unless none of its leaves can lie nearer.
 //  5. Modes: up to num_modes (an argument) best leaves that lie at least mode_separation_m or
 //     mode_separation_rad apart, best first, so a symmetric corridor shows as two modes of (nearly) equal score. Modes
 //     after the first are the best distinct leaves the search met, pruned with their own score as
