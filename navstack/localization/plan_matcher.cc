@@ -567,6 +567,36 @@ double PlanMatcher::Score(const PlanScan& scan, const Pose2& pose) const {
 
 // ---------------------------------------------------------------------------------------------
 
+PlanScan LocalGridScan(const std::vector<Eigen::Vector2d>& points_m, double cell_m,
+                       bool weight_by_count) {
+  Check(std::isfinite(cell_m) && cell_m > 0 && cell_m <= 1, "local_grid", "cell_m", cell_m,
+        "must be in (0, 1]");
+  struct Binned {
+    long long iy, ix;
+    Eigen::Vector2d p;
+  };
+  std::vector<Binned> b;
+  b.reserve(points_m.size());
+  for (const Eigen::Vector2d& p : points_m) {
+    if (!p.allFinite()) continue;
+    b.push_back({static_cast<long long>(std::floor(p.y() / cell_m)),
+                 static_cast<long long>(std::floor(p.x() / cell_m)), p});
+  }
+  std::stable_sort(b.begin(), b.end(), [](const Binned& l, const Binned& r) {
+    return l.iy != r.iy ? l.iy < r.iy : l.ix < r.ix;
+  });
+  PlanScan scan;
+  for (size_t i = 0; i < b.size();) {
+    size_t j = i;
+    Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+    while (j < b.size() && b[j].iy == b[i].iy && b[j].ix == b[i].ix) sum += b[j++].p;
+    scan.points_m.push_back(sum / static_cast<double>(j - i));
+    if (weight_by_count) scan.weights.push_back(static_cast<double>(j - i));
+    i = j;
+  }
+  return scan;
+}
+
 PlanScan RayCastScan(const cv::Mat& wall_mask, double m_per_px, const Pose2& pose, double fov_rad,
                      int beams, double max_range_m) {
   if (wall_mask.empty() || wall_mask.type() != CV_8UC1) {

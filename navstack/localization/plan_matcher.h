@@ -187,6 +187,15 @@ class PlanMatcher {
   std::vector<Level> levels_;
 };
 
+// The local 2-D grid of what the camera saw as a scan: `points_m` (walker frame, e.g. the wall-height
+// depth points of the last few frames projected on the floor at their VO poses) binned into cells
+// of `cell_m` about the walker, one point per occupied cell at the mean of its points, ordered by
+// cell (row by row, from the lowest y). Weights: with `weight_by_count`, the number of points in the
+// cell; else none (all 1), so that a near wall seen by many pixels does not outweigh a far one.
+// Non-finite points are dropped. Throws wf::InputError when cell_m is not in (0, 1].
+PlanScan LocalGridScan(const std::vector<Eigen::Vector2d>& points_m, double cell_m,
+                       bool weight_by_count = false);
+
 // A synthetic scan for tests and benchmarks: rays from `pose` over [-fov/2, fov/2] about its heading
 // (beams rays, evenly spaced; fov 2 pi: all round), each stopped at the first wall pixel of the mask
 // (nonzero) within max_range_m; rays that hit nothing give no point. Marched at a quarter pixel.

@@ -253,6 +253,38 @@ TEST(PlanMatcher, SymmetricCorridorGivesTwoModesOfEqualScore) {
   EXPECT_TRUE(straight || crossed);
 }
 
+// A view along a straight corridor without doors: every shift along it scores the same, so the
+// match keeps the prior's position along it (the nearest of the tied poses), finds the position
+// across it and the heading, and its spread shows the flat direction.
+TEST(PlanMatcher, FeaturelessCorridorKeepsThePriorAlongItAndSaysSo) {
+  cv::Mat plan(60, 700, CV_8UC1, cv::Scalar(0));  // 35 m x 3 m
+  Wall(&plan, 0.5, 0.5, 34.5, 0.6);
+  Wall(&plan, 0.5, 2.4, 34.5, 2.5);
+  const PlanMatcher matcher = MakeMatcher(plan);
+  const Pose2 truth{17.0, 1.3, 0.05};
+  const PlanScan scan = RayCastScan(plan, kPx, truth, 120 * kPi / 180, 240, 5.0);
+  const Pose2 prior{17.4, 1.6, -0.1};
+  const PlanMatch r = matcher.Match(scan, prior, {1.0, 20 * kPi / 180}, 0.5);
+  const PlanMatch ex = matcher.MatchExhaustive(scan, prior, {1.0, 20 * kPi / 180}, 0.5);
+  ASSERT_TRUE(r.found);
+  std::printf("featureless: pose (%.3f, %.3f, %.4f) score %.4f spread sd (%.3f, %.3f) m %.4f rad, "
+              "%ld of %ld\n",
+              r.pose.x_m, r.pose.y_m, r.pose.theta_rad, r.score, std::sqrt(r.spread(0, 0)),
+              std::sqrt(r.spread(1, 1)), std::sqrt(r.spread(2, 2)), r.candidates_scored,
+              r.candidates_total);
+  EXPECT_NEAR(r.pose.x_m, prior.x_m, 1e-9);
+  EXPECT_LE(std::abs(r.pose.y_m - truth.y_m), 0.05);
+  EXPECT_LE(AngleDiff(r.pose.theta_rad, truth.theta_rad), r.angular_step_rad);
+  EXPECT_EQ(r.pose.x_m, ex.pose.x_m);
+  EXPECT_EQ(r.pose.y_m, ex.pose.y_m);
+  EXPECT_EQ(r.pose.theta_rad, ex.pose.theta_rad);
+  // Along: the whole +-3-cell neighbourhood ties (sd 0.1 m, plus the cell's own); across: sharp.
+  EXPECT_GT(std::sqrt(r.spread(0, 0)), 0.1);
+  EXPECT_LT(std::sqrt(r.spread(1, 1)), 0.05);
+  EXPECT_GT(r.spread(0, 0), 4 * r.spread(1, 1));
+  EXPECT_LT(r.candidates_scored, 0.05 * r.candidates_total);
+}
+
 // A generated plan (worlds::GeneratePlan): its image's dark ink (walls, door leaves and arcs, text)
 // is the map; the scan is cast against its true walls only, as the camera would see them.
 TEST(PlanMatcher, MatchesAScanOfTheTrueWallsAgainstAGeneratedPlanImage) {
@@ -326,6 +358,34 @@ TEST(PlanMatcher, ZeroWeightPointsAreIgnored) {
   EXPECT_NEAR(weighted.score, clean.score, 1e-12);
 }
 
+TEST(PlanMatcher, LocalGridScanKeepsOnePointPerCell) {
+  const std::vector<Eigen::Vector2d> pts = {{1.01, 0.02}, {1.03, 0.04}, {1.04, 0.01},
+                                             {-0.01, 0.02}, {NAN, 1.0}, {2.0, -0.5}};
+  const PlanScan s = LocalGridScan(pts, 0.05);
+  ASSERT_EQ(s.points_m.size(), 3u);
+  EXPECT_TRUE(s.weights.empty());
+  // Row by row from the lowest y: (2.0, -0.5) first, then cell (-1, 0), then cell (20, 0).
+  EXPECT_NEAR(s.points_m[0].x(), 2.0, 1e-12);
+  EXPECT_NEAR(s.points_m[1].x(), -0.01, 1e-12);
+  EXPECT_NEAR(s.points_m[2].x(), (1.01 + 1.03 + 1.04) / 3, 1e-12);
+  EXPECT_NEAR(s.points_m[2].y(), (0.02 + 0.04 + 0.01) / 3, 1e-12);
+  const PlanScan w = LocalGridScan(pts, 0.05, true);
+  ASSERT_EQ(w.weights.size(), 3u);
+  EXPECT_EQ(w.weights[2], 3.0);
+  EXPECT_EQ(w.weights[0], 1.0);
+  // A ray-cast scan of 3600 beams binned to 5 cm cells matches as well as the full one.
+  const cv::Mat plan = LShapedPlan();
+  const PlanMatcher matcher = MakeMatcher(plan);
+  const Pose2 truth{3.7, 1.6, 0.3};
+  const PlanScan dense = RayCastScan(plan, kPx, truth, 2 * kPi, 3600, 6.0);
+  const PlanScan binned = LocalGridScan(dense.points_m, 0.05);
+  EXPECT_LT(binned.points_m.size(), dense.points_m.size() / 3);
+  const PlanMatch r = matcher.Match(binned, {4.2, 1.1, 0.4}, {1.0, 0.35}, 0.5);
+  ASSERT_TRUE(r.found);
+  EXPECT_LE(std::hypot(r.pose.x_m - truth.x_m, r.pose.y_m - truth.y_m), 0.075);
+  EXPECT_LE(AngleDiff(r.pose.theta_rad, truth.theta_rad), r.angular_step_rad);
+}
+
 std::string Message(const std::function<void()>& f) {
   try {
     f();
@@ -380,6 +440,7 @@ TEST(PlanMatcher, BadInputIsNamed) {
             "plan_match.window.angular_rad = 4: must be in [0, pi]");
   EXPECT_EQ(Message([&] { matcher.Match(scan, {NAN, 0, 0}, {}, 0.5); }),
             "plan_match.prior.x_m = nan: must be finite");
+  EXPECT_EQ(Message([&] { LocalGridScan({{1, 0}}, 0); }), "local_grid.cell_m = 0: must be in (0, 1]");
   scan.points_m[1].y() = INFINITY;
   EXPECT_EQ(Message([&] { matcher.Match(scan, {}, {}, 0.5); }),
             "plan_match.scan.points_m[1] = (2, inf): must be finite");
