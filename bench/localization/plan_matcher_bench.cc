@@ -9,16 +9,17 @@
 // mean position and heading error from the pose the scan was cast at, and the share of matches
 // within 0.1 m and 1 degree (tracking) or 0.25 m and 3 degrees (global).
 //
-//   taskset -c 0 build/bench/plan_matcher_bench --benchmark_out=plan_matcher.json --benchmark_out_format=json
+//   taskset -c 0 build/bench/plan_matcher_bench --benchmark_out=plan_matcher.json \
+//       --benchmark_out_format=json
 //
 // cmuq_cs skips with a message when ../shared/data/floorplans_cmuq is absent. PLAN_BENCH_VERBOSE=1
 // prints each tracking match's error, its score and the score at the true pose.
 #include <benchmark/benchmark.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <cmath>
 #include <filesystem>
 #include <memory>
 #include <numbers>
@@ -38,12 +39,12 @@ using navstack::Pose2;
 constexpr double kPi = std::numbers::pi;
 constexpr double kFovTrack = kPi;  // a half view: the last few frames of a 57-degree camera turning
 constexpr int kBeams = 360;
-constexpr double kRangeM = 5.0;    // Kinect v1's useful depth
+constexpr double kRangeM = 5.0;  // Kinect v1's useful depth
 
 struct PlanCase {
-  std::string skip;       // why it is absent
-  cv::Mat map_mask;       // what the matcher's grid is built from
-  cv::Mat scan_mask;      // what scans are cast against
+  std::string skip;   // why it is absent
+  cv::Mat map_mask;   // what the matcher's grid is built from
+  cv::Mat scan_mask;  // what scans are cast against
   double m_per_px = 0;
   std::vector<Pose2> poses;
   std::unique_ptr<navstack::PlanMatcher> matcher;
@@ -76,7 +77,8 @@ const PlanCase& Generated() {
       const Eigen::Vector2d corners[] = {w.p0_px + h, w.p1_px + h, w.p1_px - h, w.p0_px - h};
       std::vector<cv::Point> quad;
       for (const Eigen::Vector2d& q : corners) {
-        quad.emplace_back(static_cast<int>(std::lround(q.x())), static_cast<int>(std::lround(q.y())));
+        quad.emplace_back(static_cast<int>(std::lround(q.x())),
+                          static_cast<int>(std::lround(q.y())));
       }
       cv::fillConvexPoly(p.scan_mask, quad, cv::Scalar(255));
     }
@@ -166,7 +168,8 @@ void BM_Build(benchmark::State& state) {
     const navstack::PlanMatcher m(navstack::PlanGrid(c.map_mask, c.m_per_px));
     benchmark::DoNotOptimize(m.MaxPooled(7, 0, 0));
   }
-  state.counters["cells"] = static_cast<double>(c.matcher->grid().cols()) * c.matcher->grid().rows();
+  state.counters["cells"] =
+      static_cast<double>(c.matcher->grid().cols()) * c.matcher->grid().rows();
 }
 BENCHMARK(BM_Build)->Arg(0)->Arg(1)->ArgName("plan")->Unit(benchmark::kMillisecond);
 
@@ -193,9 +196,11 @@ void Track(benchmark::State& state, bool exhaustive) {
                                              : c.matcher->Match(scan, prior, window, 0.3);
     state.PauseTiming();
     if (std::getenv("PLAN_BENCH_VERBOSE") && i < c.poses.size()) {
-      std::fprintf(stderr, "track %zu: truth (%.2f, %.2f, %.3f) err (%.3f, %.3f, %.4f) score %.3f "
-                   "at truth %.3f, spread sd (%.3f, %.3f, %.4f)\n", i, truth.x_m, truth.y_m,
-                   truth.theta_rad, r.pose.x_m - truth.x_m, r.pose.y_m - truth.y_m,
+      std::fprintf(stderr,
+                   "track %zu: truth (%.2f, %.2f, %.3f) err (%.3f, %.3f, %.4f) score %.3f "
+                   "at truth %.3f, spread sd (%.3f, %.3f, %.4f)\n",
+                   i, truth.x_m, truth.y_m, truth.theta_rad, r.pose.x_m - truth.x_m,
+                   r.pose.y_m - truth.y_m,
                    std::remainder(r.pose.theta_rad - truth.theta_rad, 2 * kPi), r.score,
                    c.matcher->Score(scan, truth), std::sqrt(r.spread(0, 0)),
                    std::sqrt(r.spread(1, 1)), std::sqrt(r.spread(2, 2)));
@@ -209,7 +214,11 @@ void Track(benchmark::State& state, bool exhaustive) {
 void BM_Track(benchmark::State& state) { Track(state, false); }
 void BM_TrackExhaustive(benchmark::State& state) { Track(state, true); }
 BENCHMARK(BM_Track)->Arg(0)->Arg(1)->ArgName("plan")->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_TrackExhaustive)->Arg(0)->ArgName("plan")->Unit(benchmark::kMillisecond)->Iterations(16);
+BENCHMARK(BM_TrackExhaustive)
+    ->Arg(0)
+    ->ArgName("plan")
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(16);
 
 // All-round scans (a walker who turned on the spot), the whole plan, every heading, one mode (the
 // bound is the best score) or two (the bound is the runner-up's: what an ambiguity check costs).

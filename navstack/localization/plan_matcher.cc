@@ -55,8 +55,8 @@ void PlanMatcherOptions::Validate() const {
         "must be in [0, 20]");
   Check(spread_steps >= 0 && spread_steps <= 20, p, "spread_steps", spread_steps,
         "must be in [0, 20]");
-  Check(spread_score_drop >= 0 && spread_score_drop <= 1, p, "spread_score_drop",
-        spread_score_drop, "must be in [0, 1]");
+  Check(spread_score_drop >= 0 && spread_score_drop <= 1, p, "spread_score_drop", spread_score_drop,
+        "must be in [0, 1]");
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -71,8 +71,7 @@ PlanGrid::PlanGrid(const cv::Mat& wall_mask, double m_per_px, const PlanGridOpti
                          " channel(s) of depth " + std::to_string(wall_mask.depth()) +
                          ": must be CV_8UC1 (nonzero = wall)");
   }
-  Check(std::isfinite(m_per_px) && m_per_px > 0, "plan_grid", "m_per_px", m_per_px,
-        "must be > 0");
+  Check(std::isfinite(m_per_px) && m_per_px > 0, "plan_grid", "m_per_px", m_per_px, "must be > 0");
   if (cv::countNonZero(wall_mask) == 0) {
     throw wf::InputError("plan_grid: the wall mask has no wall pixel: must mark the walls nonzero");
   }
@@ -80,8 +79,8 @@ PlanGrid::PlanGrid(const cv::Mat& wall_mask, double m_per_px, const PlanGridOpti
   const double c = options_.cell_size_m;
   const double cols_d = std::ceil(W * m_per_px / c), rows_d = std::ceil(H * m_per_px / c);
   if (cols_d * rows_d > static_cast<double>(kMaxCells)) {
-    throw wf::InputError("plan_grid: " + Num(cols_d) + " x " + Num(rows_d) + " cells of " +
-                         Num(c) + " m: must be at most 2^26 cells (a coarser cell_size_m)");
+    throw wf::InputError("plan_grid: " + Num(cols_d) + " x " + Num(rows_d) + " cells of " + Num(c) +
+                         " m: must be at most 2^26 cells (a coarser cell_size_m)");
   }
   cols_ = std::max(1, static_cast<int>(cols_d));
   rows_ = std::max(1, static_cast<int>(rows_d));
@@ -113,12 +112,13 @@ PlanGrid::PlanGrid(const cv::Mat& wall_mask, double m_per_px, const PlanGridOpti
       if (d == kUnset) {
         const Eigen::Vector2d centre = CellCentre(ix, iy);
         const int u = std::clamp(static_cast<int>(std::lround(centre.x() / m_per_px)), 0, W - 1);
-        const int v = std::clamp(H - 1 - static_cast<int>(std::lround(centre.y() / m_per_px)), 0,
-                                 H - 1);
+        const int v =
+            std::clamp(H - 1 - static_cast<int>(std::lround(centre.y() / m_per_px)), 0, H - 1);
         d = static_cast<float>(dist_px.at<float>(v, u) * m_per_px);
       }
       const double l = std::exp(-static_cast<double>(d) * d * inv_two_sigma2);
-      cells_[static_cast<size_t>(iy) * cols_ + ix] = static_cast<uint16_t>(std::lround(l * kMaxValue));
+      cells_[static_cast<size_t>(iy) * cols_ + ix] =
+          static_cast<uint16_t>(std::lround(l * kMaxValue));
     }
   }
 }
@@ -181,8 +181,8 @@ PlanMatcher::PlanMatcher(PlanGrid grid, const PlanMatcherOptions& options)
     lv.cells.assign(static_cast<size_t>(lv.cols) * lv.rows, 0);
     for (int y = 0; y < lv.rows; ++y) {
       uint16_t* out = &lv.cells[static_cast<size_t>(y) * lv.cols];
-      const uint16_t* a = y - h >= 0 && y - h < prev.rows ? &half[static_cast<size_t>(y - h) * lv.cols]
-                                                          : nullptr;
+      const uint16_t* a =
+          y - h >= 0 && y - h < prev.rows ? &half[static_cast<size_t>(y - h) * lv.cols] : nullptr;
       const uint16_t* b = y < prev.rows ? &half[static_cast<size_t>(y) * lv.cols] : nullptr;
       for (int x = 0; x < lv.cols; ++x) {
         out[x] = std::max(a ? a[x] : uint16_t{0}, b ? b[x] : uint16_t{0});
@@ -265,7 +265,7 @@ struct PlanMatcher::Search {
   double step = 0;
   bool full_circle = false;
   int min_ox = 0, max_ox = 0, min_oy = 0, max_oy = 0;
-  double norm = 1;  // 1 / (kMaxValue * sum of weights)
+  double norm = 1;                       // 1 / (kMaxValue * sum of weights)
   std::vector<std::vector<int>> xs, ys;  // per rotation: cells of the scan placed at the prior
   std::vector<Candidate> modes;
   long scored = 0;
@@ -316,7 +316,11 @@ struct PlanMatcher::Search {
     return ScoreCells(xs[k], ys[k], depth, ox, oy);
   }
   Candidate Make(int depth, int k, int ox, int oy) {
-    return {k, ox, oy, ScoreAt(depth, k, ox, oy), static_cast<long>(ox) * ox + static_cast<long>(oy) * oy,
+    return {k,
+            ox,
+            oy,
+            ScoreAt(depth, k, ox, oy),
+            static_cast<long>(ox) * ox + static_cast<long>(oy) * oy,
             std::abs(k - k_centre)};
   }
 

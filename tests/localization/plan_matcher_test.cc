@@ -1,7 +1,7 @@
 // PlanMatcher: the likelihood grid and its max-pooled levels against brute force, branch and bound
-// against exhaustive search (same pose, a small fraction of the candidates), known offsets recovered
-// while tracking and globally, a symmetric corridor reported as two modes of equal score, a
-// generated plan's image matched by a scan of its true walls, and the messages of bad input.
+// against exhaustive search (same pose, a small fraction of the candidates), known offsets
+// recovered while tracking and globally, a symmetric corridor reported as two modes of equal score,
+// a generated plan's image matched by a scan of its true walls, and the messages of bad input.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -26,8 +26,10 @@ double AngleDiff(double a, double b) { return std::abs(std::remainder(a - b, 2 *
 // A filled wall rectangle [x0, x1] x [y0, y1] in plan metres on a mask of `kPx` pixels.
 void Wall(cv::Mat* mask, double x0, double y0, double x1, double y1) {
   const int H = mask->rows;
-  const cv::Point a(static_cast<int>(std::lround(x0 / kPx)), H - 1 - static_cast<int>(std::lround(y0 / kPx)));
-  const cv::Point b(static_cast<int>(std::lround(x1 / kPx)), H - 1 - static_cast<int>(std::lround(y1 / kPx)));
+  const cv::Point a(static_cast<int>(std::lround(x0 / kPx)),
+                    H - 1 - static_cast<int>(std::lround(y0 / kPx)));
+  const cv::Point b(static_cast<int>(std::lround(x1 / kPx)),
+                    H - 1 - static_cast<int>(std::lround(y1 / kPx)));
   cv::rectangle(*mask, a, b, cv::Scalar(255), cv::FILLED);
 }
 
@@ -37,23 +39,23 @@ void Wall(cv::Mat* mask, double x0, double y0, double x1, double y1) {
 cv::Mat LShapedPlan() {
   cv::Mat m(180, 240, CV_8UC1, cv::Scalar(0));
   const double t = 0.1;
-  Wall(&m, 0, 0, 12, t);        // outer walls
+  Wall(&m, 0, 0, 12, t);  // outer walls
   Wall(&m, 0, 9 - t, 12, 9);
   Wall(&m, 0, 0, t, 9);
   Wall(&m, 12 - t, 0, 12, 9);
-  Wall(&m, 0, 3, 2, 3 + t);     // corridor's upper wall, doors at x 2-3 and 6-7
+  Wall(&m, 0, 3, 2, 3 + t);  // corridor's upper wall, doors at x 2-3 and 6-7
   Wall(&m, 3, 3, 6, 3 + t);
   Wall(&m, 7, 3, 9, 3 + t);
-  Wall(&m, 9, 3, 9 + t, 5);     // the wing's wall, a door at y 5-6
+  Wall(&m, 9, 3, 9 + t, 5);  // the wing's wall, a door at y 5-6
   Wall(&m, 9, 6, 9 + t, 9);
-  Wall(&m, 4.5, 3, 4.5 + t, 9); // between the two rooms
-  Wall(&m, 5.0, 1.3, 5.4, 1.7); // a pillar
-  Wall(&m, 10.5, 0, 11.0, 0.8); // an alcove's side
+  Wall(&m, 4.5, 3, 4.5 + t, 9);  // between the two rooms
+  Wall(&m, 5.0, 1.3, 5.4, 1.7);  // a pillar
+  Wall(&m, 10.5, 0, 11.0, 0.8);  // an alcove's side
   return m;
 }
 
-// 20 m x 2 m, closed at both ends, doors at x 4.5-5.5 and 15.45-16.45 on both sides: the same under a half turn
-// about its centre.
+// 20 m x 2 m, closed at both ends, doors at x 4.5-5.5 and 15.45-16.45 on both sides: the same
+// under a half turn about its centre.
 cv::Mat SymmetricCorridor() {
   cv::Mat m(60, 420, CV_8UC1, cv::Scalar(0));
   // Pixel-exact: u <-> 419 - u, v <-> 59 - v.
@@ -74,7 +76,7 @@ PlanMatcher MakeMatcher(const cv::Mat& mask, const PlanMatcherOptions& o = {}) {
 
 TEST(PlanGrid, LikelihoodFallsOffAsAGaussianOfTheWallDistance) {
   cv::Mat m(40, 100, CV_8UC1, cv::Scalar(0));
-  m.col(50).setTo(255);  // a one-pixel wall at x = 2.5 m
+  m.col(50).setTo(255);      // a one-pixel wall at x = 2.5 m
   const PlanGrid g(m, kPx);  // 5 cm cells, sigma 0.1 m
   EXPECT_EQ(g.cols(), 100);
   EXPECT_EQ(g.rows(), 40);
@@ -91,8 +93,8 @@ TEST(PlanGrid, LikelihoodFallsOffAsAGaussianOfTheWallDistance) {
   o.cell_size_m = 0.1;
   const PlanGrid coarse(m, kPx, o);
   EXPECT_EQ(coarse.cols(), 50);
-  EXPECT_EQ(coarse.Value(25, 5), PlanGrid::kMaxValue);  // pixels 50-51
-  EXPECT_NEAR(coarse.Likelihood(26, 5), std::exp(-0.5), 1e-4);  // pixel 52 is nearest
+  EXPECT_EQ(coarse.Value(25, 5), PlanGrid::kMaxValue);                 // pixels 50-51
+  EXPECT_NEAR(coarse.Likelihood(26, 5), std::exp(-0.5), 1e-4);         // pixel 52 is nearest
   EXPECT_NEAR(coarse.Likelihood(24, 5), std::exp(-0.5 * 0.25), 1e-4);  // pixel 49: 0.05 m
 }
 
@@ -115,7 +117,8 @@ TEST(PlanMatcher, MaxPooledLevelsAreTheWindowMaximum) {
         for (int j = 0; j < w; ++j) {
           for (int i = 0; i < w; ++i) want = std::max(want, g.Value(ix + i, iy + j));
         }
-        ASSERT_EQ(matcher.MaxPooled(d, ix, iy), want) << "depth " << d << " cell " << ix << "," << iy;
+        ASSERT_EQ(matcher.MaxPooled(d, ix, iy), want)
+            << "depth " << d << " cell " << ix << "," << iy;
         ++checked;
       }
     }
@@ -133,11 +136,12 @@ TEST(PlanMatcher, RecoversAKnownOffsetWhileTracking) {
   const Pose2 prior{truth.x_m + 0.7, truth.y_m - 0.7, truth.theta_rad + 10 * kPi / 180};
   const PlanMatch r = matcher.Match(scan, prior, {1.0, 20 * kPi / 180}, 0.5);
   ASSERT_TRUE(r.found);
-  std::printf("tracking: pose (%.3f, %.3f, %.4f) truth (%.3f, %.3f, %.4f) score %.4f step %.4f rad,"
-              " %ld of %ld candidates scored (%.2f %%)\n",
-              r.pose.x_m, r.pose.y_m, r.pose.theta_rad, truth.x_m, truth.y_m, truth.theta_rad,
-              r.score, r.angular_step_rad, r.candidates_scored, r.candidates_total,
-              100.0 * r.candidates_scored / r.candidates_total);
+  std::printf(
+      "tracking: pose (%.3f, %.3f, %.4f) truth (%.3f, %.3f, %.4f) score %.4f step %.4f rad,"
+      " %ld of %ld candidates scored (%.2f %%)\n",
+      r.pose.x_m, r.pose.y_m, r.pose.theta_rad, truth.x_m, truth.y_m, truth.theta_rad, r.score,
+      r.angular_step_rad, r.candidates_scored, r.candidates_total,
+      100.0 * r.candidates_scored / r.candidates_total);
   EXPECT_LE(std::abs(r.pose.x_m - truth.x_m), 0.05);
   EXPECT_LE(std::abs(r.pose.y_m - truth.y_m), 0.05);
   EXPECT_LE(AngleDiff(r.pose.theta_rad, truth.theta_rad), r.angular_step_rad);
@@ -165,7 +169,8 @@ TEST(PlanMatcher, BranchAndBoundEqualsExhaustiveOnAFractionOfTheCandidates) {
   for (int num_modes : {1, 2}) {
     const PlanMatcher matcher = MakeMatcher(plan);
     const Pose2 truths[] = {{3.7, 1.6, 0.3}, {10.4, 6.0, -1.9}, {7.5, 2.2, 2.8}, {1.5, 6.0, 0.0}};
-    const Pose2 offsets[] = {{0.7, -0.7, 0.17}, {-0.5, 0.8, -0.3}, {0.3, 0.3, 0.1}, {-0.9, -0.2, 0.25}};
+    const Pose2 offsets[] = {
+        {0.7, -0.7, 0.17}, {-0.5, 0.8, -0.3}, {0.3, 0.3, 0.1}, {-0.9, -0.2, 0.25}};
     for (int i = 0; i < 4; ++i) {
       const Pose2& t = truths[i];
       // A waist camera's view: 120 degrees ahead, 5 m.
@@ -185,15 +190,16 @@ TEST(PlanMatcher, BranchAndBoundEqualsExhaustiveOnAFractionOfTheCandidates) {
       EXPECT_EQ(ex.candidates_scored, ex.candidates_total);
       EXPECT_EQ(bb.candidates_total, ex.candidates_total);
       const double fraction = static_cast<double>(bb.candidates_scored) / bb.candidates_total;
-      std::printf("modes %d pose %d: score %.4f, branch and bound scored %ld of %ld (%.2f %%), "
-                  "error %.3f m %.4f rad\n",
-                  num_modes, i, bb.score, bb.candidates_scored, bb.candidates_total, 100 * fraction,
-                  std::hypot(bb.pose.x_m - t.x_m, bb.pose.y_m - t.y_m),
-                  AngleDiff(bb.pose.theta_rad, t.theta_rad));
-      // One mode: the bound is the best score; under 5 % of the candidates, except for pose 1, which
-      // looks down the wing between two long walls, so the score's peak is flat along them and
-      // more candidates bound above it. Two modes: the bound is the runner-up's, a poor pose this
-      // close, so more is searched.
+      std::printf(
+          "modes %d pose %d: score %.4f, branch and bound scored %ld of %ld (%.2f %%), "
+          "error %.3f m %.4f rad\n",
+          num_modes, i, bb.score, bb.candidates_scored, bb.candidates_total, 100 * fraction,
+          std::hypot(bb.pose.x_m - t.x_m, bb.pose.y_m - t.y_m),
+          AngleDiff(bb.pose.theta_rad, t.theta_rad));
+      // One mode: the bound is the best score; under 5 % of the candidates, except for pose 1,
+      // which looks down the wing between two long walls, so the score's peak is flat along them
+      // and more candidates bound above it. Two modes: the bound is the runner-up's, a poor pose
+      // this close, so more is searched.
       const double limit = num_modes == 1 ? (i == 1 ? 0.08 : 0.05) : 0.15;
       EXPECT_LT(fraction, limit) << "pose " << i;
       // The score's peak lies near the truth (a narrow view of a few walls: within a few cells).
@@ -210,19 +216,20 @@ TEST(PlanMatcher, GlobalSearchFindsThePoseAnywhereOnTheLPlan) {
   const PlanScan scan = RayCastScan(plan, kPx, truth, 2 * kPi, 360, 6.0);
   const PlanMatch r = matcher.MatchGlobal(scan, 0.5);
   ASSERT_TRUE(r.found);
-  std::printf("global: pose (%.3f, %.3f, %.4f) score %.4f runner-up %.4f, %ld of %ld candidates "
-              "(%.3f %%), %d rotations, depth %d\n",
-              r.pose.x_m, r.pose.y_m, r.pose.theta_rad, r.score, r.runner_up_score,
-              r.candidates_scored, r.candidates_total, 100.0 * r.candidates_scored / r.candidates_total,
-              r.rotations, r.depth);
+  std::printf(
+      "global: pose (%.3f, %.3f, %.4f) score %.4f runner-up %.4f, %ld of %ld candidates "
+      "(%.3f %%), %d rotations, depth %d\n",
+      r.pose.x_m, r.pose.y_m, r.pose.theta_rad, r.score, r.runner_up_score, r.candidates_scored,
+      r.candidates_total, 100.0 * r.candidates_scored / r.candidates_total, r.rotations, r.depth);
   EXPECT_LE(std::abs(r.pose.x_m - truth.x_m), 0.05);
   EXPECT_LE(std::abs(r.pose.y_m - truth.y_m), 0.05);
   EXPECT_LE(AngleDiff(r.pose.theta_rad, truth.theta_rad), r.angular_step_rad);
   // The angular step from the farthest point: it moves by one cell per step.
   double range = 0;
   for (const Eigen::Vector2d& p : scan.points_m) range = std::max(range, p.norm());
-  EXPECT_EQ(r.rotations,
-            static_cast<int>(std::ceil(2 * kPi / std::acos(1 - 0.05 * 0.05 / (2 * range * range)))));
+  EXPECT_EQ(
+      r.rotations,
+      static_cast<int>(std::ceil(2 * kPi / std::acos(1 - 0.05 * 0.05 / (2 * range * range)))));
   EXPECT_NEAR(r.angular_step_rad * range, 0.05, 1e-4);
   // Unambiguous: whatever else scores is well below.
   EXPECT_LT(r.runner_up_score, 0.85 * r.score);
@@ -241,7 +248,8 @@ TEST(PlanMatcher, SymmetricCorridorGivesTwoModesOfEqualScore) {
   ASSERT_EQ(r.modes.size(), 2u);
   std::printf("symmetric: mode 0 (%.3f, %.3f, %.3f) %.4f, mode 1 (%.3f, %.3f, %.3f) %.4f\n",
               r.modes[0].pose.x_m, r.modes[0].pose.y_m, r.modes[0].pose.theta_rad, r.modes[0].score,
-              r.modes[1].pose.x_m, r.modes[1].pose.y_m, r.modes[1].pose.theta_rad, r.modes[1].score);
+              r.modes[1].pose.x_m, r.modes[1].pose.y_m, r.modes[1].pose.theta_rad,
+              r.modes[1].score);
   EXPECT_GT(r.runner_up_score / r.score, 0.98);
   // One mode is the truth, the other its half turn.
   auto near = [&](const Pose2& p, const Pose2& q) {
@@ -267,11 +275,12 @@ TEST(PlanMatcher, FeaturelessCorridorKeepsThePriorAlongItAndSaysSo) {
   const PlanMatch r = matcher.Match(scan, prior, {1.0, 20 * kPi / 180}, 0.5);
   const PlanMatch ex = matcher.MatchExhaustive(scan, prior, {1.0, 20 * kPi / 180}, 0.5);
   ASSERT_TRUE(r.found);
-  std::printf("featureless: pose (%.3f, %.3f, %.4f) score %.4f spread sd (%.3f, %.3f) m %.4f rad, "
-              "%ld of %ld\n",
-              r.pose.x_m, r.pose.y_m, r.pose.theta_rad, r.score, std::sqrt(r.spread(0, 0)),
-              std::sqrt(r.spread(1, 1)), std::sqrt(r.spread(2, 2)), r.candidates_scored,
-              r.candidates_total);
+  std::printf(
+      "featureless: pose (%.3f, %.3f, %.4f) score %.4f spread sd (%.3f, %.3f) m %.4f rad, "
+      "%ld of %ld\n",
+      r.pose.x_m, r.pose.y_m, r.pose.theta_rad, r.score, std::sqrt(r.spread(0, 0)),
+      std::sqrt(r.spread(1, 1)), std::sqrt(r.spread(2, 2)), r.candidates_scored,
+      r.candidates_total);
   EXPECT_NEAR(r.pose.x_m, prior.x_m, 1e-9);
   EXPECT_LE(std::abs(r.pose.y_m - truth.y_m), 0.05);
   EXPECT_LE(AngleDiff(r.pose.theta_rad, truth.theta_rad), r.angular_step_rad);
@@ -322,15 +331,17 @@ TEST(PlanMatcher, MatchesAScanOfTheTrueWallsAgainstAGeneratedPlanImage) {
     const Pose2 prior{truth.x_m - 0.6, truth.y_m + 0.5, truth.theta_rad - 8 * kPi / 180};
     const PlanMatch r = matcher.Match(scan, prior, {1.0, 20 * kPi / 180}, 0.3);
     ASSERT_TRUE(r.found) << "node " << node.id;
-    std::printf("generated L plan, node %d (%s): error (%.3f, %.3f) m %.4f rad, score %.3f at truth "
-                "%.3f, spread sd (%.3f, %.3f) m %.4f rad, %ld of %ld\n",
-                node.id, node.kind.c_str(), r.pose.x_m - truth.x_m, r.pose.y_m - truth.y_m,
-                AngleDiff(r.pose.theta_rad, truth.theta_rad), r.score, matcher.Score(scan, truth),
-                std::sqrt(r.spread(0, 0)), std::sqrt(r.spread(1, 1)), std::sqrt(r.spread(2, 2)),
-                r.candidates_scored, r.candidates_total);
+    std::printf(
+        "generated L plan, node %d (%s): error (%.3f, %.3f) m %.4f rad, score %.3f at truth "
+        "%.3f, spread sd (%.3f, %.3f) m %.4f rad, %ld of %ld\n",
+        node.id, node.kind.c_str(), r.pose.x_m - truth.x_m, r.pose.y_m - truth.y_m,
+        AngleDiff(r.pose.theta_rad, truth.theta_rad), r.score, matcher.Score(scan, truth),
+        std::sqrt(r.spread(0, 0)), std::sqrt(r.spread(1, 1)), std::sqrt(r.spread(2, 2)),
+        r.candidates_scored, r.candidates_total);
     // The true walls are drawn about a pixel off the ink's edge, and a half view at a door sees
     // little more than the corridor's wall: within 4 cells and 5 steps.
-    EXPECT_LE(std::hypot(r.pose.x_m - truth.x_m, r.pose.y_m - truth.y_m), 0.2) << "node " << node.id;
+    EXPECT_LE(std::hypot(r.pose.x_m - truth.x_m, r.pose.y_m - truth.y_m), 0.2)
+        << "node " << node.id;
     EXPECT_LE(AngleDiff(r.pose.theta_rad, truth.theta_rad), 5 * r.angular_step_rad)
         << "node " << node.id;
     ++tried;
@@ -359,8 +370,8 @@ TEST(PlanMatcher, ZeroWeightPointsAreIgnored) {
 }
 
 TEST(PlanMatcher, LocalGridScanKeepsOnePointPerCell) {
-  const std::vector<Eigen::Vector2d> pts = {{1.01, 0.02}, {1.03, 0.04}, {1.04, 0.01},
-                                             {-0.01, 0.02}, {NAN, 1.0}, {2.0, -0.5}};
+  const std::vector<Eigen::Vector2d> pts = {{1.01, 0.02},  {1.03, 0.04}, {1.04, 0.01},
+                                            {-0.01, 0.02}, {NAN, 1.0},   {2.0, -0.5}};
   const PlanScan s = LocalGridScan(pts, 0.05);
   ASSERT_EQ(s.points_m.size(), 3u);
   EXPECT_TRUE(s.weights.empty());
@@ -403,8 +414,9 @@ TEST(PlanMatcher, BadInputIsNamed) {
             "plan_grid.cell_size_m = 0: must be in (0.005, 1]");
   EXPECT_EQ(Message([&] { PlanGrid(plan, -1); }), "plan_grid.m_per_px = -1: must be > 0");
   EXPECT_EQ(Message([&] { PlanGrid(cv::Mat(), kPx); }), "plan_grid: the wall mask is empty");
-  EXPECT_EQ(Message([&] { PlanGrid(cv::Mat(10, 10, CV_8UC3, cv::Scalar::all(0)), kPx); }),
-            "plan_grid: the wall mask has 3 channel(s) of depth 0: must be CV_8UC1 (nonzero = wall)");
+  EXPECT_EQ(
+      Message([&] { PlanGrid(cv::Mat(10, 10, CV_8UC3, cv::Scalar::all(0)), kPx); }),
+      "plan_grid: the wall mask has 3 channel(s) of depth 0: must be CV_8UC1 (nonzero = wall)");
   EXPECT_EQ(Message([&] { PlanGrid(cv::Mat(10, 10, CV_8UC1, cv::Scalar(0)), kPx); }),
             "plan_grid: the wall mask has no wall pixel: must mark the walls nonzero");
   PlanMatcherOptions mo;
@@ -434,13 +446,22 @@ TEST(PlanMatcher, BadInputIsNamed) {
             "plan_match.min_score = 1.5: must be in [0, 1]");
   EXPECT_EQ(Message([&] { matcher.MatchGlobal(scan, 0.5, 0); }),
             "plan_match.num_modes = 0: must be in [1, 16]");
-  EXPECT_EQ(Message([&] { matcher.Match(scan, {}, {-1, 0.1}, 0.5); }),
+  EXPECT_EQ(Message([&] {
+              matcher.Match(scan, {}, {-1, 0.1}, 0.5);
+            }),
             "plan_match.window.linear_m = -1: must be in [0, 1000]");
-  EXPECT_EQ(Message([&] { matcher.Match(scan, {}, {1, 4}, 0.5); }),
+  EXPECT_EQ(Message([&] {
+              matcher.Match(scan, {}, {1, 4}, 0.5);
+            }),
             "plan_match.window.angular_rad = 4: must be in [0, pi]");
-  EXPECT_EQ(Message([&] { matcher.Match(scan, {NAN, 0, 0}, {}, 0.5); }),
+  EXPECT_EQ(Message([&] {
+              matcher.Match(scan, {NAN, 0, 0}, {}, 0.5);
+            }),
             "plan_match.prior.x_m = nan: must be finite");
-  EXPECT_EQ(Message([&] { LocalGridScan({{1, 0}}, 0); }), "local_grid.cell_m = 0: must be in (0, 1]");
+  EXPECT_EQ(Message([&] {
+              LocalGridScan({{1, 0}}, 0);
+            }),
+            "local_grid.cell_m = 0: must be in (0, 1]");
   scan.points_m[1].y() = INFINITY;
   EXPECT_EQ(Message([&] { matcher.Match(scan, {}, {}, 0.5); }),
             "plan_match.scan.points_m[1] = (2, inf): must be finite");
