@@ -16,6 +16,8 @@ namespace navstack {
 namespace {
 
 constexpr double kDeg = M_PI / 180.0;
+// Grey levels (of a plate stretched to 0-255) between text and plate, below which there is no text.
+constexpr float kMinTextContrast = 60.0f;
 
 template <typename T>
 void RequireRange(T v, T lo, T hi, const std::string& field) {
@@ -41,6 +43,8 @@ void DoorSignReaderOptions::Validate() const {
   RequireRange(min_image_aspect, 1e-3, max_image_aspect, "door_sign.reader.min_image_aspect");
   RequireRange(read_height_px, 24, 256, "door_sign.reader.read_height_px");
   RequireRange(max_plates, 1, 32, "door_sign.reader.max_plates");
+  RequireRange(find_max_side_px, 320, 8192, "door_sign.reader.find_max_side_px");
+  RequireRange(max_text_lines, 0, 32, "door_sign.reader.max_text_lines");
   RequireRange(min_confidence, 0.0f, 100.0f, "door_sign.reader.min_confidence");
   ocr.Validate();
 }
@@ -52,27 +56,30 @@ DoorSignReader::DoorSignReader(const DoorSignReaderOptions& options) : options_(
 
 DoorSignReader::~DoorSignReader() = default;
 
-std::vector<SignReading> DoorSignReader::Read(const cv::Mat& rgb) {
-  WF_DEMAND(rgb.type() == CV_8UC3 && !rgb.empty());
-  cv::Mat gray;
-  cv::cvtColor(rgb, gray, cv::COLOR_RGB2GRAY);
-  // Dark pixels relative to their neighbourhood: the plate's border ring and its text, whatever the
-  // lighting. The ring's inside is a hole of the ring's component (RETR_CCOMP's second level). Where
-  // the wall beside an oblique plate is as dark as its border, the thin ring breaks: a second pass
-  // looks for the holes of the mask closed by one pixel. Where the wall is as dark as the border
-  // (its far edge, seen obliquely, under a pixel wide), the plate's inside is found instead as a
-  // blob brighter than its wider neighbourhood, its text holes in it.
+namespace {
+
+struct Candidate {
+  std::array<cv::Point2f, 4> corners;  // in the working image
+  cv::Rect box;
+  double area = 0;
+  bool text_only = false;  // a line of characters with no plate outline found around it
+};
+
+// Plate candidates in `gray` (one polarity: plates lighter than what rings them). Dark pixels
+// relative to their neighbourhood are the plate's border ring and its text, whatever the lighting;
+// the ring's inside is a hole of the ring's component (RETR_CCOMP's second level). A plate without a
+// ring of its own is ringed all the same by the wall's pixels beside its edge, which are darker than
+// their neighbourhood's mean (the plate is in it). Where the wall beside an oblique plate is as dark
+// as its border, the thin ring breaks: a second pass looks for the holes of the mask closed by one
+// pixel. Where the wall is as dark as the border (its far edge, seen obliquely, under a pixel wide),
+// the plate's inside is found instead as a blob brighter than its wider neighbourhood, its text holes
+// in it.
+void FindLightPlates(const cv::Mat& gray, const DoorSignReaderOptions& o, std::vector<Candidate>* out) {
   cv::Mat dark, closed, bright;
   cv::adaptiveThreshold(gray, dark, 255, cv::ADAPTIVE_THRESH_MEAN_C, cv::THRESH_BINARY_INV, 15, 12);
   cv::morphologyEx(dark, closed, cv::MORPH_CLOSE, cv::getStructuringElement(cv::MORPH_RECT, {3, 3}));
   cv::adaptiveThreshold(gray, bright, 255, cv::ADAPTIVE_THRESH_MEAN_C, cv::THRESH_BINARY, 51, -25);
-  struct Candidate {
-    std::array<cv::Point2f, 4> corners;
-    cv::Rect box;
-    double area = 0;
-  };
-  std::vector<Candidate> candidates;
-  const double min_h = options_.min_plate_height_px;
+  const double min_h = o.min_plate_height_px;
   for (const cv::Mat& mask : {dark, closed, bright}) {
     const bool holes = mask.data != bright.data;
     std::vector<std::vector<cv::Point>> contours;
@@ -83,7 +90,7 @@ std::vector<SignReading> DoorSignReader::Read(const cv::Mat& rgb) {
       const cv::Rect box = cv::boundingRect(contours[i]);
       if (box.height < min_h) continue;
       const double aspect = static_cast<double>(box.width) / box.height;
-      if (aspect < options_.min_image_aspect || aspect > options_.max_image_aspect) continue;
+      if (aspect < o.min_image_aspect || aspect > o.max_image_aspect) continue;
       // Text touching the border notches the hole: its hull is the plate's inside.
       std::vector<cv::Point> hull, quad;
       cv::convexHull(contours[i], hull);
@@ -93,12 +100,138 @@ std::vector<SignReading> DoorSignReader::Read(const cv::Mat& rgb) {
       if (quad.size() != 4 || !cv::isContourConvex(quad)) continue;
       const double area = cv::contourArea(quad);
       if (area < 0.6 * box.area()) continue;  // a plate seen from the side is a trapezoid, not a wedge
-      candidates.push_back({OrderQuadCorners(quad), box, area});
+      out->push_back({OrderQuadCorners(quad), box, area});
     }
   }
+}
+
+// Lines of characters in `gray` (dark text, one polarity) that no plate outline was found around:
+// numbers painted on a door, a plate as pale as its wall. Characters are the dark mask's components
+// of a character's proportions; neighbours of a like height, side by side on one line, chain into a
+// line; a line of two or more is a candidate, its box widened by a margin.
+void FindTextLines(const cv::Mat& gray, const DoorSignReaderOptions& o, std::vector<Candidate>* out) {
+  cv::Mat dark, labels, stats, centroids;
+  cv::adaptiveThreshold(gray, dark, 255, cv::ADAPTIVE_THRESH_MEAN_C, cv::THRESH_BINARY_INV, 25, 15);
+  const int n = cv::connectedComponentsWithStats(dark, labels, stats, centroids, 8, CV_32S);
+  std::vector<cv::Rect> chars;
+  const int min_h = std::max(8, o.min_plate_height_px / 2), max_h = gray.rows * 3 / 5;
+  for (int i = 1; i < n; ++i) {
+    const cv::Rect r(stats.at<int>(i, cv::CC_STAT_LEFT), stats.at<int>(i, cv::CC_STAT_TOP),
+                     stats.at<int>(i, cv::CC_STAT_WIDTH), stats.at<int>(i, cv::CC_STAT_HEIGHT));
+    const double fill = static_cast<double>(stats.at<int>(i, cv::CC_STAT_AREA)) / r.area();
+    const double aspect = static_cast<double>(r.width) / r.height;
+    if (r.height < min_h || r.height > max_h || aspect < 0.12 || aspect > 1.2 || fill < 0.15 || fill > 0.9) continue;
+    chars.push_back(r);
+  }
+  std::sort(chars.begin(), chars.end(), [](const cv::Rect& a, const cv::Rect& b) { return a.x < b.x; });
+  std::vector<int> next(chars.size(), -1);
+  std::vector<bool> has_prev(chars.size(), false);
+  for (size_t i = 0; i < chars.size(); ++i) {
+    const cv::Rect& a = chars[i];
+    for (size_t j = i + 1; j < chars.size(); ++j) {
+      const cv::Rect& b = chars[j];
+      if (b.x > a.br().x + a.height) break;
+      const double ratio = static_cast<double>(b.height) / a.height;
+      const double dy = std::abs((b.y + 0.5 * b.height) - (a.y + 0.5 * a.height));
+      if (has_prev[j] || ratio < 0.75 || ratio > 1.33 || dy > 0.25 * a.height || b.x < a.br().x - 0.15 * a.height) {
+        continue;
+      }
+      next[i] = static_cast<int>(j);
+      has_prev[j] = true;
+      break;
+    }
+  }
+  // A line's outline runs from its first character's left edge to its last's right edge, each with
+  // a margin of its own height: a line seen obliquely (characters shrinking, the baseline sloping) is
+  // rectified with it.
+  const cv::Rect2f image(0, 0, static_cast<float>(gray.cols - 1), static_cast<float>(gray.rows - 1));
+  const auto clip = [&](cv::Point2f p) {
+    return cv::Point2f(std::clamp(p.x, image.x, image.width), std::clamp(p.y, image.y, image.height));
+  };
+  for (size_t i = 0; i < chars.size(); ++i) {
+    if (has_prev[i]) continue;
+    const cv::Rect& first = chars[i];
+    cv::Rect last = first, line = first;
+    int count = 1;
+    for (int j = next[i]; j >= 0; j = next[j], ++count) {
+      last = chars[j];
+      line |= last;
+    }
+    if (count < 2) continue;
+    const float a = static_cast<float>(first.height), b = static_cast<float>(last.height);
+    const std::array<cv::Point2f, 4> quad = {
+        clip({first.x - a / 2, first.y - a / 3}), clip({last.br().x + b / 2, last.y - b / 3}),
+        clip({last.br().x + b / 2, last.br().y + b / 3}), clip({first.x - a / 2, first.br().y + a / 3})};
+    const cv::Rect box = cv::boundingRect(std::vector<cv::Point2f>(quad.begin(), quad.end())) &
+                         cv::Rect(0, 0, gray.cols, gray.rows);
+    const double aspect = static_cast<double>(box.width) / box.height;
+    if (aspect > o.max_image_aspect) continue;
+    out->push_back({quad, box, static_cast<double>(box.area()), true});
+  }
+}
+
+// What is left of a plate's ring or inset line at the crop's edges (dark strokes along an edge, or
+// spanning the crop from one edge to the opposite one) is made white: tesseract reads it as a "1" or
+// an "I", or loses its confidence over it. Characters keep a margin from the crop's edges.
+void EraseEdgeLines(cv::Mat& inner) {
+  cv::Mat dark, labels, stats, centroids;
+  cv::threshold(inner, dark, 128, 255, cv::THRESH_BINARY_INV);
+  const int n = cv::connectedComponentsWithStats(dark, labels, stats, centroids, 8, CV_32S);
+  const int W = inner.cols, H = inner.rows;
+  std::vector<uchar> erase(n, 0);
+  for (int i = 1; i < n; ++i) {
+    const int x = stats.at<int>(i, cv::CC_STAT_LEFT), y = stats.at<int>(i, cv::CC_STAT_TOP);
+    const int w = stats.at<int>(i, cv::CC_STAT_WIDTH), h = stats.at<int>(i, cv::CC_STAT_HEIGHT);
+    const bool left = x == 0, right = x + w == W, top = y == 0, bottom = y + h == H;
+    const bool edge = left || right || top || bottom;
+    const bool spans = (top && bottom) || (left && right);
+    const bool rule = (w > W / 2 && h < 0.15 * H) || (h > 0.8 * H && w < 0.15 * H);
+    erase[i] = spans || (edge && rule);
+  }
+  for (int y = 0; y < H; ++y) {
+    const int* l = labels.ptr<int>(y);
+    uchar* p = inner.ptr<uchar>(y);
+    for (int x = 0; x < W; ++x) {
+      if (erase[l[x]]) p[x] = 255;
+    }
+  }
+}
+
+// What signs say: room numbers ("605", "B12", "4172A"), words in capitals ("EXIT", "WC") or a
+// capitalised word of four letters or more ("Office"). Wall texture, a shadow or a door handle that
+// passes as a plate reads as one or two letters, or mixed-case fragments ("bE", "Aly").
+bool SignLike(const std::string& text) {
+  if (text.size() < 2) return false;
+  const auto all = [&](size_t from, auto pred) {
+    return std::all_of(text.begin() + from, text.end(), [&](char c) { return pred(static_cast<unsigned char>(c)); });
+  };
+  if (std::any_of(text.begin(), text.end(), [](char c) { return std::isdigit(static_cast<unsigned char>(c)); })) {
+    return true;
+  }
+  if (all(0, [](int c) { return std::isupper(c); })) return true;
+  return text.size() >= 4 && std::isupper(static_cast<unsigned char>(text[0])) && all(1, [](int c) { return std::islower(c); });
+}
+
+}  // namespace
+
+std::vector<SignReading> DoorSignReader::Read(const cv::Mat& rgb, std::vector<SignReading>* rejected) {
+  WF_DEMAND(rgb.type() == CV_8UC3 && !rgb.empty());
+  cv::Mat gray;
+  cv::cvtColor(rgb, gray, cv::COLOR_RGB2GRAY);
+  // A photo is searched at a head camera's scale (the masks' windows are sized for it) and read at
+  // its own.
+  const int side = std::max(gray.cols, gray.rows);
+  const double scale = side > options_.find_max_side_px ? static_cast<double>(options_.find_max_side_px) / side : 1.0;
+  cv::Mat work = gray;
+  if (scale < 1.0) cv::resize(gray, work, {}, scale, scale, cv::INTER_AREA);
+  // Light plates as they are, dark plates (light text on navy, black, brown) in the negative.
+  std::vector<Candidate> candidates;
+  FindLightPlates(work, options_, &candidates);
+  cv::Mat negative = 255 - work;
+  FindLightPlates(negative, options_, &candidates);
   std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) { return a.area > b.area; });
-  // A hole inside a bigger plate (the inside of a "0", a "6") is not a plate of its own, nor is the
-  // second pass's copy of a plate.
+  // A hole inside a bigger plate (the inside of a "0", a "6") is not a plate of its own, nor is
+  // another pass's copy of a plate.
   std::vector<Candidate> plates;
   for (const Candidate& c : candidates) {
     const bool nested = std::any_of(plates.begin(), plates.end(), [&](const Candidate& p) {
@@ -107,9 +240,24 @@ std::vector<SignReading> DoorSignReader::Read(const cv::Mat& rgb) {
     if (!nested) plates.push_back(c);
     if (static_cast<int>(plates.size()) == options_.max_plates) break;
   }
+  // Lines of text (once each, whichever polarity found them), largest first.
+  std::vector<Candidate> found_lines, lines;
+  FindTextLines(work, options_, &found_lines);
+  FindTextLines(negative, options_, &found_lines);
+  std::sort(found_lines.begin(), found_lines.end(),
+            [](const Candidate& a, const Candidate& b) { return a.area > b.area; });
+  for (const Candidate& c : found_lines) {
+    const bool again = std::any_of(lines.begin(), lines.end(), [&](const Candidate& l) {
+      return (l.box & c.box).area() > 0.5 * c.box.area();
+    });
+    if (!again) lines.push_back(c);
+  }
 
-  std::vector<SignReading> out;
-  for (const Candidate& c : plates) {
+  const auto read = [&](Candidate c) {
+    for (cv::Point2f& p : c.corners) p *= 1.0 / scale;
+    const cv::Rect box(cv::Point(static_cast<int>(c.box.x / scale), static_cast<int>(c.box.y / scale)),
+                       cv::Point(static_cast<int>(std::lround(c.box.br().x / scale)),
+                                 static_cast<int>(std::lround(c.box.br().y / scale))));
     const auto& q = c.corners;
     const double h = 0.5 * (Dist(q[0], q[3]) + Dist(q[1], q[2]));
     const double w = 0.5 * (Dist(q[0], q[1]) + Dist(q[3], q[2]));
@@ -119,17 +267,71 @@ std::vector<SignReading> DoorSignReader::Read(const cv::Mat& rgb) {
     const std::array<cv::Point2f, 4> dst = {cv::Point2f(0, 0), cv::Point2f(W - 1.f, 0), cv::Point2f(W - 1.f, H - 1.f),
                                             cv::Point2f(0, H - 1.f)};
     cv::Mat plate;
-    cv::warpPerspective(gray, plate, cv::getPerspectiveTransform(q.data(), dst.data()), {W, H}, cv::INTER_LINEAR,
-                        cv::BORDER_REPLICATE);
+    cv::warpPerspective(gray, plate, cv::getPerspectiveTransform(q.data(), dst.data()), {W, H},
+                        scale < 1.0 ? cv::INTER_AREA : cv::INTER_LINEAR, cv::BORDER_REPLICATE);
     // Crop what is left of the border, stretch the contrast, and give tesseract a light margin.
     const int mx = std::max(2, W / 16), my = std::max(2, H / 12);
     cv::Mat inner = plate(cv::Rect(mx, my, W - 2 * mx, H - 2 * my)).clone();
     cv::normalize(inner, inner, 0, 255, cv::NORM_MINMAX);
+    // Text is the minority of a plate's pixels: when the light ones are fewer, the text is light.
+    cv::Mat light;
+    cv::threshold(inner, light, 0, 255, cv::THRESH_BINARY | cv::THRESH_OTSU);
+    if (2 * cv::countNonZero(light) < static_cast<int>(light.total())) inner = 255 - inner;
+    // Glare and uneven light: each pixel stretched between the darkest and lightest within half a
+    // plate height (a character's strokes and the plate around them); where that span is small there
+    // is no text, and the plate is made white.
+    const cv::Mat k = cv::getStructuringElement(cv::MORPH_RECT, {H / 2 | 1, H / 2 | 1});
+    cv::Mat lo, hi;
+    cv::erode(inner, lo, k);
+    cv::dilate(inner, hi, k);
+    cv::blur(lo, lo, {H / 4 | 1, H / 4 | 1});
+    cv::blur(hi, hi, {H / 4 | 1, H / 4 | 1});
+    cv::Mat f, lo_f, span;
+    inner.convertTo(f, CV_32F);
+    lo.convertTo(lo_f, CV_32F);
+    hi.convertTo(span, CV_32F);
+    span -= lo_f;
+    cv::Mat flat = (f - lo_f) / cv::max(span, 1.0f) * 255.0f;
+    flat.setTo(255.0f, span < kMinTextContrast);
+    flat.convertTo(inner, CV_8U);
+    EraseEdgeLines(inner);
     cv::copyMakeBorder(inner, inner, H / 4, H / 4, H / 4, H / 4, cv::BORDER_CONSTANT, cv::Scalar(255));
     const OcrResult r = text_->ReadLine(inner);
-    if (r.text.empty() || r.confidence < options_.min_confidence) continue;
-    out.push_back({r.text, r.confidence, c.box, h});
+    return SignReading{r.text, r.confidence, box, h, c.text_only};
+  };
+  const auto accepted = [&](const SignReading& r) {
+    if (r.confidence >= options_.min_confidence && SignLike(r.text)) return true;
+    if (rejected) rejected->push_back(r);
+    return false;
+  };
+
+  // A plate cut by the image's edge reads as part of its text ("60" of "605"): not read at all.
+  const cv::Rect inside_edge(1, 1, work.cols - 2, work.rows - 2);
+  const auto cut = [&](const Candidate& c) { return (c.box & inside_edge) != c.box; };
+  std::vector<SignReading> out;
+  std::vector<cv::Rect> read_plates;  // working-image boxes of the plates read
+  for (const Candidate& c : plates) {
+    if (cut(c)) continue;
+    const SignReading r = read(c);
+    if (!accepted(r)) continue;
+    out.push_back(r);
+    read_plates.push_back(c.box);
   }
+  // Lines outside every plate read (a plate of two lines, or one whose outline was not found, reads
+  // line by line), up to max_text_lines.
+  int kept = 0;
+  for (const Candidate& c : lines) {
+    if (kept == options_.max_text_lines) break;
+    const bool inside = std::any_of(read_plates.begin(), read_plates.end(), [&](const cv::Rect& p) {
+      return (p & c.box).area() > 0.5 * c.box.area() || (p & c.box).area() > 0.5 * p.area();
+    });
+    if (inside || cut(c)) continue;
+    ++kept;
+    const SignReading r = read(c);
+    if (accepted(r)) out.push_back(r);
+  }
+  std::stable_sort(out.begin(), out.end(),
+                   [](const SignReading& a, const SignReading& b) { return a.box_px.area() > b.box_px.area(); });
   return out;
 }
 
@@ -279,6 +481,7 @@ std::optional<SignEvent> DoorSignCheck::Consume(const cv::Mat& rgb, const sensor
   std::string matched_text;
   last_plates_.clear();
   for (const SignReading& r : readings) {
+    if (r.text_only) continue;  // no plate outline: no plate height to range it by
     const double z_m = k.fy * options_.plate_height_m / std::max(1.0, r.plate_height_px);
     const double x_m = (r.box_px.x + 0.5 * r.box_px.width - k.cx) / k.fx * z_m;
     const double height_m = options_.head_camera_height_m - (r.box_px.y + 0.5 * r.box_px.height - k.cy) / k.fy * z_m;

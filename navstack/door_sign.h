@@ -2,11 +2,19 @@
 // head-camera RGB frame now and then, finds the sign plates in it and reads their text, and tells the
 // walker whether the sign beside the door names the room they are looking for.
 //
-// `DoorSignReader` (pure image work): sign plates are light plates with a dark border and dark text
-// (worlds/sign_texture.h draws them; real door signs mostly look the same). A plate is found as a
-// light, convex, four-cornered hole in the dark-pixel mask (the border ring's inside); it is rectified
-// by a homography to an upright plate (a plate seen obliquely is foreshortened: it is stretched back
-// to at least `min_plate_aspect`), its border cropped, and its one line read by navstack::TextReader.
+// `DoorSignReader` (pure image work), for head frames and for whole photos alike: a plate is found as
+// a convex, four-cornered region ringed by pixels darker than it (its own border ring, or the wall
+// beside a plate lighter than the wall), in the image and in its negative (light text on a dark
+// plate); a photo is searched scaled down to `find_max_side_px` and read at full size. Each plate is
+// rectified by a homography to an upright plate (a plate seen obliquely is foreshortened: it is
+// stretched back to at least `min_plate_aspect`), its border cropped, turned dark-on-light when its
+// text is the lighter (the minority of its pixels), flattened against glare (stretched between the
+// local darkest and lightest), cleared of border remnants along its edges, and its one line read by
+// navstack::TextReader. Lines of characters that no plate read covers (numbers on a door, a plate as
+// pale as its wall, a plate of two lines) are read too, up to `max_text_lines`. Kept: readings of at
+// least `min_confidence` that look like sign text (a number, capitals, or a capitalised word of four
+// letters or more), from candidates not cut by the image's edge. Read rates on the variety of
+// worlds::VariedSignStyle: tests/door_sign/sign_variety_test.cc.
 //
 // `DoorSignCheck` (the policy): given the pose estimate and the route's instant goals, it asks for a
 // head frame (`Update`) when the current goal is a door goal ("door of 606", "in front of the door of
@@ -54,6 +62,11 @@ struct DoorSignReaderOptions {
   double min_image_aspect = 0.35;  // (0, max): ... nor narrower (a plate seen almost edge-on)
   int read_height_px = 64;         // [24, 256]: plates are rectified to this height for OCR
   int max_plates = 4;              // [1, 32]: the largest candidates of a frame are read, no more
+  int max_text_lines = 2;          // [0, 32]: lines of characters with no plate outline found
+                                   // around them (numbers on a door, a plate as pale as its wall)
+                                   // read besides, largest first
+  int find_max_side_px = 1280;     // [320, 8192]: larger images (photos) are scaled down to this
+                                   // longer side to find plates, which are read at full size
   float min_confidence = 80.0f;    // [0, 100]: readings below this are dropped (plates read 95+;
                                    // floor tiles and wall marks that pass as plates read below 75)
   OcrOptions ocr;
@@ -65,6 +78,8 @@ struct SignReading {
   float confidence = 0.0f;   // tesseract's, 0..100
   cv::Rect box_px;           // the plate's inner area (inside the border) in the image
   double plate_height_px = 0.0;  // mean height of the plate's left and right edges, pixels
+  bool text_only = false;        // a line of text with no plate outline around it (box_px: the
+                                 // line with a margin; plate_height_px: that box's height)
 };
 
 class DoorSignReader {
@@ -77,7 +92,8 @@ class DoorSignReader {
   DoorSignReader& operator=(const DoorSignReader&) = delete;
 
   // Plates read in `rgb` (CV_8UC3, either channel order), largest first; empty when none was read.
-  std::vector<SignReading> Read(const cv::Mat& rgb);
+  // With `rejected`, the candidates read below min_confidence (or as nothing) are added to it.
+  std::vector<SignReading> Read(const cv::Mat& rgb, std::vector<SignReading>* rejected = nullptr);
   const DoorSignReaderOptions& options() const { return options_; }
 
  private:

@@ -10,3 +10,6 @@ wayfinder_test(NAME door_sign_sim_test
 wayfinder_test(NAME door_sign_scenario_test
   SOURCES door_sign_scenario_test.cc
   LIBS wayfinder::scenarios)
+wayfinder_test(NAME sign_variety_test
+  SOURCES sign_variety_test.cc
+  LIBS wayfinder::navstack wayfinder::worlds opencv_imgproc opencv_imgcodecs)
