@@ -55,6 +55,37 @@ TEST(DetectSignsCli, PrintsThePlatesReadWithTheirBoxes) {
   EXPECT_EQ(wftest::ReadFile(json), r.out);
 }
 
+TEST(DetectSignsCli, APhoneSizedJpegIsReadAtFullSize) {
+  // A 3200 x 2400 photo, JPEG at quality 80: a wooden door with a white-on-black plate on it, 280 px
+  // tall. The plate is found on the photo scaled down to 1280 px, and its box is in the photo's pixels.
+  const std::filesystem::path dir = wftest::FreshTempDir("detect_signs_photo");
+  cv::Mat photo(2400, 3200, CV_8UC3, cv::Scalar(170, 180, 188));
+  cv::rectangle(photo, {1000, 300}, {1900, 2399}, cv::Scalar(40, 75, 120), cv::FILLED);  // the door
+  cv::Mat grain(photo.size(), CV_8UC3);
+  cv::RNG(3).fill(grain, cv::RNG::NORMAL, 0, 6);
+  photo += grain;
+  worlds::SignTextureOptions black;
+  black.plate_bgr = {25, 25, 25};
+  black.text_bgr = {240, 240, 240};
+  black.shape = worlds::PlateShape::kRounded;
+  black.surround_bgr = {40, 75, 120};
+  Paste(photo, "214", black, {1240, 900}, 280);
+  const std::string image = (dir / "door.jpg").string();
+  ASSERT_TRUE(cv::imwrite(image, photo, {cv::IMWRITE_JPEG_QUALITY, 80}));
+  const wftest::CommandResult r = wftest::RunWayfinder({"detect", "signs", "--rgb", image});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["width"], 3200);
+  ASSERT_EQ(j["signs"].size(), 1u) << r.out;
+  EXPECT_EQ(j["signs"][0]["text"], "214");
+  const std::vector<int> box = j["signs"][0]["box_px"];
+  // Within a few working pixels (2.5 photo pixels each) of the 420 x 280 plate.
+  EXPECT_NEAR(box[0], 1240, 15);
+  EXPECT_NEAR(box[1], 900, 15);
+  EXPECT_NEAR(box[2], 420, 30);
+  EXPECT_NEAR(box[3], 280, 30);
+}
+
 TEST(DetectSignsCli, AWallWithoutSignsListsNone) {
   const std::filesystem::path dir = wftest::FreshTempDir("detect_signs_none");
   cv::Mat wall(480, 640, CV_8UC3, cv::Scalar(182, 190, 196));
