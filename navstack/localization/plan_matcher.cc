@@ -47,6 +47,8 @@ void PlanMatcherOptions::Validate() const {
         branch_and_bound_depth, "must be in [0, 12]");
   Check(angular_step_rad == 0 || (angular_step_rad > 0 && angular_step_rad <= 0.5), p,
         "angular_step_rad", angular_step_rad, "must be 0 (from the scan's range) or in (0, 0.5]");
+  Check(max_range_m > 0 && max_range_m <= 100, p, "max_range_m", max_range_m,
+        "must be in (0, 100]");
   Check(mode_separation_m > 0 && std::isfinite(mode_separation_m), p, "mode_separation_m",
         mode_separation_m, "must be > 0");
   Check(mode_separation_rad > 0 && std::isfinite(mode_separation_rad), p, "mode_separation_rad",
@@ -422,8 +424,13 @@ PlanMatch PlanMatcher::Run(const PlanScan& scan, const Pose2& prior_in, const Se
   s.norm = 1.0 / (static_cast<double>(PlanGrid::kMaxValue) * weight_sum);
 
   // Rotations.
+  // The range of the points that count (weight > 0), within [cell, max_range_m].
   double range = cell;
-  for (const Eigen::Vector2d& p : scan.points_m) range = std::max(range, p.norm());
+  for (size_t i = 0; i < scan.points_m.size(); ++i) {
+    if (scan.weights.empty() || scan.weights[i] > 0)
+      range = std::max(range, scan.points_m[i].norm());
+  }
+  range = std::min(range, std::max(cell, options_.max_range_m));
   double step = options_.angular_step_rad > 0
                     ? options_.angular_step_rad
                     : std::acos(1.0 - cell * cell / (2.0 * range * range));

@@ -19,7 +19,8 @@
 //
 // Match(scan, prior, window):
 //  1. Rotations: angular step = acos(1 - r^2 / (2 R^2)) for cell size r and the scan's largest
-//     range R (the farthest point moves by at most one cell per step), or the option's fixed step;
+//     range R, at most max_range_m (the farthest point moves by at most one cell per step), or the
+//     option's fixed step;
 //     2 ceil(window / step) + 1 rotations about the prior heading (the whole circle for a global
 //     search).
 //  2. Per rotation, the scan is rotated and placed at the prior position and its points binned to
@@ -114,8 +115,11 @@ struct SearchWindow {
 };
 
 struct PlanMatcherOptions {
-  int branch_and_bound_depth = 7;    // coarsest depth D, [0, 12] (2^D cells a side)
-  double angular_step_rad = 0;       // 0: from the scan's range (see above); else (0, 0.5]
+  int branch_and_bound_depth = 7;  // coarsest depth D, [0, 12] (2^D cells a side)
+  double angular_step_rad = 0;     // 0: from the scan's range (see above); else (0, 0.5]
+  // With the step from the range, the range counted is at most this: a stray far point (a depth
+  // reading through a window) would otherwise multiply the rotations searched. (0, 100]
+  double max_range_m = 10.0;
   double mode_separation_m = 1.0;    // modes lie farther apart than this, > 0
   double mode_separation_rad = 0.5;  // ... or turned by more than this, > 0
   int spread_cells = 3;              // spread neighbourhood, [0, 20]
@@ -140,7 +144,9 @@ struct PlanMatch {
   // runner_up_score / score near 1 means the match is ambiguous.
   double runner_up_score = 0;
   // Spread of the poses near the best that score nearly as well: (x, y, theta) covariance, m^2 and
-  // rad^2. Zero when not found.
+  // rad^2, on plan axes. Saturates at the neighbourhood's own spread (spread_cells = 3: 0.1 m sd
+  // with 5 cm cells), so a value near that means "flat in this direction", not "0.1 m". Zero when
+  // not found.
   Eigen::Matrix3d spread = Eigen::Matrix3d::Zero();
   long candidates_scored = 0;  // by the search, every depth
   long candidates_total = 0;   // finest-level candidates in the window (what exhaustive scores)

@@ -397,6 +397,29 @@ TEST(PlanMatcher, LocalGridScanKeepsOnePointPerCell) {
   EXPECT_LE(AngleDiff(r.pose.theta_rad, truth.theta_rad), r.angular_step_rad);
 }
 
+// A window of nothing: the prior alone is scored, exactly as Score scores it. A stray point 40 m
+// away counts as max_range_m (10 m) for the angular step; with weight 0 it does not count at all.
+TEST(PlanMatcher, EmptyWindowScoresThePriorAndFarPointsDoNotShrinkTheStep) {
+  const cv::Mat plan = LShapedPlan();
+  const PlanMatcher matcher = MakeMatcher(plan);
+  PlanScan scan = RayCastScan(plan, kPx, {3.7, 1.6, 0.3}, 2 * kPi, 360, 5.0);
+  const Pose2 prior{3.75, 1.55, 0.31};
+  const PlanMatch r = matcher.Match(scan, prior, {0, 0}, 0);
+  ASSERT_TRUE(r.found);
+  EXPECT_EQ(r.candidates_total, 1);
+  EXPECT_EQ(r.pose.x_m, prior.x_m);
+  EXPECT_EQ(r.pose.theta_rad, prior.theta_rad);
+  EXPECT_EQ(r.score, matcher.Score(scan, prior));
+  const double step5 = matcher.Match(scan, prior, {0.1, 0.1}, 0).angular_step_rad;
+  scan.points_m.emplace_back(40.0, 0.0);
+  const double step10 = matcher.Match(scan, prior, {0.1, 0.1}, 0).angular_step_rad;
+  EXPECT_NEAR(step10, std::acos(1 - 0.05 * 0.05 / (2 * 10.0 * 10.0)), 1e-12);
+  EXPECT_GT(step5, 1.9 * step10);
+  scan.weights.assign(scan.points_m.size(), 1.0);
+  scan.weights.back() = 0;
+  EXPECT_EQ(matcher.Match(scan, prior, {0.1, 0.1}, 0).angular_step_rad, step5);
+}
+
 std::string Message(const std::function<void()>& f) {
   try {
     f();
@@ -423,6 +446,10 @@ TEST(PlanMatcher, BadInputIsNamed) {
   mo.spread_score_drop = 2;
   EXPECT_EQ(Message([&] { PlanMatcher(PlanGrid(plan, kPx), mo); }),
             "plan_matcher.spread_score_drop = 2: must be in [0, 1]");
+  mo = {};
+  mo.max_range_m = 0;
+  EXPECT_EQ(Message([&] { PlanMatcher(PlanGrid(plan, kPx), mo); }),
+            "plan_matcher.max_range_m = 0: must be in (0, 100]");
   mo = {};
   mo.branch_and_bound_depth = 13;
   EXPECT_EQ(Message([&] { PlanMatcher(PlanGrid(plan, kPx), mo); }),
