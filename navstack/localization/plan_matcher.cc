@@ -15,7 +15,7 @@ namespace navstack {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
-constexpr long kMaxCells = 1L << 26;
+constexpr long kMaxCells = 1L << 24;
 
 std::string Num(double v) {
   char buf[64];
@@ -82,7 +82,7 @@ PlanGrid::PlanGrid(const cv::Mat& wall_mask, double m_per_px, const PlanGridOpti
   const double cols_d = std::ceil(W * m_per_px / c), rows_d = std::ceil(H * m_per_px / c);
   if (cols_d * rows_d > static_cast<double>(kMaxCells)) {
     throw wf::InputError("plan_grid: " + Num(cols_d) + " x " + Num(rows_d) + " cells of " + Num(c) +
-                         " m: must be at most 2^26 cells (a coarser cell_size_m)");
+                         " m: must be at most 2^24 cells (a coarser cell_size_m)");
   }
   cols_ = std::max(1, static_cast<int>(cols_d));
   rows_ = std::max(1, static_cast<int>(rows_d));

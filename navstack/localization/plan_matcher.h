@@ -79,7 +79,8 @@ class PlanGrid {
  public:
   // `wall_mask`: CV_8UC1, nonzero = wall, in plan pixels; `m_per_px` > 0. Throws wf::InputError
   // naming the argument for an empty mask, another type, a mask without walls, a bad scale, a grid
-  // of more than 2^26 cells, or bad options.
+  // of more than 2^24 cells (200 m x 200 m at 5 cm: the matcher keeps 8 uint16 levels of it), or
+  // bad options.
   PlanGrid(const cv::Mat& wall_mask, double m_per_px, const PlanGridOptions& options = {});
 
   int cols() const { return cols_; }  // cells along x

@@ -436,6 +436,9 @@ TEST(PlanMatcher, BadInputIsNamed) {
   EXPECT_EQ(Message([&] { PlanGrid(plan, kPx, go); }),
             "plan_grid.cell_size_m = 0: must be in (0.005, 1]");
   EXPECT_EQ(Message([&] { PlanGrid(plan, -1); }), "plan_grid.m_per_px = -1: must be > 0");
+  EXPECT_EQ(Message([&] { PlanGrid(plan, 5.0); }),
+            "plan_grid: 24000 x 18000 cells of 0.05 m: must be at most 2^24 cells (a coarser "
+            "cell_size_m)");
   EXPECT_EQ(Message([&] { PlanGrid(cv::Mat(), kPx); }), "plan_grid: the wall mask is empty");
   EXPECT_EQ(
       Message([&] { PlanGrid(cv::Mat(10, 10, CV_8UC3, cv::Scalar::all(0)), kPx); }),
