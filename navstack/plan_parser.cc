@@ -11,6 +11,7 @@
 #include <set>
 #include <utility>
 
+#include <Eigen/Dense>
 #include <opencv2/imgproc.hpp>
 
 #include "common/error.h"
@@ -350,6 +351,177 @@ cv::Mat PrepareCrop(const cv::Mat& gray, const Group& g, int rotate_code, bool t
 
 Eigen::Vector2d ToE(const cv::Point2d& p) { return {p.x, p.y}; }
 
+/* The quarter arc a door leaf sweeps, fitted to the sector's boundary: the sector's pixels next to
+ * ink, less those on straight axis-aligned runs (the leaf drawn open, the wall's face and ends), make
+ * a circle fitted by least squares (Kasa: x^2 + y^2 + D x + E y + F = 0), refitted without the points
+ * more than 1.5 px off it. Those pixels lie half a pixel inside the arc's ink, whose centre line is
+ * half a stroke further out: the stroke is measured outward from each point. Straight parts cut out
+ * of the sector (a room's core, a door frame) do not matter, nor where the hinge is; a double door's
+ * two arcs, a sliding door's lines or a sector that is no swing fit badly and give nothing. */
+struct SwingArc {
+  double radius_px = 0;  // to the middle of the arc's stroke
+  double rms_px = 0;     // of the fit
+  int points = 0;
+  Eigen::Vector2d centre_px{0, 0};  // the hinge, in the sector's pixels
+};
+
+std::optional<SwingArc> FitSwingArc(const cv::Mat& sector, const cv::Mat& ink) {
+  const int w = sector.cols, h = sector.rows;
+  auto in = [&](int x, int y) { return x >= 0 && y >= 0 && x < w && y < h && sector.at<uchar>(y, x) != 0; };
+  auto inky = [&](int x, int y) { return x >= 0 && y >= 0 && x < w && y < h && ink.at<uchar>(y, x) != 0; };
+  // Boundary pixels, with which sides face ink: 1 left, 2 right, 4 up, 8 down.
+  cv::Mat side(h, w, CV_8UC1, cv::Scalar(0));
+  const cv::Rect box = cv::boundingRect(sector);
+  if (box.width < 6 || box.height < 6) return std::nullopt;
+  for (int y = box.y; y < box.y + box.height; ++y) {
+    for (int x = box.x; x < box.x + box.width; ++x) {
+      if (!in(x, y)) continue;
+      side.at<uchar>(y, x) = (inky(x - 1, y) ? 1 : 0) | (inky(x + 1, y) ? 2 : 0) | (inky(x, y - 1) ? 4 : 0) |
+                             (inky(x, y + 1) ? 8 : 0);
+    }
+  }
+  // Straight runs: as many consecutive pixels facing ink on the same side as a quarter of the
+  // sector's smaller extent (an arc of radius r runs about sqrt(2 r) pixels flat where it is tangent).
+  const int run_min = std::max(6, static_cast<int>(0.45 * std::min(box.width, box.height)));
+  cv::Mat straight(h, w, CV_8UC1, cv::Scalar(0));
+  for (const uchar bit : {uchar(4), uchar(8)}) {  // rows: ink above or below
+    for (int y = box.y; y < box.y + box.height; ++y) {
+      for (int x = box.x; x < box.x + box.width;) {
+        if (!(side.at<uchar>(y, x) & bit)) { ++x; continue; }
+        const int x0 = x;
+        while (x < box.x + box.width && (side.at<uchar>(y, x) & bit)) ++x;
+        if (x - x0 >= run_min) straight(cv::Rect(x0, y, x - x0, 1)).setTo(255);
+      }
+    }
+  }
+  for (const uchar bit : {uchar(1), uchar(2)}) {  // columns: ink left or right
+    for (int x = box.x; x < box.x + box.width; ++x) {
+      for (int y = box.y; y < box.y + box.height;) {
+        if (!(side.at<uchar>(y, x) & bit)) { ++y; continue; }
+        const int y0 = y;
+        while (y < box.y + box.height && (side.at<uchar>(y, x) & bit)) ++y;
+        if (y - y0 >= run_min) straight(cv::Rect(x, y0, 1, y - y0)).setTo(255);
+      }
+    }
+  }
+  std::vector<Eigen::Vector2d> pts;
+  for (int y = box.y; y < box.y + box.height; ++y) {
+    for (int x = box.x; x < box.x + box.width; ++x) {
+      if (side.at<uchar>(y, x) && !straight.at<uchar>(y, x)) pts.emplace_back(x, y);
+    }
+  }
+  if (pts.size() < 8) return std::nullopt;
+  // Consensus first (the wall's ends, a frame's corner are not on the arc): every circle through
+  // three of up to 32 evenly spread points, the one most points lie on within a pixel (exhaustive, so
+  // deterministic); then least squares on those points, twice.
+  const double size = std::max(box.width, box.height);
+  std::vector<Eigen::Vector2d> hyp;
+  const size_t step = (pts.size() + 31) / 32;
+  for (size_t i = 0; i < pts.size(); i += step) hyp.push_back(pts[i]);
+  auto inliers = [&](const Eigen::Vector2d& c, double r, std::vector<char>* keep) {
+    int n = 0;
+    for (size_t i = 0; i < pts.size(); ++i) {
+      const bool on = std::abs((pts[i] - c).norm() - r) <= 1.0;
+      n += on;
+      if (keep) (*keep)[i] = on;
+    }
+    return n;
+  };
+  Eigen::Vector2d c(0, 0);
+  double r = 0;
+  int best = 0;
+  for (size_t i = 0; i < hyp.size(); ++i) {
+    for (size_t j = i + 1; j < hyp.size(); ++j) {
+      for (size_t k = j + 1; k < hyp.size(); ++k) {
+        const Eigen::Vector2d a = hyp[j] - hyp[i], b = hyp[k] - hyp[i];
+        const double d = 2 * (a.x() * b.y() - a.y() * b.x());
+        if (std::abs(d) < 1e-6) continue;
+        const Eigen::Vector2d o(( b.y() * a.squaredNorm() - a.y() * b.squaredNorm()) / d,
+                                (-b.x() * a.squaredNorm() + a.x() * b.squaredNorm()) / d);
+        const double rr = o.norm();
+        if (rr < 0.4 * size || rr > 1.6 * size) continue;
+        const int n = inliers(hyp[i] + o, rr, nullptr);
+        if (n > best) best = n, c = hyp[i] + o, r = rr;
+      }
+    }
+  }
+  if (best < 8) return std::nullopt;
+  std::vector<char> keep(pts.size(), 0);
+  double rms = 0;
+  for (int pass = 0; pass < 3; ++pass) {
+    // Only the arc's middle: within 15 degrees of the axes through the hinge run the leaf and the
+    // wall's face, whose pixels would pull the centre off.
+    inliers(c, r, &keep);
+    Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d b = Eigen::Vector3d::Zero();
+    int n = 0;
+    for (size_t i = 0; i < pts.size(); ++i) {
+      if (!keep[i]) continue;
+      const Eigen::Vector3d row(pts[i].x(), pts[i].y(), 1.0);
+      A += row * row.transpose();
+      b -= row * pts[i].squaredNorm();
+      ++n;
+    }
+    if (n < 8) return std::nullopt;
+    const Eigen::Vector3d s = A.ldlt().solve(b);
+    c = Eigen::Vector2d(-0.5 * s.x(), -0.5 * s.y());
+    const double r2 = c.squaredNorm() - s.z();
+    if (!(r2 > 0)) return std::nullopt;
+    r = std::sqrt(r2);
+  }
+  // Geometric refinement (Gauss-Newton on the distances to the circle): the algebraic fit shrinks
+  // the circle on a partial arc.
+  for (int it = 0; it < 10; ++it) {
+    Eigen::Matrix3d JtJ = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d Jte = Eigen::Vector3d::Zero();
+    for (size_t i = 0; i < pts.size(); ++i) {
+      if (!keep[i]) continue;
+      const Eigen::Vector2d d = pts[i] - c;
+      const double dist = std::max(d.norm(), 1e-9);
+      const Eigen::Vector3d J(-d.x() / dist, -d.y() / dist, -1.0);
+      const double e = dist - r;
+      JtJ += J * J.transpose();
+      Jte += J * e;
+    }
+    const Eigen::Vector3d step = JtJ.ldlt().solve(-Jte);
+    if (!step.allFinite()) return std::nullopt;
+    c += step.head<2>(), r += step.z();
+    if (step.norm() < 1e-4) break;
+  }
+  {
+    double sum = 0;
+    int m = 0;
+    for (size_t i = 0; i < pts.size(); ++i) {
+      if (!keep[i]) continue;
+      const double e = (pts[i] - c).norm() - r;
+      sum += e * e, ++m;
+    }
+    rms = std::sqrt(sum / std::max(m, 1));
+  }
+  // The fitted arc must be the sector's outline: the sector within the circle (a quarter disc or
+  // two, with the gap's part through the wall), its far side on it.
+  int kept = 0;
+  std::vector<int> stroke;
+  for (size_t i = 0; i < pts.size(); ++i) {
+    if (!keep[i]) continue;
+    ++kept;
+    const Eigen::Vector2d u = (pts[i] - c).normalized();
+    int k = 1;
+    while (k <= 8) {
+      const Eigen::Vector2d q = pts[i] + u * k;
+      if (!inky(static_cast<int>(std::lround(q.x())), static_cast<int>(std::lround(q.y())))) break;
+      ++k;
+    }
+    if (k > 1 && k <= 8) stroke.push_back(k - 1);
+  }
+  if (stroke.size() < 4 || r > 1.6 * std::max(box.width, box.height) || r < 0.5 * std::max(box.width, box.height)) {
+    return std::nullopt;
+  }
+  std::nth_element(stroke.begin(), stroke.begin() + stroke.size() / 2, stroke.end());
+  const double stroke_px = stroke[stroke.size() / 2];
+  return SwingArc{r + 0.5 + 0.5 * stroke_px, rms, kept, c};
+}
+
 }  // namespace
 
 std::string LandmarkKind(const std::string& word) {
@@ -365,6 +537,12 @@ std::string LandmarkKind(const std::string& word) {
     const int d = EditDistance(u, w);
     const int allowed = std::string(w).size() >= 5 ? 1 : 0;
     if (d <= allowed && d < best_d) best_d = d, best = w;
+  }
+  // A word of 4 or more letters read without its last one: that letter touched a line (an EXIT
+  // box drawn into the exit door's arc joins the T to the arc) and was no character.
+  for (const char* w : kWords) {
+    const std::string word(w);
+    if (best.empty() && word.size() >= 4 && u == word.substr(0, word.size() - 1)) best = word;
   }
   return best;
 }
@@ -395,6 +573,9 @@ void PlanParseOptions::Validate() const {
   if (!(scale_m_per_px >= 0.0)) {
     throw wf::InputError("plan.scale_m_per_px = " + std::to_string(scale_m_per_px) + ": must be > 0 (or 0 = unknown)");
   }
+  if (!(door_leaf_m >= 0.5 && door_leaf_m <= 1.5)) {
+    throw wf::InputError("plan.door_leaf_m = " + std::to_string(door_leaf_m) + ": must be in [0.5, 1.5]");
+  }
   if (min_char_px < 4 || min_char_px > max_char_px) {
     throw wf::InputError("plan.min_char_px = " + std::to_string(min_char_px) + ": must be in [4, max_char_px]");
   }
@@ -413,6 +594,43 @@ void PlanParseOptions::Validate() const {
 }
 
 int MinPlanSidePx(const PlanParseOptions& options) { return 4 * options.min_char_px; }
+
+ScaleEstimate EstimateScale(const std::vector<DoorRead>& swings, double leaf_m) {
+  ScaleEstimate e;
+  e.leaf_prior_m = leaf_m;
+  std::vector<double> leaves;
+  for (const DoorRead& d : swings) {
+    if (d.leaf_px > 0) leaves.push_back(d.leaf_px);
+  }
+  if (leaves.empty()) return e;
+  auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    const size_t n = v.size();
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+  };
+  // A double door's leaf, a sliding door or a fit on something else is far from the plan's usual
+  // leaf: only leaves within 25 % of the median count.
+  const double typical = median(leaves);
+  std::vector<double> scales;
+  for (double l : leaves) {
+    if (std::abs(l - typical) <= 0.25 * typical) scales.push_back(leaf_m / l);
+  }
+  e.doors = static_cast<int>(scales.size());
+  e.doors_rejected = static_cast<int>(leaves.size() - scales.size());
+  e.m_per_px = median(scales);
+  std::vector<double> dev;
+  for (double v : scales) dev.push_back(std::abs(v - e.m_per_px));
+  e.mad_m_per_px = median(dev);
+  std::sort(scales.begin(), scales.end());
+  auto quantile = [&](double q) {
+    const double pos = q * (scales.size() - 1);
+    const size_t i = static_cast<size_t>(pos);
+    const double f = pos - i;
+    return i + 1 < scales.size() ? scales[i] * (1 - f) + scales[i + 1] * f : scales[i];
+  };
+  e.q25_m_per_px = quantile(0.25), e.q75_m_per_px = quantile(0.75);
+  return e;
+}
 
 PlanParser::PlanParser(const PlanParseOptions& options) : options_(options) {
   options_.Validate();
@@ -577,7 +795,9 @@ PlanParse PlanParser::Parse(const cv::Mat& image) {
         const bool right_length = static_cast<int>(r.text.size()) == g.count;
         // Tesseract's LSTM often reports confidence 0 for a whitelisted line it read right; a room
         // label read verbatim, one character per box, is trusted whatever the confidence.
-        const bool exact = right_length && ((!room.empty() && room == Upper(r.text)) || (!lm.empty() && lm == Upper(r.text)));
+        const bool exact = right_length && ((!room.empty() && room == Upper(r.text)) ||
+                                            (!lm.empty() && lm.compare(0, r.text.size(), Upper(r.text)) == 0 &&
+                                             r.text.size() + 1 >= lm.size()));
         const bool valid = (!room.empty() || !lm.empty()) && (exact || r.confidence >= options_.min_ocr_confidence);
         const int score = (valid ? 2 : 0) + (right_length ? 1 : 0);
         if (score > best_score || (score == best_score && r.confidence > best.confidence)) {
@@ -886,7 +1106,23 @@ PlanParse PlanParser::Parse(const cv::Mat& image) {
           }
           room.door_px = ToE(to_input(door));
           room.entry_px = ToE(to_input(entry));
-          out.doors.push_back({room.label, *room.door_px, ToE(to_input(hinge)), ToE(to_input(latch)), *room.entry_px});
+          DoorRead dr{room.label, *room.door_px, ToE(to_input(hinge)), ToE(to_input(latch)), *room.entry_px};
+          dr.gap_px = width, dr.depth_px = dmax, dr.double_leaf = double_leaf, dr.inward = inside;
+          // A door opening outwards: the sector's part in the wall's thickness is left out of the fit
+          // (its jambs' corners lie near the circle and would widen it).
+          cv::Mat swept = S.clone();
+          if (!inside) {
+            for (int y = 0; y < B.height; ++y) {
+              for (int x = 0; x < B.width; ++x) {
+                if (swept.at<uchar>(y, x) && depth_of(side, x, y) < thick) swept.at<uchar>(y, x) = 0;
+              }
+            }
+          }
+          if (const std::optional<SwingArc> arc = FitSwingArc(swept, walls(B))) {
+            dr.leaf_px = arc->radius_px, dr.arc_rms_px = arc->rms_px;
+          }
+          out.doors.push_back(dr);
+          out.swings.push_back(dr);
         }
       }
     }
@@ -904,13 +1140,18 @@ PlanParse PlanParser::Parse(const cv::Mat& image) {
   Schema::Parts parts;
   parts.image_width = image.cols;
   parts.image_height = image.rows;
-  parts.scale_m_per_px = options_.scale_m_per_px;
+  out.scale_estimate = EstimateScale(out.swings, options_.door_leaf_m);
+  out.scale_source = options_.scale_m_per_px > 0 ? ScaleSource::kUser
+                     : out.scale_estimate.m_per_px > 0 ? ScaleSource::kDoors : ScaleSource::kNone;
+  parts.scale_m_per_px = options_.scale_m_per_px > 0 ? options_.scale_m_per_px : out.scale_estimate.m_per_px;
   parts.rooms = rooms;
   std::vector<Eigen::Vector2d> landmark_key_px;  // where each landmark joins the hallway graph
   for (size_t i = 0; i < reads.size(); ++i) {
     const Read& rd = reads[i];
     if (rd.t.kind != TextRead::Kind::kLandmark) continue;
-    parts.landmarks.push_back({rd.t.landmark, rd.t.text, rd.t.centre_px});
+    // The label is the word as printed when it was read whole ("hall"), else the word it was read
+    // as ("EXI" -> "EXIT"), so that a walker can name it.
+    parts.landmarks.push_back({rd.t.landmark, Upper(rd.t.text) == rd.t.landmark ? rd.t.text : rd.t.landmark, rd.t.centre_px});
     const auto e = landmark_entry.find(static_cast<int>(i));
     landmark_key_px.push_back(e != landmark_entry.end() ? e->second : rd.t.centre_px);
   }

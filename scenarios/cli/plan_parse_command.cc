@@ -19,7 +19,10 @@ class PlanParseCommand : public Command {
  public:
   void Configure(CLI::App& app) override {
     app.add_option("image", image_, "floor-plan image (PNG, JPEG)")->required();
-    app.add_option("--scale-m-per-px", options_.scale_m_per_px, "metres per pixel, if known");
+    app.add_option("--scale-m-per-px", options_.scale_m_per_px,
+                   "metres per pixel, if known (it wins; else the door swings give it)");
+    app.add_option("--door-leaf-m", options_.door_leaf_m, "door leaf length the scale estimate assumes, metres")
+        ->capture_default_str();
     app.add_option("--out", out_, "schema JSON to write")->required();
     app.add_option("--overlay", overlay_, "PNG with the detections drawn on the plan");
     app.add_option("--min-char-px", options_.min_char_px, "smallest printed character height, px")
@@ -65,6 +68,15 @@ class PlanParseCommand : public Command {
     }
     int doors = 0;
     for (const auto& r : parse.schema.rooms()) doors += r.door_px.has_value();
+    const navstack::ScaleEstimate& e = parse.scale_estimate;
+    if (e.m_per_px > 0) {
+      std::printf("scale from %d door swings (leaf %.2f m): %.4f m/px (MAD %.4f, IQR %.4f-%.4f)%s\n", e.doors,
+                  e.leaf_prior_m, e.m_per_px, e.mad_m_per_px, e.q25_m_per_px, e.q75_m_per_px,
+                  parse.scale_source == navstack::ScaleSource::kUser ? "; using the given scale" : "; using it");
+    } else {
+      std::printf("scale: no door swing measured%s\n",
+                  parse.scale_source == navstack::ScaleSource::kUser ? "; using the given scale" : "; routes in pixels");
+    }
     const auto& t = parse.timings;
     std::printf("%s: %zu rooms (%d with doors), %zu landmarks, %zu graph nodes, %zu edges; deskew %.2f deg\n"
                 "time %.0f ms: preprocess %.0f, edges %.0f, grouping %.0f, OCR %.0f (%d regions), doors %.0f, "

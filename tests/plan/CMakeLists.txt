@@ -15,3 +15,7 @@ wayfinder_test(NAME ocr_test
 wayfinder_test(NAME schema_test
   SOURCES schema_test.cc
   LIBS wayfinder::navstack)
+wayfinder_test(NAME plan_scale_test
+  SOURCES plan_scale_test.cc
+  LIBS wayfinder::worlds wayfinder::navstack opencv_imgcodecs
+  LABELS data)
