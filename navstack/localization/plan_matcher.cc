@@ -368,29 +368,30 @@ struct PlanMatcher::Search {
     if (static_cast<int>(modes.size()) > num_modes) modes.pop_back();
   }
 
-  void Descend(std::vector<Candidate>* candidates, int depth) {
-    std::sort(candidates->begin(), candidates->end(), Better);
-    for (const Candidate& c : *candidates) {
-      if (Pruned(c, depth)) {
+  // Searches [first, last), all of depth `depth`, best first.
+  void Descend(Candidate* first, Candidate* last, int depth) {
+    std::sort(first, last, Better);
+    for (const Candidate* c = first; c != last; ++c) {
+      if (Pruned(*c, depth)) {
         // Sorted by score: once below the bound, every later one is too.
-        if (static_cast<int>(modes.size()) < num_modes || c.score < modes.back().score) break;
+        if (static_cast<int>(modes.size()) < num_modes || c->score < modes.back().score) break;
         continue;
       }
       if (depth == 0) {
-        Offer(c);
+        Offer(*c);
         continue;
       }
       const int h = 1 << (depth - 1);
-      std::vector<Candidate> children;
-      children.reserve(4);
+      Candidate children[4];
+      int n = 0;
       for (int dx : {0, h}) {
-        if (c.ox + dx > max_ox) continue;
+        if (c->ox + dx > max_ox) continue;
         for (int dy : {0, h}) {
-          if (c.oy + dy > max_oy) continue;
-          children.push_back(Make(depth - 1, c.k, c.ox + dx, c.oy + dy));
+          if (c->oy + dy > max_oy) continue;
+          children[n++] = Make(depth - 1, c->k, c->ox + dx, c->oy + dy);
         }
       }
-      Descend(&children, depth - 1);
+      Descend(children, children + n, depth - 1);
     }
   }
 };
@@ -497,7 +498,7 @@ PlanMatch PlanMatcher::Run(const PlanScan& scan, const Pose2& prior_in, const Se
         }
       }
     }
-    s.Descend(&coarse, depth);
+    s.Descend(coarse.data(), coarse.data() + coarse.size(), depth);
   }
   out.candidates_scored = s.scored;
   if (s.modes.empty()) {
