@@ -412,11 +412,11 @@ std::optional<SwingArc> FitSwingArc(const cv::Mat& sector, const cv::Mat& ink) {
   }
   if (pts.size() < 8) return std::nullopt;
   // Consensus first (the wall's ends, a frame's corner are not on the arc): every circle through
-  // three of up to 32 evenly spread points, the one most points lie on within a pixel (exhaustive, so
+  // three of up to 20 evenly spread points, the one most points lie on within a pixel (exhaustive, so
   // deterministic); then least squares on those points, twice.
   const double size = std::max(box.width, box.height);
   std::vector<Eigen::Vector2d> hyp;
-  const size_t step = (pts.size() + 31) / 32;
+  const size_t step = (pts.size() + 19) / 20;
   for (size_t i = 0; i < pts.size(); i += step) hyp.push_back(pts[i]);
   auto inliers = [&](const Eigen::Vector2d& c, double r, std::vector<char>* keep) {
     int n = 0;
@@ -1118,7 +1118,10 @@ PlanParse PlanParser::Parse(const cv::Mat& image) {
               }
             }
           }
-          if (const std::optional<SwingArc> arc = FitSwingArc(swept, walls(B))) {
+          const auto fit_start = Clock::now();
+          const std::optional<SwingArc> arc = FitSwingArc(swept, walls(B));
+          out.timings.swing_fits += Clock::now() - fit_start;
+          if (arc) {
             dr.leaf_px = arc->radius_px, dr.arc_rms_px = arc->rms_px;
           }
           out.doors.push_back(dr);

@@ -49,6 +49,7 @@ struct PlanParseOptions {
 struct PlanParseTimings {
   using Ms = std::chrono::duration<double, std::milli>;
   Ms preprocess{0}, edges{0}, grouping{0}, ocr{0}, doors{0}, graph{0}, total{0};
+  Ms swing_fits{0};  // part of doors: the arcs fitted for the scale estimate
 };
 
 // The plan's scale from its own door swings: each single leaf's arc radius (DoorRead::leaf_px), in

@@ -79,12 +79,12 @@ class PlanParseCommand : public Command {
     }
     const auto& t = parse.timings;
     std::printf("%s: %zu rooms (%d with doors), %zu landmarks, %zu graph nodes, %zu edges; deskew %.2f deg\n"
-                "time %.0f ms: preprocess %.0f, edges %.0f, grouping %.0f, OCR %.0f (%d regions), doors %.0f, "
-                "graph %.0f\nwrote %s\n",
+                "time %.0f ms: preprocess %.0f, edges %.0f, grouping %.0f, OCR %.0f (%d regions), doors %.0f "
+                "(swing arcs %.1f), graph %.0f\nwrote %s\n",
                 image_.c_str(), parse.schema.rooms().size(), doors, parse.schema.landmarks().size(),
                 parse.schema.nodes().size(), parse.schema.edges().size(), parse.deskew_deg, t.total.count(),
                 t.preprocess.count(), t.edges.count(), t.grouping.count(), t.ocr.count(), parse.candidate_regions,
-                t.doors.count(), t.graph.count(), out_.c_str());
+                t.doors.count(), t.swing_fits.count(), t.graph.count(), out_.c_str());
     return 0;
   }
 
