@@ -88,6 +88,18 @@ int Schema::FindNode(const std::string& label) const {
   return -1;
 }
 
+std::vector<int> Schema::FindNodes(const std::string& label) const {
+  for (const SchemaNode& n : p_.nodes) {
+    if (n.kind == NodeKind::kRoom && n.label == label) return {n.id};
+  }
+  const std::string l = Lower(label);
+  std::vector<int> out;
+  for (const SchemaNode& n : p_.nodes) {
+    if (n.kind == NodeKind::kLandmark && Lower(n.label) == l) out.push_back(n.id);
+  }
+  return out;
+}
+
 std::vector<std::pair<int, double>> Schema::Neighbours(int node_id) const {
   if (node_id < 0 || node_id >= static_cast<int>(adjacency_.size())) return {};
   return adjacency_[node_id];

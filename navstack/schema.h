@@ -69,12 +69,16 @@ class Schema {
   const std::vector<SchemaLandmark>& landmarks() const { return p_.landmarks; }
   const std::vector<SchemaNode>& nodes() const { return p_.nodes; }
   const std::vector<SchemaEdge>& edges() const { return p_.edges; }
+  const Parts& parts() const { return p_; }  // a copy of these, changed, builds a variant
 
   // (1) where is room X; (2) its door and anchor are in the returned room. Null when unknown.
   const SchemaRoom* FindRoom(const std::string& label) const;
   // The graph node a label names: the room node of that label, else a landmark node with that label
   // (case-insensitive), else -1.
   int FindNode(const std::string& label) const;
+  // Every node a label names: the room node, else all the landmark nodes with that label
+  // (case-insensitive; a plan prints EXIT at each exit), in id order; empty when none.
+  std::vector<int> FindNodes(const std::string& label) const;
   // (3) neighbouring way points: the nodes adjacent to `node_id`, with the edge length.
   std::vector<std::pair<int, double>> Neighbours(int node_id) const;
   // Known labels (rooms and landmarks) closest to `label` by edit distance, best first, at most `count`.

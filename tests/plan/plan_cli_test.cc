@@ -72,4 +72,29 @@ TEST(PlanCli, ParsesAndRoutesTheRealPlan) {
   EXPECT_NE(r.out.find(" m"), std::string::npos) << r.out;
 }
 
+// A landmark printed twice (an EXIT at each end of the corridor) is two nodes: `plan route` takes
+// the one nearer the other end and says so; the first EXIT in the file is the far one.
+TEST(PlanCli, RoutesToTheNearestOfSeveralExits) {
+  const auto dir = wftest::FreshTempDir("plan_exits");
+  const std::string schema = (dir / "schema.json").string();
+  std::ofstream(schema) << R"({"image": {"width": 120, "height": 40}, "scale_m_per_px": 0.1,
+    "rooms": [{"label": "1013", "label_px": [10, 0], "door_px": null, "entry_px": null}],
+    "landmarks": [{"kind": "EXIT", "label": "EXIT", "px": [100, 20]}, {"kind": "EXIT", "label": "EXIT", "px": [0, 20]}],
+    "graph": {"nodes": [{"id": 0, "kind": "room", "label": "1013", "px": [10, 0]},
+                        {"id": 1, "kind": "hallway", "label": "", "px": [10, 10]},
+                        {"id": 2, "kind": "hallway", "label": "", "px": [0, 10]},
+                        {"id": 3, "kind": "hallway", "label": "", "px": [100, 10]},
+                        {"id": 4, "kind": "landmark", "label": "EXIT", "px": [100, 20]},
+                        {"id": 5, "kind": "landmark", "label": "EXIT", "px": [0, 20]}],
+              "edges": [[0, 1, 10], [1, 2, 10], [1, 3, 90], [3, 4, 10], [2, 5, 10]]}})";
+  const auto to = RunWayfinder({"plan", "route", schema, "--from", "1013", "--to", "exit"});
+  ASSERT_EQ(to.exit_code, 0) << to.err;
+  EXPECT_NE(to.out.find("exit: the one at 0,20 px (nearest of 2)"), std::string::npos) << to.out;
+  EXPECT_NE(to.out.find("route: 3.0 m"), std::string::npos) << to.out;
+  EXPECT_EQ(to.out.find('#'), std::string::npos) << to.out;  // no temporary names
+  const auto from = RunWayfinder({"plan", "route", schema, "--from", "EXIT", "--to", "1013"});
+  ASSERT_EQ(from.exit_code, 0) << from.err;
+  EXPECT_NE(from.out.find("route: 3.0 m"), std::string::npos) << from.out;
+}
+
 }  // namespace

@@ -5,6 +5,7 @@
 
 #include <exception>
 #include <string>
+#include <vector>
 
 #include "common/error.h"
 
@@ -67,6 +68,20 @@ TEST(SchemaJson, IntegersBeyondIntAreRefusedNotWrapped) {
   edge.replace(edge.find("[0, 1, 10.5]"), 12, "[-18446744073709551615, 1, 10.5]");
   EXPECT_NE(ErrorOf(edge).find("s.json: "), std::string::npos);
   EXPECT_EQ(ErrorOf(edge).find("no error"), std::string::npos);
+}
+
+TEST(Schema, FindNodesNamesEveryLandmarkWithTheLabelOrTheRoom) {
+  navstack::Schema::Parts p;
+  p.image_width = p.image_height = 10;
+  p.nodes = {{0, navstack::NodeKind::kLandmark, "EXIT", {0, 0}},
+             {1, navstack::NodeKind::kRoom, "1013", {1, 0}},
+             {2, navstack::NodeKind::kLandmark, "exit", {2, 0}},
+             {3, navstack::NodeKind::kLandmark, "STAIRS", {3, 0}}};
+  const navstack::Schema s = navstack::Schema::Build(p);
+  EXPECT_EQ(s.FindNodes("Exit"), (std::vector<int>{0, 2}));
+  EXPECT_EQ(s.FindNodes("1013"), (std::vector<int>{1}));
+  EXPECT_TRUE(s.FindNodes("1014").empty());
+  EXPECT_EQ(s.FindNode("EXIT"), 0);
 }
 
 }  // namespace
