@@ -544,6 +544,15 @@ std::string LandmarkKind(const std::string& word) {
     const std::string word(w);
     if (best.empty() && word.size() >= 4 && u == word.substr(0, word.size() - 1)) best = word;
   }
+  // The first half or more of a long word (7 letters or more), 4 letters at least: the rest ran into
+  // a wall line or a door's arc drawn across it ("entr|ance" on the CS plan's lobby).
+  for (const char* w : kWords) {
+    const std::string word(w);
+    if (best.empty() && word.size() >= 7 && u.size() >= 4 && 2 * u.size() >= word.size() &&
+        word.compare(0, u.size(), u) == 0) {
+      best = word;
+    }
+  }
   return best;
 }
 

@@ -97,12 +97,16 @@ TEST(PlanScale, RealCsPlanIsTwoCentimetresPerPixel) {
   EXPECT_GE(e.doors, 12);
 }
 
-TEST(PlanLandmarks, WordsReadWithoutTheirLastLetter) {
+TEST(PlanLandmarks, WordsReadInPart) {
   EXPECT_EQ(navstack::LandmarkKind("EXI"), "EXIT");
   EXPECT_EQ(navstack::LandmarkKind("Stair"), "STAIR");
   EXPECT_EQ(navstack::LandmarkKind("ME"), "");  // MEN is too short to lose a letter
   EXPECT_EQ(navstack::LandmarkKind("EX"), "");
   EXPECT_EQ(navstack::LandmarkKind("WALL"), "");
+  EXPECT_EQ(navstack::LandmarkKind("entr"), "ENTRANCE");
+  EXPECT_EQ(navstack::LandmarkKind("Hall"), "HALL");  // a word itself, not the start of HALLWAY
+  EXPECT_EQ(navstack::LandmarkKind("ent"), "");        // too little of ENTRANCE
+  EXPECT_EQ(navstack::LandmarkKind("LOUN"), "");       // LOUNGE is too short to be guessed
 }
 
 // Landmark words are graph nodes joined to the hallway: a route starts at the EXIT and ends at a
