@@ -109,19 +109,28 @@ void FindLightPlates(const cv::Mat& gray, const DoorSignReaderOptions& o, std::v
 // numbers painted on a door, a plate as pale as its wall. Characters are the dark mask's components
 // of a character's proportions; neighbours of a like height, side by side on one line, chain into a
 // line; a line of two or more is a candidate, its box widened by a margin.
-void FindTextLines(const cv::Mat& gray, const DoorSignReaderOptions& o, std::vector<Candidate>* out) {
+// Dark components of a character's proportions in `gray` (dark text, one polarity), 4 px tall and up.
+void FindCharacters(const cv::Mat& gray, std::vector<cv::Rect>* out) {
   cv::Mat dark, labels, stats, centroids;
   cv::adaptiveThreshold(gray, dark, 255, cv::ADAPTIVE_THRESH_MEAN_C, cv::THRESH_BINARY_INV, 25, 15);
   const int n = cv::connectedComponentsWithStats(dark, labels, stats, centroids, 8, CV_32S);
-  std::vector<cv::Rect> chars;
-  const int min_h = std::max(8, o.min_plate_height_px / 2), max_h = gray.rows * 3 / 5;
+  const int max_h = gray.rows * 3 / 5;
   for (int i = 1; i < n; ++i) {
     const cv::Rect r(stats.at<int>(i, cv::CC_STAT_LEFT), stats.at<int>(i, cv::CC_STAT_TOP),
                      stats.at<int>(i, cv::CC_STAT_WIDTH), stats.at<int>(i, cv::CC_STAT_HEIGHT));
     const double fill = static_cast<double>(stats.at<int>(i, cv::CC_STAT_AREA)) / r.area();
     const double aspect = static_cast<double>(r.width) / r.height;
-    if (r.height < min_h || r.height > max_h || aspect < 0.12 || aspect > 1.2 || fill < 0.15 || fill > 0.9) continue;
-    chars.push_back(r);
+    if (r.height < 4 || r.height > max_h || aspect < 0.12 || aspect > 1.2 || fill < 0.15 || fill > 0.9) continue;
+    out->push_back(r);
+  }
+}
+
+void FindTextLines(const std::vector<cv::Rect>& all_chars, const cv::Mat& gray, const DoorSignReaderOptions& o,
+                   std::vector<Candidate>* out) {
+  const int min_h = std::max(8, o.min_plate_height_px / 2);
+  std::vector<cv::Rect> chars;
+  for (const cv::Rect& r : all_chars) {
+    if (r.height >= min_h) chars.push_back(r);
   }
   std::sort(chars.begin(), chars.end(), [](const cv::Rect& a, const cv::Rect& b) { return a.x < b.x; });
   std::vector<int> next(chars.size(), -1);
@@ -229,21 +238,31 @@ std::vector<SignReading> DoorSignReader::Read(const cv::Mat& rgb, std::vector<Si
   FindLightPlates(work, options_, &candidates);
   cv::Mat negative = 255 - work;
   FindLightPlates(negative, options_, &candidates);
-  std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) { return a.area > b.area; });
-  // A hole inside a bigger plate (the inside of a "0", a "6") is not a plate of its own, nor is
-  // another pass's copy of a plate.
+  // Characters in both polarities: plates with characters inside are read first (a door, a window or
+  // a panel is a four-cornered region too, and larger), then by area.
+  std::vector<cv::Rect> dark_chars, light_chars;
+  FindCharacters(work, &dark_chars);
+  FindCharacters(negative, &light_chars);
+  const auto holds_text = [&](const Candidate& c) {
+    for (const auto* chars : {&dark_chars, &light_chars}) {
+      for (const cv::Rect& r : *chars) {
+        const cv::Point centre(r.x + r.width / 2, r.y + r.height / 2);
+        if (c.box.contains(centre) && r.height >= 0.2 * c.box.height && r.height <= 0.9 * c.box.height) return true;
+      }
+    }
+    return false;
+  };
+  std::vector<std::pair<bool, Candidate>> ranked;
+  for (const Candidate& c : candidates) ranked.emplace_back(holds_text(c), c);
+  std::stable_sort(ranked.begin(), ranked.end(), [](const auto& a, const auto& b) {
+    return a.first != b.first ? a.first : a.second.area > b.second.area;
+  });
   std::vector<Candidate> plates;
-  for (const Candidate& c : candidates) {
-    const bool nested = std::any_of(plates.begin(), plates.end(), [&](const Candidate& p) {
-      return (p.box & c.box).area() > 0.8 * c.box.area();
-    });
-    if (!nested) plates.push_back(c);
-    if (static_cast<int>(plates.size()) == options_.max_plates) break;
-  }
+  for (const auto& [text, c] : ranked) plates.push_back(c);
   // Lines of text (once each, whichever polarity found them), largest first.
   std::vector<Candidate> found_lines, lines;
-  FindTextLines(work, options_, &found_lines);
-  FindTextLines(negative, options_, &found_lines);
+  FindTextLines(dark_chars, work, options_, &found_lines);
+  FindTextLines(light_chars, negative, options_, &found_lines);
   std::sort(found_lines.begin(), found_lines.end(),
             [](const Candidate& a, const Candidate& b) { return a.area > b.area; });
   for (const Candidate& c : found_lines) {
@@ -310,10 +329,31 @@ std::vector<SignReading> DoorSignReader::Read(const cv::Mat& rgb, std::vector<Si
   const auto cut = [&](const Candidate& c) { return (c.box & inside_edge) != c.box; };
   std::vector<SignReading> out;
   std::vector<cv::Rect> read_plates;  // working-image boxes of the plates read
+  // Up to max_plates plates are read. A hole inside a plate read (the inside of a "0", a "6") is not
+  // a plate of its own, nor is another pass's copy of it; a plate that did not read is tried again in
+  // one other outline (its ring's inside rather than its outside), no more.
+  int tried = 0;
+  std::vector<std::pair<cv::Rect, int>> failed;  // plates that did not read, and the outlines tried
   for (const Candidate& c : plates) {
-    if (cut(c)) continue;
+    if (tried == options_.max_plates) break;
+    const bool nested = std::any_of(read_plates.begin(), read_plates.end(),
+                                    [&](const cv::Rect& p) { return (p & c.box).area() > 0.8 * c.box.area(); });
+    if (cut(c) || nested) continue;
+    auto same = std::find_if(failed.begin(), failed.end(), [&](const auto& f) {
+      const double shared = (f.first & c.box).area();
+      return shared > 0.8 * c.box.area() && shared > 0.5 * f.first.area();
+    });
+    if (same != failed.end() && same->second >= 2) continue;
+    ++tried;
     const SignReading r = read(c);
-    if (!accepted(r)) continue;
+    if (!accepted(r)) {
+      if (same != failed.end()) {
+        ++same->second;
+      } else {
+        failed.emplace_back(c.box, 1);
+      }
+      continue;
+    }
     out.push_back(r);
     read_plates.push_back(c.box);
   }

@@ -5,7 +5,10 @@
 // `DoorSignReader` (pure image work), for head frames and for whole photos alike: a plate is found as
 // a convex, four-cornered region ringed by pixels darker than it (its own border ring, or the wall
 // beside a plate lighter than the wall), in the image and in its negative (light text on a dark
-// plate); a photo is searched scaled down to `find_max_side_px` and read at full size. Each plate is
+// plate); a photo is searched scaled down to `find_max_side_px` and read at full size. Candidates
+// with characters inside are read first (a door or a window is four-cornered too, and larger), then
+// the largest, up to `max_plates`; one that does not read is tried once more in another outline
+// found for it (a ring's inside rather than its outside). Each plate is
 // rectified by a homography to an upright plate (a plate seen obliquely is foreshortened: it is
 // stretched back to at least `min_plate_aspect`), its border cropped, turned dark-on-light when its
 // text is the lighter (the minority of its pixels), flattened against glare (stretched between the

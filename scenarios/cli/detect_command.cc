@@ -38,6 +38,9 @@ std::string SignsJson(const std::vector<navstack::SignReading>& readings) {
 class DetectSignsCommand : public Command {
  public:
   void Configure(CLI::App& app) override {
+    // A photo holds more four-cornered things than a head frame (doors, windows, posters): twice the
+    // head camera's candidates are read.
+    options_.max_plates = 8;
     app.add_option("--rgb", rgb_, "colour image (PNG, JPEG, ...)")->required();
     app.add_option("--json", json_, "also write the JSON to this file");
     app.add_option("--min-confidence", options_.min_confidence, "readings below this (0-100) are left out")

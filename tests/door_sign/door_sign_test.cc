@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -105,6 +106,64 @@ TEST_F(DoorSignReaderTest, ReadsAForeshortenedPlate) {
   ASSERT_EQ(r.size(), 1u);
   EXPECT_EQ(r[0].text, "606");
   EXPECT_NEAR(r[0].plate_height_px, 0.5 * (70 + 42), 5);
+}
+
+TEST_F(DoorSignReaderTest, APlateAmongLargerPanelsIsReadFirst) {
+  // Five framed panels larger than the plate (a door's, windows), each a four-cornered light region
+  // in a dark ring as a plate is, and more than max_plates (4): the plate, which holds characters,
+  // is read first all the same.
+  cv::Mat img = Wall(640, 480, 8);
+  for (int i = 0; i < 5; ++i) {
+    const cv::Rect panel(20 + 120 * i, 20, 100, 150);
+    img(panel).setTo(cv::Scalar(225, 225, 220));
+    cv::rectangle(img, panel, cv::Scalar(50, 45, 40), 4);
+  }
+  Paste(img, "614", {300, 300}, 50);
+  const std::vector<SignReading> r = reader_->Read(img);
+  ASSERT_EQ(r.size(), 1u);
+  EXPECT_EQ(r[0].text, "614");
+  EXPECT_NEAR(r[0].box_px.x, 300, 4);
+}
+
+TEST_F(DoorSignReaderTest, ReadsTheNumberOfATwoLinePlateAndLightTextOnDark) {
+  cv::Mat img = Wall(640, 480, 9);
+  // A plate of two lines in a dark ring: the number, and a word under it in smaller letters.
+  worlds::SignTextureOptions line;
+  line.shape = worlds::PlateShape::kPlain;
+  cv::Mat number, word, two_lines, two_rgb;
+  cv::resize(worlds::RenderSignTexture("512", line), number, {180, 80}, 0, 0, cv::INTER_AREA);
+  cv::resize(worlds::RenderSignTexture("LAB", line), word, {180, 50}, 0, 0, cv::INTER_AREA);
+  cv::vconcat(number, word, two_lines);
+  cv::rectangle(two_lines, {0, 0}, {179, 129}, cv::Scalar(40, 40, 40), 4);
+  cv::cvtColor(two_lines, two_rgb, cv::COLOR_BGR2RGB);
+  two_rgb.copyTo(img(cv::Rect(60, 100, 180, 130)));
+  // White on navy, no border.
+  worlds::SignTextureOptions o;
+  o.plate_bgr = {110, 50, 20};
+  o.text_bgr = {245, 245, 245};
+  o.shape = worlds::PlateShape::kPlain;
+  cv::Mat bgr = worlds::RenderSignTexture("608", o), rgb, scaled;
+  cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
+  cv::resize(rgb, scaled, {90, 60}, 0, 0, cv::INTER_AREA);
+  scaled.copyTo(img(cv::Rect(400, 150, 90, 60)));
+  std::vector<std::string> texts;
+  for (const SignReading& x : reader_->Read(img)) texts.push_back(x.text);
+  const std::string all = ::testing::PrintToString(texts);
+  EXPECT_NE(std::find(texts.begin(), texts.end(), "512"), texts.end()) << all;
+  EXPECT_NE(std::find(texts.begin(), texts.end(), "608"), texts.end()) << all;
+  // Nothing read wrong: the plate's two lines read whole, or as its lines.
+  for (const std::string& t : texts) EXPECT_TRUE(t == "512" || t == "LAB" || t == "512LAB" || t == "608") << all;
+}
+
+TEST_F(DoorSignReaderTest, APlateCutByTheImageEdgeIsNotRead) {
+  // "605" with its last digit out of the frame would read "60".
+  cv::Mat img = Wall(640, 480, 10);
+  worlds::SignTextureOptions o;
+  cv::Mat bgr = worlds::RenderSignTexture("605", o), rgb, scaled;
+  cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
+  cv::resize(rgb, scaled, {120, 80}, 0, 0, cv::INTER_AREA);
+  scaled(cv::Rect(0, 0, 80, 80)).copyTo(img(cv::Rect(560, 200, 80, 80)));
+  for (const SignReading& x : reader_->Read(img)) ADD_FAILURE() << "read \"" << x.text << "\" at x " << x.box_px.x;
 }
 
 TEST_F(DoorSignReaderTest, AnImageWithoutASignReadsNothing) {

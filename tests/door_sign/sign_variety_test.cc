@@ -179,7 +179,7 @@ TEST(VariedSignStyle, IsDeterministicPerSeedAndVaried) {
   EXPECT_GT(house.at<cv::Vec3b>(20, 20)[0], 220);
 }
 
-// Measured (tesseract 5.3, December 2026): frontal 97 of 100, oblique 93 of 100, with one and two
+// Measured (tesseract 5.3, December 2026): frontal 97 of 100, oblique 94 of 100, with one and two
 // confident wrong texts (a glare spot on a dark plate read as an "8"; "9091" as "9001"). Every miss is
 // light text on a dark plate (see the printout); dark-on-light plates read 56 of 56 both ways. The
 // floors leave five to seven samples for another tesseract's model; a confident wrong reading is what
