@@ -20,6 +20,7 @@
 #include "common/folder_lock.h"
 #include "navstack/door_sign.h"
 #include "navstack/localization.h"
+#include "navstack/localization/plan_localizer.h"
 #include "navstack/localization/vo_localizer.h"
 #include "navstack/navigator.h"
 #include "navstack/plan_parser.h"
@@ -683,6 +684,10 @@ Metrics RunPrepared(const Scenario& sc, const RunOptions& ro, const Prepared& p,
                 "given by the scenario: plan pixels -> world as PlanTruth::PixelToWorld, %.4f m/px, image height %d px",
                 p.scale_m_per_px, p.image_height);
   m.registration = reg;
+  if (sc.localization == "vo+plan") {
+    m.registration += "; vo+plan places its plan matches in the world by it (interim: the stack should localise in "
+                      "plan metres without it, issue #13 section 0)";
+  }
 
   std::ofstream events(ro.out_dir / "events.log");
   auto log = [&](double t_s, const std::string& what, const std::string& text) {
@@ -692,10 +697,14 @@ Metrics RunPrepared(const Scenario& sc, const RunOptions& ro, const Prepared& p,
     events.flush();
   };
   log(0, "world", p.world_source + (p.cached ? " (cached: " : " (built: ") + p.world_xml.string() + ")");
-  log(0, "localization", sc.localization == "vo"
-                             ? "mode vo: visual odometry (ours) on the waist RGB-D stream alone, started from the true "
-                               "start pose"
-                             : "mode oracle: the stack reads the walker's true pose from the sim pose sensor");
+  log(0, "localization",
+      sc.localization == "vo"
+          ? "mode vo: visual odometry (ours) on the waist RGB-D stream alone, started from the true start pose"
+      : sc.localization == "vo+plan"
+          ? "mode vo+plan: visual odometry (ours) from the true start pose, corrected by matching the waist depth's "
+            "wall-height points against the parsed plan image's walls (branch and bound); the plan is placed in the "
+            "world by the scenario's registration (interim: the stack should not have it, issue #13)"
+          : "mode oracle: the stack reads the walker's true pose from the sim pose sensor");
   log(0, "registration", m.registration);
 
   // The stack parses the plan image into its own schema.
@@ -754,18 +763,28 @@ Metrics RunPrepared(const Scenario& sc, const RunOptions& ro, const Prepared& p,
   mj_forward(model.get(), data.get());
   sim::SimBelt belt(avatar);
   sim::SimPoseSensor pose_sensor(avatar);
-  // The stack's localisation: the sim's truth (oracle), or visual odometry started from the true start.
+  // The stack's localisation: the sim's truth (oracle), or visual odometry started from the true start, alone (vo)
+  // or corrected by plan matching (vo+plan).
   std::unique_ptr<navstack::Localizer> localizer;
-  if (sc.localization == "vo") {
+  if (sc.localization == "vo" || sc.localization == "vo+plan") {
     // The odometry tracks the waist camera; the walker is where the mount puts the body.
     const sim::AvatarPose start = avatar.pose();
     Eigen::Isometry3d T_world_body = Eigen::Isometry3d::Identity();
     T_world_body.linear() = Eigen::AngleAxisd(start.heading_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
     T_world_body.translation() << start.position_m.x(), start.position_m.y(), 0.0;
-    localizer = std::make_unique<navstack::MountedCameraLocalizer>(
-        std::make_unique<navstack::VoLocalizer>(navstack::CreateVisualOdometry(navstack::VoMethod::kWayfinder),
-                                                start.T_world_waist_camera),
-        T_world_body.inverse() * start.T_world_waist_camera);
+    const Eigen::Isometry3d T_body_camera = T_world_body.inverse() * start.T_world_waist_camera;
+    std::unique_ptr<navstack::Localizer> vo = std::make_unique<navstack::VoLocalizer>(
+        navstack::CreateVisualOdometry(navstack::VoMethod::kWayfinder), start.T_world_waist_camera);
+    if (sc.localization == "vo+plan") {
+      // The map: the plan image's dark ink, the parser's text boxes erased, at the plan's scale.
+      std::vector<std::vector<cv::Point2d>> boxes;
+      for (const navstack::TextRead& r : parse.texts) boxes.push_back(r.box_px);
+      vo = std::make_unique<navstack::PlanLocalizer>(
+          std::move(vo), T_body_camera, navstack::WallMaskFromPlan(p.plan_image, boxes),
+          schema.scale_m_per_px().value_or(p.scale_m_per_px), registration.T_world_plan,
+          navstack::PlanLocalizerOptions{}, log);
+    }
+    localizer = std::make_unique<navstack::MountedCameraLocalizer>(std::move(vo), T_body_camera);
   } else {
     localizer = std::make_unique<navstack::OracleLocalizer>(pose_sensor);
   }

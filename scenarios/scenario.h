@@ -16,7 +16,8 @@
 // sensors:      width, height, rate_hz, model: ideal | kinect_v1, near_mode (kinect_v1 only),
 //               head_camera: on | off (default on: near a door goal the stack asks for head-camera RGB
 //               frames, 640x480, and reads the door's sign; navstack/door_sign.h)
-// localization: oracle | vo (visual odometry alone, from the true start pose)
+// localization: oracle | vo (visual odometry alone, from the true start pose) | vo+plan (that odometry
+//   corrected by matching the waist depth against the parsed plan)
 // time_limit_s, seed, expect: arrive | no_route
 // save_frames:  off (false) | png (true: frames/NNNNNN_rgb.png, _depth.png in mm) | tum (a TUM RGB-D log
 //               in tum/, with the camera's true poses as groundtruth.txt) | fakenect (a fakenect dump in

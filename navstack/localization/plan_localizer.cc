@@ -1,0 +1,310 @@
+#include "navstack/localization/plan_localizer.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+
+#include <Eigen/Eigenvalues>
+#include <opencv2/imgproc.hpp>
+
+#include "common/error.h"
+
+namespace navstack {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+void Check(bool ok, const std::string& field, double value, const std::string& expectation) {
+  if (ok) return;
+  char b[64];
+  std::snprintf(b, sizeof(b), "%g", value);
+  throw wf::InputError("plan_localizer." + field + " = " + b + ": " + expectation);
+}
+
+double Wrap(double a) { return std::remainder(a, 2 * kPi); }
+double AngleOf(const Eigen::Isometry2d& T) { return std::atan2(T.linear()(1, 0), T.linear()(0, 0)); }
+
+Eigen::Isometry2d Iso(double x, double y, double theta) {
+  Eigen::Isometry2d T = Eigen::Isometry2d::Identity();
+  T.linear() = Eigen::Rotation2Dd(theta).toRotationMatrix();
+  T.translation() << x, y;
+  return T;
+}
+
+Eigen::Isometry3d Lift(const Eigen::Isometry2d& T) {
+  Eigen::Isometry3d L = Eigen::Isometry3d::Identity();
+  L.linear().topLeftCorner<2, 2>() = T.linear();
+  L.translation().head<2>() = T.translation();
+  return L;
+}
+
+double MaxSd(const Eigen::Matrix2d& P) {
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(0.5 * (P + P.transpose()));
+  return std::sqrt(std::max(0.0, es.eigenvalues().maxCoeff()));
+}
+
+}  // namespace
+
+void PlanLocalizerOptions::Validate() const {
+  Check(keyframe_interval_s > 0 && keyframe_interval_s <= 10, "keyframe_interval_s", keyframe_interval_s,
+        "must be in (0, 10]");
+  Check(history_frames >= 1 && history_frames <= 100, "history_frames", history_frames, "must be in [1, 100]");
+  Check(pixel_stride >= 1 && pixel_stride <= 64, "pixel_stride", pixel_stride, "must be in [1, 64]");
+  Check(max_height_m > 0 && max_height_m <= 5, "max_height_m", max_height_m, "must be in (0, 5]");
+  Check(min_height_m >= 0 && min_height_m < max_height_m, "min_height_m", min_height_m,
+        "must be in [0, max_height_m)");
+  Check(max_range_m > 0 && max_range_m <= 20, "max_range_m", max_range_m, "must be in (0, 20]");
+  Check(scan_cell_m > 0 && scan_cell_m <= 1, "scan_cell_m", scan_cell_m, "must be in (0, 1]");
+  Check(min_scan_points >= 1, "min_scan_points", min_scan_points, "must be at least 1");
+  Check(match_interval_s > 0 && match_interval_s <= 60, "match_interval_s", match_interval_s, "must be in (0, 60]");
+  Check(window.linear_m >= 0 && window.linear_m <= 20, "window.linear_m", window.linear_m, "must be in [0, 20]");
+  Check(window.angular_rad >= 0 && window.angular_rad <= kPi, "window.angular_rad", window.angular_rad,
+        "must be in [0, pi]");
+  Check(min_score >= 0 && min_score <= 1, "min_score", min_score, "must be in [0, 1]");
+  Check(max_ambiguity >= 0 && max_ambiguity <= 1, "max_ambiguity", max_ambiguity, "must be in [0, 1]");
+  Check(match_floor_sd_m > 0, "match_floor_sd_m", match_floor_sd_m, "must be positive");
+  Check(match_floor_sd_rad > 0, "match_floor_sd_rad", match_floor_sd_rad, "must be positive");
+  Check(odometry_drift_per_m >= 0, "odometry_drift_per_m", odometry_drift_per_m, "must be >= 0");
+  Check(odometry_drift_rad_per_rad >= 0, "odometry_drift_rad_per_rad", odometry_drift_rad_per_rad, "must be >= 0");
+  Check(odometry_drift_rad_per_m >= 0, "odometry_drift_rad_per_m", odometry_drift_rad_per_m, "must be >= 0");
+  Check(lost_growth_mps >= 0, "lost_growth_mps", lost_growth_mps, "must be >= 0");
+  Check(confidence_scale_m > 0, "confidence_scale_m", confidence_scale_m, "must be positive");
+  Check(global_below_confidence >= 0 && global_below_confidence <= 1, "global_below_confidence",
+        global_below_confidence, "must be in [0, 1]");
+  Check(global_interval_s > 0, "global_interval_s", global_interval_s, "must be positive");
+  Check(global_max_ambiguity >= 0 && global_max_ambiguity <= 1, "global_max_ambiguity", global_max_ambiguity,
+        "must be in [0, 1]");
+  grid.Validate();
+  matcher.Validate();
+}
+
+cv::Mat WallMaskFromPlan(const cv::Mat& plan_image, const std::vector<std::vector<cv::Point2d>>& text_boxes,
+                         int dark_below) {
+  if (plan_image.empty()) throw wf::InputError("wall mask: the plan image is empty");
+  cv::Mat grey;
+  if (plan_image.type() == CV_8UC1) {
+    grey = plan_image;
+  } else if (plan_image.type() == CV_8UC3) {
+    cv::cvtColor(plan_image, grey, cv::COLOR_BGR2GRAY);
+  } else {
+    throw wf::InputError("wall mask: the plan image must be CV_8UC1 or CV_8UC3 (BGR)");
+  }
+  cv::Mat mask = grey < dark_below;
+  for (const std::vector<cv::Point2d>& box : text_boxes) {
+    if (box.size() < 3) continue;
+    std::vector<cv::Point> poly;
+    for (const cv::Point2d& p : box) poly.emplace_back(static_cast<int>(std::lround(p.x)), static_cast<int>(std::lround(p.y)));
+    cv::fillPoly(mask, std::vector<std::vector<cv::Point>>{poly}, cv::Scalar(0));
+  }
+  return mask;
+}
+
+PlanLocalizer::PlanLocalizer(std::unique_ptr<Localizer> vo, const Eigen::Isometry3d& T_body_camera,
+                             const cv::Mat& wall_mask, double m_per_px, const Eigen::Affine2d& T_world_plan_px,
+                             const PlanLocalizerOptions& options,
+                             std::function<void(double, const std::string&, const std::string&)> log)
+    : vo_(std::move(vo)),
+      T_body_camera_(T_body_camera),
+      T_camera_body_(T_body_camera.inverse()),
+      options_((options.Validate(), options)),
+      matcher_(PlanGrid(wall_mask, m_per_px, options.grid), options.matcher),
+      log_(std::move(log)) {
+  WF_DEMAND(vo_ != nullptr);
+  // Plan metres (x = u s, y = (rows - 1 - v) s) -> plan pixels -> world.
+  Eigen::Affine2d px_from_m = Eigen::Affine2d::Identity();
+  px_from_m.linear() << 1 / m_per_px, 0, 0, -1 / m_per_px;
+  px_from_m.translation() << 0, wall_mask.rows - 1;
+  const Eigen::Affine2d A = T_world_plan_px * px_from_m;
+  const Eigen::Matrix2d L = A.linear();
+  if (!((L.transpose() * L - Eigen::Matrix2d::Identity()).cwiseAbs().maxCoeff() < 1e-3) || L.determinant() < 0) {
+    throw wf::InputError(
+        "plan_localizer: the plan registration is not a rigid motion of plan metres (its scale must be the "
+        "plan's m_per_px, plan y up)");
+  }
+  T_world_planm_ = Eigen::Isometry2d::Identity();
+  T_world_planm_.linear() = Eigen::Rotation2Dd(std::atan2(L(1, 0), L(0, 0))).toRotationMatrix();
+  T_world_planm_.translation() = A.translation();
+}
+
+Eigen::Isometry2d PlanLocalizer::BodyOnPlane(const Eigen::Isometry3d& T_vo_camera) const {
+  const Eigen::Isometry3d T = T_vo_camera * T_camera_body_;
+  const Eigen::Vector3d x = T.linear().col(0);
+  return Iso(T.translation().x(), T.translation().y(), std::atan2(x.y(), x.x()));
+}
+
+std::vector<Eigen::Vector2d> PlanLocalizer::WallPoints(const sensors::RgbdFrame& frame,
+                                                       const Eigen::Isometry3d& T_vo_camera) const {
+  std::vector<Eigen::Vector2d> out;
+  if (frame.depth_m.empty() || frame.depth_m.type() != CV_32FC1) return out;
+  const double cam_h = T_body_camera_.translation().z();
+  const double cam_z = T_vo_camera.translation().z();
+  const int s = options_.pixel_stride;
+  const double r2max = options_.max_range_m * options_.max_range_m;
+  for (int v = s / 2; v < frame.depth_m.rows; v += s) {
+    const float* row = frame.depth_m.ptr<float>(v);
+    for (int u = s / 2; u < frame.depth_m.cols; u += s) {
+      const double z = row[u];
+      if (!(z > 0) || !std::isfinite(z)) continue;
+      const Eigen::Vector3d pc = frame.intrinsics.Unproject(u, v, z);
+      if (pc.squaredNorm() > r2max) continue;
+      const Eigen::Vector3d pw = T_vo_camera * pc;
+      const double h = pw.z() - cam_z + cam_h;
+      if (h < options_.min_height_m || h > options_.max_height_m) continue;
+      out.push_back(pw.head<2>());
+    }
+  }
+  return out;
+}
+
+double PlanLocalizer::confidence() const { return std::exp(-MaxSd(P_) / options_.confidence_scale_m); }
+
+Eigen::Matrix3d PlanLocalizer::covariance() const {
+  Eigen::Matrix3d c = Eigen::Matrix3d::Zero();
+  c.topLeftCorner<2, 2>() = P_;
+  c(2, 2) = var_rad_;
+  return c;
+}
+
+PoseEstimate PlanLocalizer::Update(const sensors::RgbdFrame& frame) {
+  PoseEstimate e = vo_->Update(frame);
+  const double t_s = std::chrono::duration<double>(frame.timestamp).count();
+  const Eigen::Isometry3d T_vo_camera = e.T_world_camera;
+  const Eigen::Isometry2d vo_body = BodyOnPlane(T_vo_camera);
+  if (!started_) {
+    last_vo_body_ = vo_body;
+    last_t_s_ = t_s;
+    started_ = true;
+  }
+  // The pose's uncertainty grows with what the odometry reports walked and turned (its drift), or
+  // with time while it is lost (the pose is held, the walker goes on).
+  {
+    const Eigen::Isometry2d step = last_vo_body_.inverse() * vo_body;
+    const double dist = step.translation().norm();
+    const double turn = std::abs(AngleOf(step));
+    double grow = options_.odometry_drift_per_m * dist;
+    if (!e.valid) grow += options_.lost_growth_mps * std::max(0.0, t_s - last_t_s_);
+    const double sd = std::sqrt(std::max(0.0, 0.5 * P_.trace()));
+    P_ += ((sd + grow) * (sd + grow) - sd * sd) * Eigen::Matrix2d::Identity();
+    const double sr = std::sqrt(var_rad_) + options_.odometry_drift_rad_per_rad * turn +
+                      options_.odometry_drift_rad_per_m * dist;
+    var_rad_ = std::min(sr * sr, kPi * kPi);
+  }
+  last_vo_body_ = vo_body;
+  last_t_s_ = t_s;
+
+  if (!e.valid) {
+    history_.clear();  // the odometry's poses across a loss are not one frame
+  } else {
+    if (t_s - last_keyframe_s_ >= options_.keyframe_interval_s - 1e-9) {
+      history_.push_back({WallPoints(frame, T_vo_camera)});
+      if (static_cast<int>(history_.size()) > options_.history_frames) history_.erase(history_.begin());
+      last_keyframe_s_ = t_s;
+    }
+    if (t_s - last_match_s_ >= options_.match_interval_s - 1e-9 && !history_.empty()) {
+      std::vector<Eigen::Vector2d> pts;
+      for (const Keyframe& k : history_) pts.insert(pts.end(), k.points_vo.begin(), k.points_vo.end());
+      RunMatch(t_s, vo_body, pts, false);
+      last_match_s_ = t_s;
+    }
+  }
+  if (confidence() < options_.global_below_confidence && t_s - last_global_s_ >= options_.global_interval_s - 1e-9) {
+    RunMatch(t_s, vo_body, WallPoints(frame, T_vo_camera), true);
+    last_global_s_ = t_s;
+  }
+
+  e.T_world_camera = Lift(C_) * T_vo_camera;
+  e.position_m = e.T_world_camera.translation().head<2>();
+  const Eigen::Vector3d f = e.T_world_camera.linear().col(2);
+  e.heading_rad = std::atan2(f.y(), f.x());
+  return e;
+}
+
+void PlanLocalizer::RunMatch(double t_s, const Eigen::Isometry2d& vo_body,
+                             const std::vector<Eigen::Vector2d>& points_vo, bool global) {
+  const auto t0 = std::chrono::steady_clock::now();
+  PlanLocalizerMatch r;
+  r.time_s = t_s;
+  r.global = global;
+  const Eigen::Isometry2d T_body_vo = vo_body.inverse();
+  std::vector<Eigen::Vector2d> body;
+  body.reserve(points_vo.size());
+  for (const Eigen::Vector2d& p : points_vo) body.push_back(T_body_vo * p);
+  const PlanScan scan = LocalGridScan(body, options_.scan_cell_m);
+  r.scan_points = static_cast<int>(scan.points_m.size());
+  const Eigen::Isometry2d prior_world = C_ * vo_body;
+  const Eigen::Isometry2d prior_plan = T_world_planm_.inverse() * prior_world;
+  const Pose2 prior{prior_plan.translation().x(), prior_plan.translation().y(), AngleOf(prior_plan)};
+  if (r.scan_points < options_.min_scan_points) {
+    r.reason = "few points";
+  } else {
+    r.tried = true;
+    PlanMatch m;
+    if (global) {
+      m = matcher_.MatchGlobal(scan, options_.min_score, 2);
+    } else {
+      // The window covers the pose's own uncertainty (3 sd) when that is wider.
+      SearchWindow w = options_.window;
+      w.linear_m = std::clamp(3 * MaxSd(P_), w.linear_m, std::max(w.linear_m, 4.0));
+      w.angular_rad = std::clamp(3 * std::sqrt(var_rad_), w.angular_rad, std::max(w.angular_rad, kPi / 2));
+      m = matcher_.Match(scan, prior, w, options_.min_score, 2);
+    }
+    r.score = m.score;
+    r.runner_up_score = m.runner_up_score;
+    r.pose_plan = m.pose;
+    const double ratio = m.score > 0 ? m.runner_up_score / m.score : 1.0;
+    const double max_amb = global ? options_.global_max_ambiguity : options_.max_ambiguity;
+    if (!m.found || m.score < options_.min_score) {
+      r.reason = "low score";
+    } else if (ratio > max_amb) {
+      r.reason = "ambiguous";
+    } else {
+      r.accepted = true;
+      const Eigen::Isometry2d meas = T_world_planm_ * Iso(m.pose.x_m, m.pose.y_m, m.pose.theta_rad);
+      const Eigen::Matrix2d Rw = T_world_planm_.linear();
+      const Eigen::Matrix2d R = Rw * m.spread.topLeftCorner<2, 2>() * Rw.transpose() +
+                                options_.match_floor_sd_m * options_.match_floor_sd_m * Eigen::Matrix2d::Identity();
+      const double Rr = m.spread(2, 2) + options_.match_floor_sd_rad * options_.match_floor_sd_rad;
+      Eigen::Matrix2d K = P_ * (P_ + R).inverse();
+      double kr = var_rad_ / (var_rad_ + Rr);
+      if (global) {  // the held pose says nothing: the match replaces it
+        K.setIdentity();
+        kr = 1;
+        P_ = R;
+        var_rad_ = Rr;
+      } else {
+        P_ = (Eigen::Matrix2d::Identity() - K) * P_;
+        P_ = 0.5 * (P_ + P_.transpose()).eval();
+        var_rad_ = (1 - kr) * var_rad_;
+      }
+      const Eigen::Vector2d dxy = K * (meas.translation() - prior_world.translation());
+      const double dth = kr * Wrap(AngleOf(meas) - AngleOf(prior_world));
+      const Eigen::Isometry2d now = Iso(prior_world.translation().x() + dxy.x(),
+                                        prior_world.translation().y() + dxy.y(), AngleOf(prior_world) + dth);
+      C_ = now * vo_body.inverse();
+      r.correction_m = dxy;
+      r.correction_rad = dth;
+    }
+  }
+  r.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  if (r.tried) {
+    (global ? stats_.global_matches : stats_.matches)++;
+    if (r.accepted) (global ? stats_.global_accepted : stats_.accepted)++;
+    (global ? stats_.global_ms_total : stats_.match_ms_total) += r.ms;
+  }
+  if (log_) {
+    char b[320];
+    std::snprintf(b, sizeof(b),
+                  "%s: %d pts, score %.3f runner-up %.3f, %s%s, moved %.2f m %.1f deg, sd %.2f m %.1f deg, "
+                  "confidence %.2f, %.2f ms (%ld of %ld tracking matches accepted, %.2f ms mean)",
+                  global ? "global" : "tracking", r.scan_points, r.score, r.runner_up_score,
+                  r.accepted ? "accepted" : "rejected: ", r.reason.c_str(), r.correction_m.norm(),
+                  r.correction_rad * 180 / kPi, MaxSd(P_), std::sqrt(var_rad_) * 180 / kPi, confidence(), r.ms,
+                  stats_.accepted, stats_.matches, stats_.matches ? stats_.match_ms_total / stats_.matches : 0.0);
+    log_(t_s, "plan_match", b);
+  }
+  last_match_ = r;
+}
+
+}  // namespace navstack

@@ -1,0 +1,162 @@
+// Localisation mode "vo+plan": visual odometry corrected by matching what the waist camera's depth
+// sees against the parsed floor plan (issue #13, section 1).
+//
+// Method.
+//  - The inner localizer (VoLocalizer, the waist camera's odometry) gives T_vo_camera per frame, in
+//    its own frame (which starts at the start pose and drifts). This localizer keeps a plane
+//    correction C (a 2-D rigid transform, world <- VO frame, identity at the start) and reports the
+//    camera at C * T_vo_camera; MountedCameraLocalizer then turns it into the body's pose as for "vo".
+//  - Scan: every keyframe_interval_s a frame's depth is subsampled (every pixel_stride-th pixel),
+//    its points put in the VO frame at that frame's VO pose, and those whose height above the floor
+//    is in [min_height_m, max_height_m] (the height is the point's z minus the camera's z plus the
+//    mount's camera height, so the odometry's drift in z does not matter) and whose range is at most
+//    max_range_m are kept, as 2-D points. The last history_frames keyframes are kept. At a match the
+//    points are put in the body frame of the current VO pose (camera -> body by the mount) and
+//    binned by LocalGridScan (one point per scan_cell_m cell).
+//  - Map: a PlanMatcher over the wall mask of the parsed plan image (WallMaskFromPlan: dark ink, the
+//    OCR'd text boxes erased) at the plan's scale, in plan metres. `T_world_plan_px` (plan pixels ->
+//    world metres) places the plan in the world: interim, the scenario's registration (issue #13
+//    section 0 wants the stack to work in plan metres without it).
+//  - Tracking match, every match_interval_s while the odometry tracks: the window (window.linear_m,
+//    window.angular_rad) about the corrected body pose, two modes. The match is accepted when the
+//    best score is at least min_score and not ambiguous (runner-up score / best score at most
+//    max_ambiguity: a corridor whose doors repeat within the window, a symmetric room). An accepted
+//    match moves the pose toward the match by a gain P / (P + R) per axis (P: the pose's variance
+//    since the last fix, R: the match's spread plus a floor), and C is set so that the current VO
+//    pose maps to the new pose. A rejected match leaves the VO pose alone.
+//  - Uncertainty: a position variance (m^2) and a heading variance (rad^2) that grow with the
+//    distance and turn the odometry reports (odometry_drift_per_m, odometry_drift_rad_per_rad) and,
+//    while the odometry is lost, with lost_growth_mps per second (the pose is held then, the walker
+//    is not); an accepted match sets them to the gain's posterior. confidence() =
+//    exp(-position_sd / confidence_scale_m) in (0, 1].
+//  - Global match: when the confidence is below global_below_confidence, at most every
+//    global_interval_s, MatchGlobal on the current frame's points alone (the VO poses of the history
+//    are not trusted then), accepted with the same score test and a stricter ambiguity test
+//    (global_max_ambiguity); an accepted global match replaces the pose (gain 1).
+// Every threshold is an option in units of the sensor or the plan, none fitted to one plan.
+// Deterministic. Not thread-safe (one Update at a time, as every Localizer).
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+#include <opencv2/core.hpp>
+
+#include "navstack/localization.h"
+#include "navstack/localization/plan_matcher.h"
+
+namespace navstack {
+
+struct PlanLocalizerOptions {
+  double keyframe_interval_s = 0.1;  // a frame's depth joins the history this often, (0, 10]
+  int history_frames = 10;           // keyframes in a tracking scan, [1, 100]
+  int pixel_stride = 4;              // depth subsampling, [1, 64]
+  double min_height_m = 0.3;         // wall-height band above the floor, [0, max_height_m)
+  double max_height_m = 1.8;
+  double max_range_m = 5.0;     // depth readings farther than this are dropped, (0, 20]
+  double scan_cell_m = 0.05;    // LocalGridScan's cell, (0, 1]
+  int min_scan_points = 40;     // fewer scan cells: no match, >= 1
+  double match_interval_s = 0.5;  // tracking matches this often, (0, 60]
+  SearchWindow window{1.5, 0.35};  // about the corrected pose
+  double min_score = 0.5;          // a match scoring less is not accepted, [0, 1]
+  double max_ambiguity = 0.9;      // runner-up / best above this: ambiguous, not accepted, [0, 1]
+  double match_floor_sd_m = 0.05;    // added to the match's spread (position sd), > 0
+  double match_floor_sd_rad = 0.02;  // ... heading sd, > 0
+  double odometry_drift_per_m = 0.03;       // position sd grows by this per metre walked, >= 0
+  double odometry_drift_rad_per_rad = 0.03;  // heading sd per radian turned, >= 0
+  double odometry_drift_rad_per_m = 0.01;    // heading sd per metre walked, >= 0
+  double lost_growth_mps = 1.0;     // position sd per second while the odometry is lost, >= 0
+  double confidence_scale_m = 1.0;  // confidence = exp(-position sd / this), > 0
+  double global_below_confidence = 0.2;  // a global match is tried below this confidence, [0, 1]
+  double global_interval_s = 2.0;        // ... at most this often, > 0
+  double global_max_ambiguity = 0.8;     // [0, 1]
+  PlanGridOptions grid;
+  PlanMatcherOptions matcher;
+  // Throws wf::InputError naming the field, e.g. "plan_localizer.history_frames = 0: must be in [1, 100]".
+  void Validate() const;
+};
+
+// What the last match did.
+struct PlanLocalizerMatch {
+  double time_s = 0;
+  bool global = false;
+  bool tried = false;     // enough scan points to match
+  bool accepted = false;  // score and ambiguity tests passed
+  int scan_points = 0;
+  double score = 0;
+  double runner_up_score = 0;
+  Pose2 pose_plan;              // the best pose, plan metres (the body)
+  Eigen::Vector2d correction_m = Eigen::Vector2d::Zero();  // how far it moved the pose, world
+  double correction_rad = 0;
+  double ms = 0;  // wall time of the match (scan building and search)
+  std::string reason;  // why not accepted ("few points", "low score", "ambiguous"), empty when accepted
+};
+
+struct PlanLocalizerStats {
+  long matches = 0, accepted = 0, global_matches = 0, global_accepted = 0;
+  double match_ms_total = 0, global_ms_total = 0;
+};
+
+class PlanLocalizer : public Localizer {
+ public:
+  // `vo`: the odometry's localizer (camera poses), not null. `T_body_camera`: the waist camera's
+  // mount (as MountedCameraLocalizer). `wall_mask`, `m_per_px`: the plan's walls and scale (see
+  // PlanGrid). `T_world_plan_px`: plan pixels -> world metres, a similarity whose scale is m_per_px
+  // (possibly mirrored). `log`, when set, is told one line per match (time, what, text). Throws
+  // wf::InputError for bad options, a bad mask or scale, or a registration that is not a rigid
+  // motion of plan metres.
+  PlanLocalizer(std::unique_ptr<Localizer> vo, const Eigen::Isometry3d& T_body_camera,
+                const cv::Mat& wall_mask, double m_per_px, const Eigen::Affine2d& T_world_plan_px,
+                const PlanLocalizerOptions& options = {},
+                std::function<void(double, const std::string&, const std::string&)> log = {});
+  PoseEstimate Update(const sensors::RgbdFrame& frame) override;
+  std::string mode() const override { return "vo+plan"; }
+
+  double confidence() const;
+  // (x, y, theta) covariance of the corrected body pose, world axes (the model above).
+  Eigen::Matrix3d covariance() const;
+  const PlanLocalizerMatch& last_match() const { return last_match_; }
+  const PlanLocalizerStats& stats() const { return stats_; }
+  // The correction: world <- VO frame, on the plane.
+  Eigen::Isometry2d correction() const { return C_; }
+  const PlanMatcher& matcher() const { return matcher_; }
+
+ private:
+  struct Keyframe {
+    std::vector<Eigen::Vector2d> points_vo;  // wall-height points on the plane, VO frame
+  };
+  std::vector<Eigen::Vector2d> WallPoints(const sensors::RgbdFrame& frame,
+                                          const Eigen::Isometry3d& T_vo_camera) const;
+  Eigen::Isometry2d BodyOnPlane(const Eigen::Isometry3d& T_vo_camera) const;
+  void RunMatch(double t_s, const Eigen::Isometry2d& vo_body, const std::vector<Eigen::Vector2d>& points_vo,
+                bool global);
+
+  std::unique_ptr<Localizer> vo_;
+  Eigen::Isometry3d T_body_camera_;
+  Eigen::Isometry3d T_camera_body_;
+  PlanLocalizerOptions options_;
+  PlanMatcher matcher_;
+  Eigen::Isometry2d T_world_planm_;  // plan metres -> world
+  std::function<void(double, const std::string&, const std::string&)> log_;
+
+  Eigen::Isometry2d C_ = Eigen::Isometry2d::Identity();
+  bool started_ = false;
+  Eigen::Isometry2d last_vo_body_ = Eigen::Isometry2d::Identity();
+  Eigen::Matrix2d P_ = 0.0025 * Eigen::Matrix2d::Identity();  // position covariance, world; start known to 5 cm
+  double var_rad_ = 0.0004;                                     // heading variance (0.02 rad sd)
+  double last_keyframe_s_ = -1e18, last_match_s_ = -1e18, last_global_s_ = -1e18, last_t_s_ = 0;
+  std::vector<Keyframe> history_;
+  PlanLocalizerMatch last_match_;
+  PlanLocalizerStats stats_;
+};
+
+// The plan's wall mask as the matcher wants it: the dark ink of `plan_image` (CV_8UC1 or CV_8UC3 BGR;
+// grey below `dark_below`) with each of `text_boxes` (polygons in plan pixels, e.g. the parser's
+// TextRead::box_px) erased. Throws wf::InputError for an empty image or another type.
+cv::Mat WallMaskFromPlan(const cv::Mat& plan_image, const std::vector<std::vector<cv::Point2d>>& text_boxes,
+                         int dark_below = 128);
+
+}  // namespace navstack
