@@ -45,7 +45,7 @@ class DetectSignsCommand : public Command {
     app.add_option("--json", json_, "also write the JSON to this file");
     app.add_option("--min-confidence", options_.min_confidence, "readings below this (0-100) are left out")
         ->capture_default_str();
-    app.add_option("--max-plates", options_.max_plates, "the largest candidates read, at most")
+    app.add_option("--max-plates", options_.max_plates, "candidates read, at most (those holding characters first, then the largest)")
         ->capture_default_str();
     app.add_flag("--rejected", rejected_, "also list the candidates read below --min-confidence (\"rejected\")");
     app.footer(
