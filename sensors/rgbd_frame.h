@@ -15,7 +15,10 @@ namespace sensors {
 using Timestamp = std::chrono::nanoseconds;
 
 struct RgbdFrame {
-  Timestamp timestamp{0};
+  Timestamp timestamp{0};  // when the RGB image was exposed
+  // When the depth image was measured, when the source knows it differs from `timestamp` (a TUM
+  // log pairs RGB and depth images up to 20 ms apart; a Kinect v1 streams them unsynchronised).
+  std::optional<Timestamp> depth_timestamp;
   // CV_8UC3, channel order R, G, B (not OpenCV's usual BGR), intrinsics.height x intrinsics.width.
   cv::Mat rgb;
   // CV_32FC1, z depth in metres, 0 = no reading. Registered to the RGB image (same intrinsics).

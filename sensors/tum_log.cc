@@ -198,6 +198,7 @@ std::optional<RgbdFrame> TumSource::DoNext() {
       (dir_ / "depth.txt").string() + ":" + std::to_string(de.line) + ": ";
   RgbdFrame f;
   f.timestamp = re.t;
+  if (de.t != re.t) f.depth_timestamp = de.t;
   f.intrinsics = intrinsics_;
   try {
     f.rgb = ReadRgbImage(dir_ / re.file);
