@@ -3,7 +3,7 @@ find_package(PkgConfig REQUIRED)
 find_package(Threads REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 # rgbd (contrib) gives the visual odometry peers; flann the kd-tree of ours.
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs freetype rgbd flann)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs freetype rgbd flann video calib3d)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)

@@ -1,7 +1,9 @@
 // Visual odometry side by side: per log and method ATE RMSE, RPE over 1 s, ms per frame (ours split by
 // stage), frames lost; then a long run of ours (the log's frames played back and forth at 30 Hz) with
 // ms per frame near its start and end and the process's RSS. A table printer, not a pass/fail test.
-//   vo_bench [LOG_DIR ...] [--long N]     (default: ../shared/data/tum_fr1_xyz, N = 3000)
+//   vo_bench [LOG_DIR ...] [--long N] [--json FILE]
+// (default: ../shared/data/tum_fr1_xyz, N = 3000; N = 0 skips the long run; FILE gets the same
+// figures as JSON).
 // For the one-core figure: taskset -c 0 build/bench/vo_bench
 #include <cstdio>
 #include <cstring>
@@ -46,7 +48,13 @@ class PingPong : public sensors::RgbdSource {
     const long k = i_ % period;
     const long j = k < static_cast<long>(frames_.size()) ? k : period - k;
     sensors::RgbdFrame f = frames_[j];
-    f.timestamp = std::chrono::nanoseconds(1'000'000'000LL + i_ * 33'333'333LL);
+    const sensors::Timestamp t(1'000'000'000LL + i_ * 33'333'333LL);
+    if (f.depth_timestamp) {
+      // Played backwards, a depth image taken before its RGB image is one taken after it.
+      const sensors::Timestamp offset = *f.depth_timestamp - f.timestamp;
+      f.depth_timestamp = k < static_cast<long>(frames_.size()) ? t + offset : t - offset;
+    }
+    f.timestamp = t;
     f.T_world_camera.reset();
     ++i_;
     return f;
@@ -60,18 +68,34 @@ class PingPong : public sensors::RgbdSource {
 int main(int argc, char** argv) {
   std::vector<std::string> logs;
   long long_frames = 3000;
+  std::string json_path;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--long") && i + 1 < argc) {
-      long_frames = std::atol(argv[++i]);
+      char* end = nullptr;
+      long_frames = std::strtol(argv[++i], &end, 10);
+      // The long run compares its first and last hundred frames after the first hundred.
+      if (*end != '\0' || (long_frames != 0 && long_frames < 300)) {
+        std::fprintf(stderr, "vo_bench: --long %s: expected 0 (no long run) or a frame count >= 300\n",
+                     argv[i]);
+        return 2;
+      }
+    } else if (!std::strcmp(argv[i], "--json") && i + 1 < argc) {
+      json_path = argv[++i];
+    } else if (argv[i][0] == '-') {
+      std::fprintf(stderr, "vo_bench: unknown option %s (usage: vo_bench [LOG_DIR ...] [--long N] [--json FILE])\n",
+                   argv[i]);
+      return 2;
     } else {
       logs.push_back(argv[i]);
     }
   }
+  std::string json = "{\"methods\": [";
+  char buf[512];
   if (logs.empty()) logs.push_back(WAYFINDER_SOURCE_DIR "/../shared/data/tum_fr1_xyz");
   cv::setNumThreads(1);  // one core, for every method
   const long rss_start = RssKb();
   std::printf("%-28s %-16s %6s %5s %9s %9s %8s  %s\n", "log", "method", "frames", "lost", "ATE(m)",
-              "RPE1s(m)", "ms/frame", "stages (features/index/icp/update ms)");
+              "RPE1s(m)", "ms/frame", "stages (features/index/track/icp/update ms)");
   for (const std::string& log : logs) {
     for (navstack::VoMethod m : {navstack::VoMethod::kWayfinder, navstack::VoMethod::kOpenCvRgbd,
                                  navstack::VoMethod::kOpenCvIcp, navstack::VoMethod::kOpenCvRgbdIcp}) {
@@ -89,14 +113,24 @@ int main(int argc, char** argv) {
       }
       std::printf("%-28s %-16s %6ld %5ld %9.4f %9.4f %8.2f", log.substr(log.rfind('/') + 1).c_str(),
                   navstack::ToString(m), s.frames, s.lost, ate, rpe, s.mean_ms.total_ms);
+      std::snprintf(buf, sizeof buf,
+                    "%s{\"log\": \"%s\", \"method\": \"%s\", \"frames\": %ld, \"lost\": %ld, "
+                    "\"ate_rmse_m\": %.6f, \"rpe_1s_m\": %.6f, \"ms_per_frame\": %.4f, \"stages_ms\": "
+                    "{\"features\": %.4f, \"index\": %.4f, \"track\": %.4f, \"icp\": %.4f, \"update\": %.4f}}",
+                    json.back() == '[' ? "" : ", ", log.c_str(), navstack::ToString(m), s.frames, s.lost,
+                    ate, rpe, s.mean_ms.total_ms, s.mean_ms.features_ms, s.mean_ms.index_ms,
+                    s.mean_ms.track_ms, s.mean_ms.icp_ms, s.mean_ms.update_ms);
+      json += buf;
       if (m == navstack::VoMethod::kWayfinder) {
-        std::printf("  %.2f / %.2f / %.2f / %.2f", s.mean_ms.features_ms, s.mean_ms.index_ms,
-                    s.mean_ms.icp_ms, s.mean_ms.update_ms);
+        std::printf("  %.2f / %.2f / %.2f / %.2f / %.2f", s.mean_ms.features_ms, s.mean_ms.index_ms,
+                    s.mean_ms.track_ms, s.mean_ms.icp_ms, s.mean_ms.update_ms);
       }
       std::printf("\n");
     }
   }
+  json += "]";
   // The long run: flat cost and memory with the model at its bound.
+  if (long_frames > 0) {
   std::vector<sensors::RgbdFrame> frames;
   {
     sensors::TumSource source(logs.front());
@@ -121,7 +155,25 @@ int main(int argc, char** argv) {
   std::printf("  ms per frame: frames 100-199 %.2f, frames %ld-%ld %.2f, mean %.2f (%.0f fps)\n",
               window_ms(100), last, last + 99, window_ms(last), s.mean_ms.total_ms,
               1000.0 / s.mean_ms.total_ms);
+  const long rss_after = RssKb();
   std::printf("  RSS: program start %ld kB, before the long run %ld kB, after %ld kB\n", rss_start,
-              rss_before, RssKb());
+              rss_before, rss_after);
+  std::snprintf(buf, sizeof buf,
+                ", \"long_run\": {\"frames\": %ld, \"lost\": %ld, \"model_features\": %d, "
+                "\"ms_frames_100_199\": %.4f, \"ms_last_100\": %.4f, \"ms_mean\": %.4f, "
+                "\"rss_kb_start\": %ld, \"rss_kb_before\": %ld, \"rss_kb_after\": %ld}",
+                s.frames, s.lost, run.results.back().model_size, window_ms(100), window_ms(last),
+                s.mean_ms.total_ms, rss_start, rss_before, rss_after);
+  json += buf;
+  }
+  json += "}\n";
+  if (!json_path.empty()) {
+    std::ofstream out(json_path);
+    out << json;
+    if (!out) {
+      std::fprintf(stderr, "vo_bench: %s: cannot write\n", json_path.c_str());
+      return 1;
+    }
+  }
   return 0;
 }

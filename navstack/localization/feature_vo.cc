@@ -7,7 +7,9 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
 #include <opencv2/flann.hpp>
+#include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
+#include <opencv2/video/tracking.hpp>
 
 #include "common/error.h"
 
@@ -106,6 +108,10 @@ void FeatureVoOptions::Validate() const {
         "must be in (min_depth_m, 20]");
   Check(depth_sigma_per_m2 > 0, "depth_sigma_per_m2", depth_sigma_per_m2, "must be > 0");
   Check(pixel_sigma_px > 0, "pixel_sigma_px", pixel_sigma_px, "must be > 0");
+  Check(track_window_px >= 5 && track_window_px <= 101, "track_window_px", track_window_px,
+        "must be in [5, 101]");
+  Check(track_levels >= 0 && track_levels <= 8, "track_levels", track_levels, "must be in [0, 8]");
+  Check(track_ransac_px > 0, "track_ransac_px", track_ransac_px, "must be > 0");
   Check(max_icp_iterations >= 1 && max_icp_iterations <= 100, "max_icp_iterations",
         max_icp_iterations, "must be in [1, 100]");
   Check(max_correspondence_m > 0 && max_correspondence_m <= 1, "max_correspondence_m",
@@ -154,6 +160,14 @@ void FeatureVo::DoReset() {
   lost_run_ = 0;
   recent_.clear();
   anchor_cov_.setZero();
+  have_prev_ = false;
+}
+
+void FeatureVo::PushRecent(double now_s, const Eigen::Isometry3d& T) {
+  recent_.push_back({now_s, T.translation()});
+  while (recent_.size() > 2 && now_s - recent_[1].first >= options_.velocity_window_s) {
+    recent_.erase(recent_.begin());
+  }
 }
 
 Eigen::Vector3d FeatureVo::RecentVelocity() const {
@@ -176,22 +190,28 @@ void FeatureVo::Restart(const std::vector<Feature>& features, double now_s, VoRe
   Eigen::Matrix<double, 6, 1> var;
   var << sp * sp, sp * sp, sp * sp, sr * sr, sr * sr, sr * sr;
   anchor_cov_ += Eigen::Matrix<double, 6, 6>(var.asDiagonal());
+  res->restarted = true;
+  res->reason = "restarted after " + std::to_string(lost_run_) + " lost frames";
+  StartModel(features, T, now_s, res);
+}
+
+void FeatureVo::StartModel(const std::vector<Feature>& features, const Eigen::Isometry3d& T,
+                           double now_s, VoResult* res) {
   model_.clear();
   tree_.reset();
   UpdateModel(features, T, std::vector<int>(features.size(), -1), now_s);
+  KeepForTracking(features, T);
   matched_births_.clear();
   res->status = VoStatus::kOk;
-  res->restarted = true;
-  res->reason = "restarted after " + std::to_string(lost_run_) + " lost frames";
   res->T_world_camera = T;
   res->covariance = anchor_cov_ + Eigen::Matrix<double, 6, 6>::Identity() * 1e-12;
   res->model_size = static_cast<int>(model_.size());
   res->inserted = inserted_;
   T_last_ = T;
   t_last_s_ = now_s;
+  have_pose_ = true;
   have_velocity_ = false;  // the next frame starts from zero motion against the fresh model
-  recent_.clear();
-  recent_.push_back({now_s, T.translation()});
+  recent_.assign(1, {now_s, T.translation()});
   lost_run_ = 0;
   ++frame_index_;
 }
@@ -200,8 +220,11 @@ void FeatureVo::Restart(const std::vector<Feature>& features, double now_s, VoRe
 // (weights 1 2 1 / 2 4 2 / 1 2 1 over the valid pixels) gives mean mu_z and variance
 // sum w (sigma_z(z_k)^2 + z_k^2) - mu_z^2, large where the window straddles a depth edge; the point
 // (u, v, mu_z) is then propagated through the pinhole model with pixel noise pixel_sigma_px.
-std::vector<FeatureVo::Feature> FeatureVo::ExtractFeatures(const sensors::RgbdFrame& frame) {
+std::vector<FeatureVo::Feature> FeatureVo::ExtractFeatures(const sensors::RgbdFrame& frame,
+                                                         const Eigen::Isometry3d& depth_to_rgb) {
   const FeatureVoOptions& o = options_;
+  const bool compensate = !depth_to_rgb.isApprox(Eigen::Isometry3d::Identity());
+  const Eigen::Isometry3d rgb_to_depth = depth_to_rgb.inverse();
   cv::cvtColor(frame.rgb, grey_, cv::COLOR_RGB2GRAY);
   cv::inRange(frame.depth_m, o.min_depth_m, o.max_depth_m, mask_);
   std::vector<cv::Point2f> corners;
@@ -239,30 +262,51 @@ std::vector<FeatureVo::Feature> FeatureVo::ExtractFeatures(const sensors::RgbdFr
     }
     const double lambda_min = 0.5 * (sxx + syy) - std::sqrt(0.25 * (sxx - syy) * (sxx - syy) + sxy * sxy);
     if (lambda_min < min_eig) continue;
-    double sw = 0, mz = 0, mzz = 0;
-    for (int dy = -1; dy <= 1; ++dy) {
-      const float* row = frame.depth_m.ptr<float>(v + dy);
-      for (int dx = -1; dx <= 1; ++dx) {
-        const double z = row[u + dx];
-        if (!(z >= o.min_depth_m && z <= o.max_depth_m)) continue;
-        const double wk = kW[dx + 1] * kW[dy + 1];
-        const double sz = o.depth_sigma_per_m2 * z * z;
-        sw += wk;
-        mz += wk * z;
-        mzz += wk * (sz * sz + z * z);
+    // The depth mixture over the 3x3 window around (du, dv); false when no pixel reads.
+    auto mixture = [&](int du, int dv, double* mz_out, double* var_out) {
+      double sw = 0, mz = 0, mzz = 0;
+      for (int dy = -1; dy <= 1; ++dy) {
+        const float* row = frame.depth_m.ptr<float>(dv + dy);
+        for (int dx = -1; dx <= 1; ++dx) {
+          const double z = row[du + dx];
+          if (!(z >= o.min_depth_m && z <= o.max_depth_m)) continue;
+          const double wk = kW[dx + 1] * kW[dy + 1];
+          const double sz = o.depth_sigma_per_m2 * z * z;
+          sw += wk;
+          mz += wk * z;
+          mzz += wk * (sz * sz + z * z);
+        }
       }
+      if (sw <= 0) return false;
+      *mz_out = mz / sw;
+      *var_out = std::max(mzz / sw - *mz_out * *mz_out, 0.0);
+      return true;
+    };
+    double mz = 0, var_z = 0;
+    if (!mixture(u, v, &mz, &var_z)) continue;
+    double pu = u, pv = v;
+    if (compensate) {
+      // Where the corner's point was when the depth image was measured.
+      const Eigen::Vector2d pd = k.Project(rgb_to_depth * k.Unproject(u, v, mz));
+      const int du = static_cast<int>(std::lround(pd.x())), dv = static_cast<int>(std::lround(pd.y()));
+      if (du < 1 || dv < 1 || du >= w - 1 || dv >= h - 1) continue;
+      if (!mixture(du, dv, &mz, &var_z)) continue;
+      pu = pd.x();
+      pv = pd.y();
     }
-    if (sw <= 0) continue;
-    mz /= sw;
-    const double var_z = std::max(mzz / sw - mz * mz, 0.0);
     Feature f;
-    f.p_camera = k.Unproject(u, v, mz);
+    f.px = c;
+    f.p_camera = k.Unproject(pu, pv, mz);
     Eigen::Matrix3d j;
-    j << mz / k.fx, 0, (u - k.cx) / k.fx,  //
-        0, mz / k.fy, (v - k.cy) / k.fy,    //
+    j << mz / k.fx, 0, (pu - k.cx) / k.fx,  //
+        0, mz / k.fy, (pv - k.cy) / k.fy,    //
         0, 0, 1;
     const double sp2 = o.pixel_sigma_px * o.pixel_sigma_px;
     f.cov_camera = j * Eigen::Vector3d(sp2, sp2, var_z).asDiagonal() * j.transpose();
+    if (compensate) {
+      f.p_camera = depth_to_rgb * f.p_camera;
+      f.cov_camera = depth_to_rgb.linear() * f.cov_camera * depth_to_rgb.linear().transpose();
+    }
     out.push_back(f);
   }
   return out;
@@ -476,13 +520,141 @@ void FeatureVo::Evict(double now_s) {
   model_.resize(out);
 }
 
+void FeatureVo::KeepForTracking(const std::vector<Feature>& features, const Eigen::Isometry3d& T) {
+  const FeatureVoOptions& o = options_;
+  if (!o.track_corners) return;
+  cv::swap(prev_grey_, grey_);
+  prev_px_.clear();
+  prev_world_.clear();
+  prev_cov_.clear();
+  // This frame's features, then the corners still tracked from the anchor that no feature
+  // duplicates: a view losing its depth (a wall coming nearer than the sensor reads) keeps the
+  // corners it had while they are still seen.
+  cv::Mat taken(prev_grey_.size(), CV_8U, cv::Scalar(0));
+  const int r = std::max(1, static_cast<int>(o.min_corner_distance_px));
+  for (const Feature& f : features) {
+    prev_px_.push_back(f.px);
+    prev_world_.push_back(T * f.p_camera);
+    prev_cov_.push_back(T.linear() * f.cov_camera * T.linear().transpose());
+    cv::circle(taken, f.px, r, cv::Scalar(255), cv::FILLED);
+  }
+  const size_t cap = 2 * static_cast<size_t>(o.max_features);
+  for (size_t i = 0; i < tracked_px_.size() && prev_px_.size() < cap; ++i) {
+    const cv::Point p(cvRound(tracked_px_[i].x), cvRound(tracked_px_[i].y));
+    if (p.x < 0 || p.y < 0 || p.x >= taken.cols || p.y >= taken.rows || taken.at<uchar>(p)) continue;
+    prev_px_.push_back(tracked_px_[i]);
+    prev_world_.push_back(tracked_world_[i]);
+    prev_cov_.push_back(tracked_cov_[i]);
+  }
+  tracked_px_.clear();
+  tracked_world_.clear();
+  tracked_cov_.clear();
+  have_prev_ = true;
+}
+
+bool FeatureVo::TrackedGuess(const sensors::CameraIntrinsics& k, Eigen::Isometry3d* T,
+                             Eigen::Matrix<double, 6, 6>* covariance, int* inliers_out) {
+  const FeatureVoOptions& o = options_;
+  tracked_px_.clear();
+  tracked_world_.clear();
+  tracked_cov_.clear();
+  if (!o.track_corners || !have_prev_ || prev_grey_.size() != grey_.size()) return false;
+  const double px_scale = grey_.cols / 640.0;
+  const int win = std::max(5, static_cast<int>(std::lround(o.track_window_px * px_scale)) | 1);
+  std::vector<cv::Point2f> next;
+  std::vector<uchar> status;
+  std::vector<float> err;
+  cv::calcOpticalFlowPyrLK(prev_grey_, grey_, prev_px_, next, status, err, cv::Size(win, win),
+                           o.track_levels);
+  // The points in the last pose's camera frame (a frame near the solution keeps PnP well conditioned).
+  const Eigen::Isometry3d to_last = T_last_.inverse();
+  std::vector<cv::Point3f> object;
+  std::vector<cv::Point2f> image;
+  std::vector<size_t> source;
+  for (size_t i = 0; i < next.size(); ++i) {
+    if (!status[i]) continue;
+    const Eigen::Vector3d p = to_last * prev_world_[i];
+    object.emplace_back(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
+    image.push_back(next[i]);
+    source.push_back(i);
+  }
+  if (static_cast<int>(object.size()) < o.min_correspondences) return false;
+  const cv::Matx33d camera(k.fx, 0, k.cx, 0, k.fy, k.cy, 0, 0, 1);
+  cv::Mat rvec, tvec;
+  std::vector<int> inliers;
+  // cv::solvePnPRansac draws its samples from cv::theRNG(): pin it, for the same poses every run.
+  cv::theRNG().state = 0x5eed;
+  const double ransac_px = o.track_ransac_px * px_scale;
+  if (!cv::solvePnPRansac(object, image, camera, cv::noArray(), rvec, tvec, false, 100,
+                          static_cast<float>(ransac_px), 0.99, inliers)) {
+    return false;
+  }
+  if (static_cast<int>(inliers.size()) < o.min_correspondences) return false;
+  cv::Matx33d r;
+  cv::Rodrigues(rvec, r);
+  // [r | t] maps points in the last pose's camera frame into this frame's camera.
+  Eigen::Isometry3d m = Eigen::Isometry3d::Identity();
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) m.linear()(i, j) = r(i, j);
+    m.translation()(i) = tvec.at<double>(i);
+  }
+  *T = T_last_ * m.inverse();
+  *inliers_out = static_cast<int>(inliers.size());
+  for (int idx : inliers) {
+    tracked_px_.push_back(image[idx]);
+    tracked_world_.push_back(prev_world_[source[idx]]);
+    tracked_cov_.push_back(prev_cov_[source[idx]]);
+  }
+  {
+    // Gauss-Newton on the reprojection error over the perturbation R = exp(d_theta) R, c = c + d_p
+    // of the camera (as in Align): a camera point x = R^T (w - c) moves by -R^T d_p + R^T [w - c]x d_theta.
+    const Eigen::Matrix3d rt = T->linear().transpose();
+    const Eigen::Vector3d c = T->translation();
+    Eigen::Matrix<double, 6, 6> h = Eigen::Matrix<double, 6, 6>::Zero();
+    double chi2 = 0;
+    const double s2 = o.pixel_sigma_px * o.pixel_sigma_px;
+    for (size_t i = 0; i < tracked_px_.size(); ++i) {
+      const Eigen::Vector3d& w = tracked_world_[i];
+      const Eigen::Vector3d x = rt * (w - c);
+      if (x.z() <= 0) continue;
+      Eigen::Matrix<double, 2, 3> p;
+      p << k.fx / x.z(), 0, -k.fx * x.x() / (x.z() * x.z()),  //
+          0, k.fy / x.z(), -k.fy * x.y() / (x.z() * x.z());
+      Eigen::Matrix<double, 3, 6> dx;
+      dx.leftCols<3>() = -rt;
+      dx.rightCols<3>() = rt * Skew(w - c);
+      const Eigen::Matrix<double, 2, 6> j = p * dx;
+      // The pixel's noise and the world point's own uncertainty seen in the image.
+      const Eigen::Matrix2d c = p * rt * tracked_cov_[i] * rt.transpose() * p.transpose() +
+                                Eigen::Matrix2d::Identity() * s2;
+      const Eigen::Matrix2d info = c.inverse();
+      const Eigen::Vector2d e = k.Project(x) - Eigen::Vector2d(tracked_px_[i].x, tracked_px_[i].y);
+      h += j.transpose() * info * j;
+      chi2 += e.dot(info * e);
+    }
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eig(h);
+    if (eig.eigenvalues()(0) <= 1e-9 * eig.eigenvalues()(5)) return false;
+    const double dof = std::max(1, 2 * static_cast<int>(tracked_px_.size()) - 6);
+    *covariance = h.inverse() * std::max(1.0, chi2 / dof);
+  }
+  return true;
+}
+
 VoResult FeatureVo::DoTrack(const sensors::RgbdFrame& frame) {
   const FeatureVoOptions& o = options_;
   VoResult res;
   const double now_s = frame.timestamp.count() * 1e-9;
   now_s_ = now_s;
   auto t0 = Clock::now();
-  const std::vector<Feature> features = ExtractFeatures(frame);
+  // A depth image measured at another time than the RGB image: its points moved by the predicted
+  // motion over the offset (zero when no velocity is known).
+  Eigen::Isometry3d depth_to_rgb = Eigen::Isometry3d::Identity();
+  if (frame.depth_timestamp && have_velocity_ && last_motion_dt_s_ > 0) {
+    const double offset_s = (*frame.depth_timestamp - frame.timestamp).count() * 1e-9;
+    // The camera at depth time in the camera frame at RGB time.
+    depth_to_rgb = ScaleMotion(last_motion_, std::clamp(offset_s / last_motion_dt_s_, -1.0, 1.0));
+  }
+  const std::vector<Feature> features = ExtractFeatures(frame, depth_to_rgb);
   res.ms.features_ms = MsSince(t0);
   res.features = static_cast<int>(features.size());
   res.T_world_camera = have_pose_ ? T_last_ : start_pose();
@@ -503,67 +675,91 @@ VoResult FeatureVo::DoTrack(const sensors::RgbdFrame& frame) {
     res.ms.update_ms = MsSince(t_restart);
     return res;
   };
-  if (res.features < o.min_features) {
-    return lost("too few features: " + std::to_string(res.features) + " < " +
-                std::to_string(o.min_features));
-  }
+  const std::string too_few = "too few features: " + std::to_string(res.features) + " < " +
+                              std::to_string(o.min_features);
   if (!have_pose_) {
+    if (res.features < o.min_features) return lost(too_few);
     // The first frame defines the model.
     t0 = Clock::now();
-    UpdateModel(features, start_pose(), std::vector<int>(features.size(), -1), now_s);
+    StartModel(features, start_pose(), now_s, &res);
     res.ms.update_ms = MsSince(t0);
-    matched_births_.clear();
-    T_last_ = start_pose();
-    t_last_s_ = now_s;
-    have_pose_ = true;
-    recent_.assign(1, {now_s, T_last_.translation()});
-    lost_run_ = 0;
-    res.status = VoStatus::kOk;
-    res.T_world_camera = T_last_;
-    res.covariance = Eigen::Matrix<double, 6, 6>::Identity() * 1e-12;
-    res.model_size = static_cast<int>(model_.size());
-    res.inserted = inserted_;
-    ++frame_index_;
     return res;
   }
-  t0 = Clock::now();
-  BuildIndex();
-  res.ms.index_ms = MsSince(t0);
-
   const double dt = now_s - t_last_s_;
-  Eigen::Isometry3d guess = T_last_;
-  bool moved_guess = false;
-  if (have_velocity_ && last_motion_dt_s_ > 0) {
-    guess = T_last_ * ScaleMotion(last_motion_, std::clamp(dt / last_motion_dt_s_, 0.0, 3.0));
-    moved_guess = true;
-  } else if (lost_run_ > 0) {
-    // After a loss the walker most likely walked on: the mean recent velocity over the gap.
-    guess.translation() += RecentVelocity() * std::min(dt, o.limits.max_gap_s);
-    moved_guess = true;
-  }
-  t0 = Clock::now();
-  Eigen::Isometry3d T = guess;
+  // The pose from the kept corners tracked into this image, computed once, when first needed.
+  int tracked_state = 0;  // 0 not tried, 1 have it, -1 failed
+  Eigen::Isometry3d tracked;
+  Eigen::Matrix<double, 6, 6> tracked_cov;
+  int tracked_inliers = 0;
+  auto have_tracked = [&]() {
+    if (tracked_state == 0) {
+      const auto t_track = Clock::now();
+      tracked_state = TrackedGuess(frame.intrinsics, &tracked, &tracked_cov, &tracked_inliers) &&
+                              o.limits.Check(T_last_, tracked, dt).empty()
+                          ? 1
+                          : -1;
+      res.ms.track_ms = MsSince(t_track);
+    }
+    return tracked_state > 0;
+  };
+  Eigen::Isometry3d T;
   std::vector<int> pairs;
-  std::string why;
-  bool aligned = Align(features, &T, &pairs, &res.covariance, &why);
-  // After a run of losses the zero-motion guess is the hypothesis that already failed (the walker
-  // moved on while the pose was held); ICP from it can settle on a wrong part of the old model.
-  if (!aligned && moved_guess && lost_run_ < o.restart_after_lost_frames) {
-    // The motion changed abruptly (a turn began or ended, the walker stopped): try again from zero
-    // motion.
-    T = T_last_;
-    aligned = Align(features, &T, &pairs, &res.covariance, &why);
+  std::string why = too_few;
+  bool aligned = false;
+  if (res.features >= o.min_features) {
+    t0 = Clock::now();
+    BuildIndex();
+    res.ms.index_ms = MsSince(t0);
+    Eigen::Isometry3d guess = T_last_;
+    bool moved_guess = false;
+    if (have_velocity_ && last_motion_dt_s_ > 0) {
+      guess = T_last_ * ScaleMotion(last_motion_, std::clamp(dt / last_motion_dt_s_, 0.0, 3.0));
+      moved_guess = true;
+    } else if (lost_run_ > 0) {
+      // After a loss the walker most likely walked on: the mean recent velocity over the gap.
+      guess.translation() += RecentVelocity() * std::min(dt, o.limits.max_gap_s);
+      moved_guess = true;
+    }
+    // Alignment from a start pose; a result the motion limits reject counts as a failure.
+    auto align_from = [&](const Eigen::Isometry3d& start) {
+      const auto t_icp = Clock::now();
+      T = start;
+      bool ok = Align(features, &T, &pairs, &res.covariance, &why);
+      if (ok) {
+        why = o.limits.Check(T_last_, T, dt);
+        ok = why.empty();
+      }
+      res.ms.icp_ms += MsSince(t_icp);
+      return ok;
+    };
+    aligned = align_from(guess);
+    // The motion changed abruptly (a turn began or ended, the walker stopped): from the pose the
+    // tracked corners give, else (not after a run of losses: the walker moved on while the pose
+    // was held, and ICP from it can settle on a wrong part of the model) from zero motion.
+    if (!aligned && have_tracked()) aligned = align_from(tracked);
+    if (!aligned && moved_guess && lost_run_ < o.restart_after_lost_frames) {
+      aligned = align_from(T_last_);
+    }
   }
-  res.ms.icp_ms = MsSince(t0);
-  if (!aligned) return lost_or_restart(why);
-  res.correspondences =
-      static_cast<int>(std::count_if(pairs.begin(), pairs.end(), [](int p) { return p >= 0; }));
-  const std::string implausible = o.limits.Check(T_last_, T, dt);
-  if (!implausible.empty()) return lost_or_restart(implausible);
+  if (!aligned) {
+    // Too few features (the depth gone: a wall nearer than the sensor reads) or none that line
+    // up with the model (a view it does not hold): while the image still shows corners whose
+    // world points are known, they give the pose, and this frame's features join the model there.
+    if (!have_tracked()) return res.features < o.min_features ? lost(why) : lost_or_restart(why);
+    res.tracked_only = true;
+    res.reason = why + "; pose from " + std::to_string(tracked_inliers) + " tracked corners";
+    res.correspondences = tracked_inliers;
+    T = tracked;
+    res.covariance = tracked_cov;
+    pairs.assign(features.size(), -1);
+  } else {
+    res.correspondences =
+        static_cast<int>(std::count_if(pairs.begin(), pairs.end(), [](int p) { return p >= 0; }));
+  }
 
   // Zero velocity: how far the motion since the last good frame moves the matched features, in
   // units of their own noise.
-  if (o.zero_velocity_max_sigma > 0) {
+  if (o.zero_velocity_max_sigma > 0 && !res.tracked_only) {
     const Eigen::Isometry3d delta = T_last_ * T.inverse();  // maps this frame's world points to last's
     const Eigen::Matrix3d r = T.linear();
     double sum = 0;
@@ -582,6 +778,7 @@ VoResult FeatureVo::DoTrack(const sensors::RgbdFrame& frame) {
 
   t0 = Clock::now();
   UpdateModel(features, T, pairs, now_s);
+  KeepForTracking(features, T);
   res.ms.update_ms = MsSince(t0);
   if (res.stationary) {
     have_velocity_ = false;
@@ -593,8 +790,7 @@ VoResult FeatureVo::DoTrack(const sensors::RgbdFrame& frame) {
   T_last_ = T;
   t_last_s_ = now_s;
   lost_run_ = 0;
-  recent_.push_back({now_s, T.translation()});
-  while (recent_.size() > 2 && now_s - recent_[1].first >= o.velocity_window_s) recent_.erase(recent_.begin());
+  PushRecent(now_s, T);
   res.covariance += anchor_cov_;
   res.status = VoStatus::kOk;
   res.T_world_camera = T;

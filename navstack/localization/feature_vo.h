@@ -6,12 +6,19 @@
 //     spread by a minimum distance; each gets a 3-D point and covariance from a Gaussian mixture over
 //     its 3x3 depth neighbourhood (weights 1-2-1 x 1-2-1), each pixel's own covariance from the
 //     pixel noise and the axial noise sigma_z = depth_sigma_per_m2 * z^2 (1.425e-3 for a Kinect);
-//     at a depth edge the mixture spreads along the ray, so edge points weigh little.
+//     at a depth edge the mixture spreads along the ray, so edge points weigh little. When the
+//     frame's depth was measured at another time than its RGB image (depth_timestamp: a TUM log
+//     pairs them up to 20 ms apart), each point is moved to the RGB time by the constant-velocity
+//     motion over the offset (depth read where the point was at depth time).
 //  2. ICP against the model (3-D points in the world frame, searched with FLANN's single kd-tree,
 //     rebuilt each frame): start from a constant-velocity prediction (after a lost frame the mean
 //     recent velocity over the gap, after a stationary frame zero motion, and again from zero motion
 //     when the first try fails), nearest neighbours within max_correspondence_m, weighted closed-form rigid
 //     fit (Eigen SVD) per iteration, then iterations gated by the Mahalanobis distance of each pair.
+//     When ICP from the prediction fails (a turn's onset moves points at 2 m beyond the coarse
+//     gate), it starts again from the pose the last frame's corners give once tracked into this
+//     image (pyramidal Lucas-Kanade, then PnP with RANSAC on their world points), then from zero
+//     motion.
 //  3. Zero velocity: when the frame's motion moves its matched features by less than
 //     zero_velocity_max_sigma of their own noise (RMS of the Mahalanobis distances), the pose is held.
 //  4. Kalman update of every model feature a frame feature falls within the association gate of, the
@@ -19,8 +26,13 @@
 //     times seen, capped, minus seconds since last seen / seconds_per_sighting; features of the
 //     last working_set_s go last), so a view the walker comes back to after a while still holds the
 //     features it was first mapped with (the paper drops the oldest, which forgets them).
-// Lost: too few features with depth, too few correspondences, or a motion MotionLimits rejects; the
-// model is then not touched.
+// Tracked only: a frame with too few features with depth (a wall nearer than the Kinect's 0.8 m)
+// or none that align, whose image still shows corners with known world points (the last frame's,
+// and those tracked into it before), takes the pose PnP gives from them (covariance from the
+// reprojection, each corner weighted by its pixel noise and its world point's covariance); its
+// features join the model there. Status ok, tracked_only set, the reason says why.
+// Lost: too few features with depth, too few correspondences, or a motion MotionLimits rejects, and
+// no tracked pose; the model is then not touched.
 // Recovery: after restart_after_lost_frames consecutive lost frames, the first frame with enough
 // features that still does not align to the model (the walker kept moving while the pose was held,
 // so the model no longer lines up with any prediction) restarts tracking: the old model is dropped
@@ -58,6 +70,13 @@ struct FeatureVoOptions {
   double max_depth_m = 5.0;             // beyond it sigma_z exceeds 3.5 cm: (min_depth_m, 20]
   double depth_sigma_per_m2 = 1.425e-3; // axial sigma_z = k z^2 (Kinect, Khoshelham 2012), > 0
   double pixel_sigma_px = 0.5;          // corner position noise, > 0
+  // Motion guess from the last good frame's corners tracked into this image (pyramidal Lucas-Kanade),
+  // their 3-D points and the tracked pixels giving the motion by PnP with RANSAC: a turn's onset
+  // moves points at 2 m by more than the ICP's coarse gate, which no constant-velocity guess foresees.
+  bool track_corners = true;
+  int track_window_px = 21;             // Lucas-Kanade window at 640 px width, scaled, [5, 101]
+  int track_levels = 3;                 // pyramid levels above the image, [0, 8]
+  double track_ransac_px = 2.0;         // PnP inlier reprojection error at 640 px width, scaled, > 0
   // Alignment.
   int max_icp_iterations = 15;          // [1, 100]
   double max_correspondence_m = 0.15;   // coarse gate: prediction error bound (see .cc), (0, 1]
@@ -105,6 +124,7 @@ class FeatureVo : public VisualOdometry {
 
  private:
   struct Feature {
+    cv::Point2f px;  // the corner in the RGB image
     Eigen::Vector3d p_camera;
     Eigen::Matrix3d cov_camera;
   };
@@ -119,7 +139,8 @@ class FeatureVo : public VisualOdometry {
   void DoReset() override;
   VoResult DoTrack(const sensors::RgbdFrame& frame) override;
 
-  std::vector<Feature> ExtractFeatures(const sensors::RgbdFrame& frame);
+  std::vector<Feature> ExtractFeatures(const sensors::RgbdFrame& frame,
+                                       const Eigen::Isometry3d& depth_to_rgb);
   void BuildIndex();
   // Nearest model feature of each point (world frame); -1 when none within `max_dist_m`.
   void NearestModel(const std::vector<Eigen::Vector3d>& points_world, double max_dist_m,
@@ -130,6 +151,13 @@ class FeatureVo : public VisualOdometry {
   void UpdateModel(const std::vector<Feature>& features, const Eigen::Isometry3d& T,
                    const std::vector<int>& pairs, double now_s);
   void Evict(double now_s);
+  // The camera pose from the kept corners tracked into grey_ (see track_corners); false when
+  // none are kept or too few agree. With `covariance`, also the pose's covariance from the
+  // inliers' reprojection, each weighted by its pixel noise and its world point's covariance.
+  bool TrackedGuess(const sensors::CameraIntrinsics& k, Eigen::Isometry3d* T,
+                    Eigen::Matrix<double, 6, 6>* covariance, int* inliers);
+  // Keeps this frame's corners (at pose T) and the last TrackedGuess's inliers for the next frame.
+  void KeepForTracking(const std::vector<Feature>& features, const Eigen::Isometry3d& T);
 
   FeatureVoOptions options_;
   std::vector<ModelFeature> model_;
@@ -139,8 +167,14 @@ class FeatureVo : public VisualOdometry {
     void operator()(KdTree* tree) const;
   };
   std::unique_ptr<KdTree, KdTreeDeleter> tree_;
+  // A fresh model of this frame's features at pose T (the first frame, a restart); fills res's
+  // status, pose, covariance (anchor_cov_) and model counts.
+  void StartModel(const std::vector<Feature>& features, const Eigen::Isometry3d& T, double now_s,
+                  VoResult* res);
   // Restart from the predicted pose after a loss (see above); fills res.
   void Restart(const std::vector<Feature>& features, double now_s, VoResult* res);
+  // Adds a good pose to recent_, dropping those older than velocity_window_s.
+  void PushRecent(double now_s, const Eigen::Isometry3d& T);
   // Mean world-frame velocity of the camera centre over the good poses held in recent_.
   Eigen::Vector3d RecentVelocity() const;
 
@@ -162,6 +196,17 @@ class FeatureVo : public VisualOdometry {
   int inserted_ = 0;  // by the last UpdateModel
   double now_s_ = 0;  // the frame being tracked
   cv::Mat grey_, mask_;  // reused buffers
+  // Corner tracking: the corners of the last frame with features (and those still tracked into it),
+  // their world points, that frame's image (or of the last frame they were tracked into since).
+  bool have_prev_ = false;
+  cv::Mat prev_grey_;
+  std::vector<cv::Point2f> prev_px_;
+  std::vector<Eigen::Vector3d> prev_world_;
+  std::vector<Eigen::Matrix3d> prev_cov_;  // the world points' covariances
+  // The last TrackedGuess's inliers: where they are in this image, their world points.
+  std::vector<cv::Point2f> tracked_px_;
+  std::vector<Eigen::Vector3d> tracked_world_;
+  std::vector<Eigen::Matrix3d> tracked_cov_;
 };
 
 }  // namespace navstack

@@ -40,6 +40,7 @@ VoMethod ParseVoMethod(const std::string& name, const std::string& what = "--met
 struct VoStageTimes {
   double features_ms = 0;  // grey image, corners, 3-D points with covariance
   double index_ms = 0;     // the model's kd-tree
+  double track_ms = 0;     // corners tracked from the last good frame, the motion guess from them
   double icp_ms = 0;       // alignment
   double update_ms = 0;    // Kalman updates, insertions, eviction
   double total_ms = 0;     // the whole call, checks included
@@ -60,6 +61,10 @@ struct VoResult {
   // status ok, reason "restarted after N lost frames", covariance inflated by the gap's motion.
   bool restarted = false;
   bool stationary = false;  // zero velocity detected: the pose was held (ours only)
+  // Too few features with depth (a wall nearer than the sensor reads): the pose comes from corners
+  // tracked in the RGB image since the last frame with features, by PnP; the model is not touched.
+  // Status ok, reason says so (ours only).
+  bool tracked_only = false;
   int features = 0;         // features with valid depth this frame (ours only)
   int correspondences = 0;  // matched to the model in the final ICP iteration (ours only)
   int model_size = 0;       // model features after the update (ours only)

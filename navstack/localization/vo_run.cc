@@ -25,6 +25,7 @@ VoSummary Summarize(const std::vector<VoResult>& results) {
     if (r.restarted) ++s.restarted;
     s.mean_ms.features_ms += r.ms.features_ms;
     s.mean_ms.index_ms += r.ms.index_ms;
+    s.mean_ms.track_ms += r.ms.track_ms;
     s.mean_ms.icp_ms += r.ms.icp_ms;
     s.mean_ms.update_ms += r.ms.update_ms;
     s.mean_ms.total_ms += r.ms.total_ms;
@@ -34,6 +35,7 @@ VoSummary Summarize(const std::vector<VoResult>& results) {
     const double n = static_cast<double>(s.frames);
     s.mean_ms.features_ms /= n;
     s.mean_ms.index_ms /= n;
+    s.mean_ms.track_ms /= n;
     s.mean_ms.icp_ms /= n;
     s.mean_ms.update_ms /= n;
     s.mean_ms.total_ms /= n;

@@ -79,6 +79,7 @@ class VoCommand : public Command {
           {"mean_ms",
            {{"features", s.mean_ms.features_ms},
             {"index", s.mean_ms.index_ms},
+            {"track", s.mean_ms.track_ms},
             {"icp", s.mean_ms.icp_ms},
             {"update", s.mean_ms.update_ms},
             {"total", s.mean_ms.total_ms}}},

@@ -131,15 +131,112 @@ TEST(FeatureVo, BlankWallAndMissingDepthAreLostNotAWildPose) {
   EXPECT_TRUE(blank.T_world_camera.isApprox(same.T_world_camera));
   EXPECT_GE(blank.covariance(0, 0), 1e6);
 
+  // Depth gone (a wall nearer than the sensor reads) while the image still shows the texture: the
+  // corners tracked from the last frame with features give the pose, flagged as such, with a
+  // covariance above an aligned frame's.
   const VoResult no_depth = vo.Track(PlaneFrame(3, true, false));
-  EXPECT_EQ(no_depth.status, VoStatus::kLost);
+  EXPECT_EQ(no_depth.status, VoStatus::kOk) << no_depth.reason;
+  EXPECT_TRUE(no_depth.tracked_only);
   EXPECT_EQ(no_depth.features, 0);
-  EXPECT_TRUE(no_depth.T_world_camera.isApprox(same.T_world_camera));
+  EXPECT_NE(no_depth.reason.find("tracked corners"), std::string::npos) << no_depth.reason;
+  EXPECT_GE(no_depth.correspondences, 15);
+  EXPECT_LT((no_depth.T_world_camera.translation() - start.translation()).norm(), 0.005);
+  EXPECT_LT(Eigen::AngleAxisd(no_depth.T_world_camera.linear().transpose() * start.linear()).angle(),
+            0.005);
+  EXPECT_GT(no_depth.covariance.trace(), same.covariance.trace());
+  // Neither depth nor texture: lost, the pose held.
+  const VoResult nothing = vo.Track(PlaneFrame(4, false, false));
+  EXPECT_EQ(nothing.status, VoStatus::kLost);
+  EXPECT_EQ(nothing.features, 0);
+  EXPECT_TRUE(nothing.T_world_camera.isApprox(no_depth.T_world_camera));
 
   // Tracking resumes at the last good pose when the view comes back.
-  const VoResult back = vo.Track(PlaneFrame(4, true, true));
+  const VoResult back = vo.Track(PlaneFrame(5, true, true));
   EXPECT_EQ(back.status, VoStatus::kOk) << back.reason;
   EXPECT_LT((back.T_world_camera.translation() - start.translation()).norm(), 0.005);
+}
+
+// A camera at (x, 0, z) looking along +z at a textured wall z = 3 m (a 2 cm grid of random grey
+// cells), seen at time t_s; the depth is that of a camera at (depth_x, 0, depth_z) (the position it
+// had when the depth image was taken), or none.
+sensors::RgbdFrame WallFrame(double t_s, double x, double z, double depth_x, double depth_z,
+                             bool depth = true) {
+  static const cv::Mat texture = [] {
+    cv::Mat t(400, 400, CV_8U);
+    cv::RNG rng(11);
+    rng.fill(t, cv::RNG::UNIFORM, 0, 256);
+    return t;
+  }();
+  constexpr double kWall = 3.0, kCell = 0.02;
+  sensors::RgbdFrame f;
+  f.intrinsics = sensors::CameraIntrinsics::FromVerticalFov(640, 480, 0.8);
+  const sensors::CameraIntrinsics& k = f.intrinsics;
+  f.timestamp = std::chrono::nanoseconds(static_cast<long long>(t_s * 1e9));
+  cv::Mat map_x(480, 640, CV_32F), map_y(480, 640, CV_32F);
+  for (int v = 0; v < 480; ++v) {
+    for (int u = 0; u < 640; ++u) {
+      // The wall point this pixel sees, in texture cells (nearest: sharp corners).
+      map_x.at<float>(v, u) = static_cast<float>((x + (u - k.cx) / k.fx * (kWall - z)) / kCell + 200);
+      map_y.at<float>(v, u) = static_cast<float>((v - k.cy) / k.fy * (kWall - z) / kCell + 200);
+    }
+  }
+  cv::Mat grey;
+  cv::remap(texture, grey, map_x, map_y, cv::INTER_NEAREST);
+  cv::cvtColor(grey, f.rgb, cv::COLOR_GRAY2RGB);
+  (void)depth_x;  // a fronto-parallel wall's depth does not depend on x
+  f.depth_m = cv::Mat(480, 640, CV_32FC1, cv::Scalar(depth ? static_cast<float>(kWall - depth_z) : 0.0f));
+  return f;
+}
+
+// Walking at 1.2 m/s towards a wall with each depth image taken 20 ms before its RGB image (as TUM
+// pairs them): with the depth's time given, the pose is where the RGB image was taken; without
+// it, the pose lags (not by the whole 2.4 cm the depth lags: the fit weighs the corners' spread in
+// the image, which is on time, above the depth, whose noise at 3 m is 1.3 cm).
+TEST(FeatureVo, ADepthImageOlderThanItsRgbImageIsMovedToTheRgbTime) {
+  constexpr double kSpeed = 1.2, kOffset = 0.020, kDt = 1.0 / 30;
+  for (bool stamped : {true, false}) {
+    FeatureVo vo;
+    vo.Reset(Eigen::Isometry3d::Identity());
+    double worst = 0, sum = 0;
+    for (int i = 0; i < 20; ++i) {
+      const double t = i * kDt, z = kSpeed * t;
+      sensors::RgbdFrame f = WallFrame(t, 0, z, 0, i == 0 ? 0 : kSpeed * (t - kOffset));
+      if (stamped && i > 0) {
+        f.depth_timestamp = f.timestamp - std::chrono::milliseconds(20);
+      }
+      const VoResult r = vo.Track(f);
+      ASSERT_EQ(r.status, VoStatus::kOk) << i << ": " << r.reason;
+      // From the third frame on: the compensation needs a velocity, known after two frames.
+      if (i < 3) continue;
+      const double err = r.T_world_camera.translation().z() - z;
+      worst = std::max(worst, std::abs(err));
+      sum += err;
+    }
+    if (stamped) {
+      EXPECT_LT(worst, 0.002);
+    } else {
+      EXPECT_LT(sum / 17, -0.003);  // behind, where the depth was
+    }
+  }
+}
+
+// Walking sideways past a wall whose depth drops out for six frames (nearer than the sensor
+// reads): the corners tracked in the image carry the pose through, and tracking resumes after.
+TEST(FeatureVo, CornersTrackedInTheImageCarryThePoseThroughADepthDropout) {
+  constexpr double kSpeed = 0.6, kDt = 1.0 / 30;
+  FeatureVo vo;
+  vo.Reset(Eigen::Isometry3d::Identity());
+  int tracked_only = 0;
+  for (int i = 0; i < 24; ++i) {
+    const double t = i * kDt, x = kSpeed * t;
+    const bool depth = i < 8 || i >= 14;
+    const VoResult r = vo.Track(WallFrame(t, x, 0, x, 0, depth));
+    ASSERT_EQ(r.status, VoStatus::kOk) << i << ": " << r.reason;
+    EXPECT_EQ(r.tracked_only, !depth) << i;
+    tracked_only += r.tracked_only;
+    EXPECT_LT((r.T_world_camera.translation() - Eigen::Vector3d(x, 0, 0)).norm(), 0.01) << i;
+  }
+  EXPECT_EQ(tracked_only, 6);
 }
 
 TEST(FeatureVo, ImageNoiseAloneGivesNoCornersButTheGateCanBeOpened) {
