@@ -538,11 +538,12 @@ std::string LandmarkKind(const std::string& word) {
     const int allowed = std::string(w).size() >= 5 ? 1 : 0;
     if (d <= allowed && d < best_d) best_d = d, best = w;
   }
-  // A word of 4 or more letters read without its last one: that letter touched a line (an EXIT
-  // box drawn into the exit door's arc joins the T to the arc) and was no character.
+  // A word of 4 or more letters read without its last or its first letter: that letter touched a
+  // line (an EXIT box drawn into the exit door's arc joins the T to the arc, or its frame to the E)
+  // and was no character.
   for (const char* w : kWords) {
     const std::string word(w);
-    if (best.empty() && word.size() >= 4 && u == word.substr(0, word.size() - 1)) best = word;
+    if (best.empty() && word.size() >= 4 && (u == word.substr(0, word.size() - 1) || u == word.substr(1))) best = word;
   }
   // The first half or more of a long word (7 letters or more), 4 letters at least: the rest ran into
   // a wall line or a door's arc drawn across it ("entr|ance" on the CS plan's lobby).
@@ -804,9 +805,12 @@ PlanParse PlanParser::Parse(const cv::Mat& image) {
         const bool right_length = static_cast<int>(r.text.size()) == g.count;
         // Tesseract's LSTM often reports confidence 0 for a whitelisted line it read right; a room
         // label read verbatim, one character per box, is trusted whatever the confidence.
-        const bool exact = right_length && ((!room.empty() && room == Upper(r.text)) ||
-                                            (!lm.empty() && lm.compare(0, r.text.size(), Upper(r.text)) == 0 &&
-                                             r.text.size() + 1 >= lm.size()));
+        // A landmark word is exact read whole, or without its first or last letter (LandmarkKind).
+        const std::string up = Upper(r.text);
+        const bool exact = right_length && ((!room.empty() && room == up) ||
+                                            (!lm.empty() && (lm == up || (lm.size() >= 4 && up.size() + 1 == lm.size() &&
+                                                                          (lm.compare(0, up.size(), up) == 0 ||
+                                                                           lm.compare(1, up.size(), up) == 0)))));
         const bool valid = (!room.empty() || !lm.empty()) && (exact || r.confidence >= options_.min_ocr_confidence);
         const int score = (valid ? 2 : 0) + (right_length ? 1 : 0);
         if (score > best_score || (score == best_score && r.confidence > best.confidence)) {

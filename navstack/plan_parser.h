@@ -135,7 +135,7 @@ cv::Mat DrawPlanOverlay(const cv::Mat& image, const PlanParse& parse);
 ScaleEstimate EstimateScale(const std::vector<DoorRead>& swings, double leaf_m);
 
 // Canonical landmark kind for a read word ("Hallway" -> "HALLWAY", "ELEVAT0R" -> "ELEVATOR"; a word
-// of 4 letters or more without its last one, "EXI" -> "EXIT"; the first half or more, 4 letters at
+// of 4 letters or more without its last or first one, "EXI", "XIT" -> "EXIT"; the first half or more, 4 letters at
 // least, of a word of 7 letters or more, "entr" -> "ENTRANCE"), or empty.
 std::string LandmarkKind(const std::string& word);
 // A room label from read text ("1013", "1O13" -> "1013", "B120"), or empty when it is not one.

@@ -5,6 +5,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <map>
+#include <string>
 
 #include <opencv2/imgcodecs.hpp>
 
@@ -99,6 +101,8 @@ TEST(PlanScale, RealCsPlanIsTwoCentimetresPerPixel) {
 
 TEST(PlanLandmarks, WordsReadInPart) {
   EXPECT_EQ(navstack::LandmarkKind("EXI"), "EXIT");
+  EXPECT_EQ(navstack::LandmarkKind("XIT"), "EXIT");
+  EXPECT_EQ(navstack::LandmarkKind("XI"), "");
   EXPECT_EQ(navstack::LandmarkKind("Stair"), "STAIR");
   EXPECT_EQ(navstack::LandmarkKind("ME"), "");  // MEN is too short to lose a letter
   EXPECT_EQ(navstack::LandmarkKind("EX"), "");
@@ -138,6 +142,46 @@ TEST(PlanLandmarks, ExitIsAConnectedNodeRoutableToRooms) {
   const navstack::Route to_exit = navstack::PlanRoute(parse.schema, "615", "exit");  // case ignored
   ASSERT_TRUE(to_exit.ok()) << to_exit.message;
   EXPECT_NEAR(to_exit.length_px, from_exit.length_px, 1e-6);
+}
+
+// The landmark words of generated plans (STAIRS, ELEVATOR, MEN, WOMEN, one or two EXITs) over 8
+// plans of every layout and wall style: at least 85 % of them are nodes (38 of 44 today; the misses
+// are words whose letters run into the toilets' symbols or an EXIT box drawn into its door's swing),
+// none is read that is not printed, and each one found is joined to the graph and routes to every
+// room (but on seed 8, whose hallway graph is in pieces, #15: there the counts are printed).
+TEST(PlanLandmarks, GeneratedPlansLandmarksFoundJoinedAndRoutable) {
+  const ScaleCase cases[] = {{1, "double", "solid", 0.05}, {2, "L", "double", 0.05}, {3, "T", "solid", 0.05},
+                             {4, "loop", "double", 0.05}, {5, "L", "solid", 0.05}, {6, "double", "double", 0.05},
+                             {7, "L", "solid", 0.05}, {8, "T", "double", 0.05}};
+  int printed = 0, found = 0;
+  for (const ScaleCase& c : cases) {
+    worlds::PlanGeneratorOptions o;
+    o.seed = c.seed;
+    o.layout = c.layout;
+    o.wall_style = c.style;
+    o.rooms = 20;
+    const worlds::GeneratedPlan plan = worlds::GeneratePlan(o);
+    navstack::PlanParser parser;
+    const navstack::PlanParse parse = parser.Parse(plan.image);
+    std::map<std::string, int> left;  // printed words not yet matched
+    for (const worlds::Landmark& l : plan.truth.landmarks) ++left[l.label], ++printed;
+    for (const navstack::SchemaNode& n : parse.schema.nodes()) {
+      if (n.kind != navstack::NodeKind::kLandmark) continue;
+      const std::string what = "seed " + std::to_string(c.seed) + " " + n.label;
+      EXPECT_GT(left[n.label]--, 0) << what << ": not printed on the plan";
+      ++found;
+      EXPECT_FALSE(parse.schema.Neighbours(n.id).empty()) << what << " is not joined to the graph";
+      int routed = 0;
+      for (const worlds::Room& room : plan.truth.rooms) routed += navstack::PlanRoute(parse.schema, n.label, room.label).ok();
+      if (c.seed == 8) {
+        std::printf("%s routes to %d of %zu rooms\n", what.c_str(), routed, plan.truth.rooms.size());
+      } else {
+        EXPECT_EQ(routed, static_cast<int>(plan.truth.rooms.size())) << what;
+      }
+    }
+  }
+  std::printf("landmark words: %d of %d printed are nodes\n", found, printed);
+  EXPECT_GE(found, 0.85 * printed);
 }
 
 }  // namespace
