@@ -34,7 +34,7 @@ struct PlanParseOptions {
   // 0.90 m sits between the generated plans' leaves (0.9-1.0 m, as wide as the gap) and the CMU-Q CS
   // plan's drawn arcs (about 43 px at 0.02 m/px = 0.86 m, in gaps of 45-47 px): on both the estimate
   // is within 5 %. A building whose leaves are 0.8 m (older stock) or 1.0 m (accessible doors) comes
-  // out 11 % too coarse or 10 % too fine.
+  // out 12 % too coarse (m/px too large) or 10 % too fine.
   double door_leaf_m = 0.90;
   int min_char_px = 8;           // printed character height range, pixels
   int max_char_px = 120;
