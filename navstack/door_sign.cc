@@ -295,10 +295,21 @@ std::vector<SignReading> DoorSignReader::Read(const cv::Mat& rgb, std::vector<Si
     // Text is the minority of a plate's pixels: when the light ones are fewer, the text is light.
     cv::Mat light;
     cv::threshold(inner, light, 0, 255, cv::THRESH_BINARY | cv::THRESH_OTSU);
-    if (2 * cv::countNonZero(light) < static_cast<int>(light.total())) inner = 255 - inner;
+    const bool light_text = 2 * cv::countNonZero(light) < static_cast<int>(light.total());
+    if (light_text) inner = 255 - inner;
     // Glare and uneven light: each pixel stretched between the darkest and lightest within half a
     // plate height (a character's strokes and the plate around them); where that span is small there
     // is no text, and the plate is made white.
+    // Strokes are thin, a glare spot on a dark plate (dark once the plate is turned) is wide: only
+    // what a closing narrower than a glare spot fills (the black top-hat) is kept. (On light plates,
+    // where glare only fades the text, the top-hat loses more than it gains: two-line plates.)
+    if (light_text) {
+      cv::Mat closed_plate, hat;
+      cv::morphologyEx(inner, closed_plate, cv::MORPH_CLOSE,
+                       cv::getStructuringElement(cv::MORPH_ELLIPSE, {H / 5 | 1, H / 5 | 1}));
+      cv::subtract(closed_plate, inner, hat);
+      inner = 255 - hat;
+    }
     const cv::Mat k = cv::getStructuringElement(cv::MORPH_RECT, {H / 2 | 1, H / 2 | 1});
     cv::Mat lo, hi;
     cv::erode(inner, lo, k);

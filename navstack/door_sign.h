@@ -11,8 +11,9 @@
 // found for it (a ring's inside rather than its outside). Each plate is
 // rectified by a homography to an upright plate (a plate seen obliquely is foreshortened: it is
 // stretched back to at least `min_plate_aspect`), its border cropped, turned dark-on-light when its
-// text is the lighter (the minority of its pixels), flattened against glare (stretched between the
-// local darkest and lightest), cleared of border remnants along its edges, and its one line read by
+// text is the lighter (the minority of its pixels; a glare spot on such a dark plate, wide where
+// strokes are thin, is then taken out by a black top-hat), flattened against glare (stretched
+// between the local darkest and lightest), cleared of border remnants along its edges, and its one line read by
 // navstack::TextReader. Lines of characters that no plate read covers (numbers on a door, a plate as
 // pale as its wall, a plate of two lines) are read too, up to `max_text_lines`. Kept: readings of at
 // least `min_confidence` that look like sign text (a number, capitals, or a capitalised word of four

@@ -179,21 +179,20 @@ TEST(VariedSignStyle, IsDeterministicPerSeedAndVaried) {
   EXPECT_GT(house.at<cv::Vec3b>(20, 20)[0], 220);
 }
 
-// Measured (tesseract 5.3, December 2026): frontal 97 of 100, oblique 94 of 100, with one and two
-// confident wrong texts (a glare spot on a dark plate read as an "8"; "9091" as "9001"). Every miss is
-// light text on a dark plate (see the printout); dark-on-light plates read 56 of 56 both ways. The
-// floors leave five to seven samples for another tesseract's model; a confident wrong reading is what
-// misleads a walker, so those are held to three.
+// Measured (tesseract 5.3, December 2026): frontal 99 of 100, oblique 97 of 100, no confident wrong
+// text. The misses are light text on dark inset or framed plates read below the confidence floor
+// (see the printout). The floors leave five to seven samples for another tesseract's model; a
+// confident wrong reading is what misleads a walker, so those are held to two.
 TEST_F(SignVariety, ReadRateFrontal) {
   const Tally t = Measure(100, 0.0);
-  EXPECT_GE(t.Rate(), 0.90);
-  EXPECT_LE(t.wrong, 3);
+  EXPECT_GE(t.Rate(), 0.93);
+  EXPECT_LE(t.wrong, 2);
 }
 
 TEST_F(SignVariety, ReadRateObliqueUpTo40Degrees) {
   const Tally t = Measure(100, 40.0);
-  EXPECT_GE(t.Rate(), 0.86);
-  EXPECT_LE(t.wrong, 3);
+  EXPECT_GE(t.Rate(), 0.90);
+  EXPECT_LE(t.wrong, 2);
 }
 
 }  // namespace
