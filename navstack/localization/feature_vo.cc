@@ -751,7 +751,10 @@ VoResult FeatureVo::DoTrack(const sensors::RgbdFrame& frame) {
     res.correspondences = tracked_inliers;
     T = tracked;
     res.covariance = tracked_cov;
-    pairs.assign(features.size(), -1);
+    // A view the model does not hold joins it; the few features of a dropout do not (a pose from
+    // a handful of near corners is the weakest kind: when the depth comes back, the model the
+    // frames then align to should be the one built from aligned frames).
+    pairs.assign(features.size(), res.features >= o.min_features ? -1 : kAmbiguous);
   } else {
     res.correspondences =
         static_cast<int>(std::count_if(pairs.begin(), pairs.end(), [](int p) { return p >= 0; }));
