@@ -3,6 +3,7 @@
 #include <cmath>
 #include <numbers>
 #include <sstream>
+#include <string>
 
 #include "common/error.h"
 
@@ -37,6 +38,24 @@ void CameraIntrinsics::Validate(const char* what) const {
   if (!(fy > 0.0) || !std::isfinite(fy)) fail("fy", fy, "must be a finite value > 0");
   if (!std::isfinite(cx)) fail("cx", cx, "must be finite");
   if (!std::isfinite(cy)) fail("cy", cy, "must be finite");
+}
+
+CameraIntrinsics ReadIntrinsicsLine(std::istream& in, const std::string& source) {
+  std::string line;
+  for (int line_no = 1; std::getline(in, line); ++line_no) {
+    const size_t first = line.find_first_not_of(" \t\r");
+    if (first == std::string::npos || line[first] == '#') continue;
+    const std::string where = source + ":" + std::to_string(line_no);
+    std::istringstream f(line);
+    CameraIntrinsics k;
+    std::string extra;
+    if (!(f >> k.width >> k.height >> k.fx >> k.fy >> k.cx >> k.cy) || (f >> extra)) {
+      throw wf::InputError(where + ": expected `width height fx fy cx cy`");
+    }
+    k.Validate((where + ": intrinsics").c_str());
+    return k;
+  }
+  throw wf::InputError(source + ": no `width height fx fy cx cy` line");
 }
 
 Eigen::Vector2d CameraIntrinsics::Project(const Eigen::Vector3d& p_camera) const {

@@ -6,6 +6,9 @@
 // sensors report), not the distance along the ray.
 #pragma once
 
+#include <istream>
+#include <string>
+
 #include <Eigen/Core>
 
 namespace sensors {
@@ -33,5 +36,11 @@ struct CameraIntrinsics {
 
   bool operator==(const CameraIntrinsics&) const = default;
 };
+
+// The one-line text form that TUM's intrinsics.txt and a fakenect dump's wayfinder_camera.txt share:
+// the first line that is not blank or a `#` comment is `width height fx fy cx cy`, and nothing after it
+// is read. Throws wf::InputError naming `source:line` for a malformed line or invalid intrinsics
+// (`source:line: intrinsics.fx = 0: ...`), and `source` alone when there is no such line.
+CameraIntrinsics ReadIntrinsicsLine(std::istream& in, const std::string& source);
 
 }  // namespace sensors

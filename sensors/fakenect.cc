@@ -140,21 +140,7 @@ std::optional<CameraIntrinsics> ReadFakenectCameraFile(const std::filesystem::pa
 }
 
 CameraIntrinsics ReadFakenectCamera(std::istream& in, const std::string& source) {
-  std::string line;
-  for (int line_no = 1; std::getline(in, line); ++line_no) {
-    const size_t first = line.find_first_not_of(" \t\r");
-    if (first == std::string::npos || line[first] == '#') continue;
-    const std::string where = source + ":" + std::to_string(line_no);
-    std::istringstream f(line);
-    CameraIntrinsics k;
-    std::string extra;
-    if (!(f >> k.width >> k.height >> k.fx >> k.fy >> k.cx >> k.cy) || (f >> extra)) {
-      throw wf::InputError(where + ": expected `width height fx fy cx cy`");
-    }
-    k.Validate((where + ": intrinsics").c_str());
-    return k;
-  }
-  throw wf::InputError(source + ": expected a line `width height fx fy cx cy`");
+  return ReadIntrinsicsLine(in, source);
 }
 
 std::vector<FakenectIndexEntry> ReadFakenectIndex(const std::filesystem::path& dir) {

@@ -44,8 +44,7 @@ void RegisterKinectDepthToRgb(const cv::Mat& depth_ir_m, cv::Mat& out);
 // The camera a dump written by FakenectWriter declares (wayfinder_camera.txt: `width height fx fy cx
 // cy`; its depth is already registered), or std::nullopt for a device dump.
 std::optional<CameraIntrinsics> ReadFakenectCameraFile(const std::filesystem::path& dir);
-// The same from a stream: the first line that is not blank or a `#` comment. Throws wf::InputError
-// naming `source:line` for a malformed line or invalid intrinsics.
+// The same from a stream: ReadIntrinsicsLine (camera_intrinsics.h), whose messages name `source:line`.
 CameraIntrinsics ReadFakenectCamera(std::istream& in, const std::string& source);
 
 // One entry of INDEX.txt.

@@ -71,21 +71,7 @@ void TumLogOptions::Validate() const {
 }
 
 CameraIntrinsics ReadTumIntrinsics(std::istream& in, const std::string& source) {
-  std::string line;
-  for (int line_no = 1; std::getline(in, line); ++line_no) {
-    const size_t first = line.find_first_not_of(" \t\r");
-    if (first == std::string::npos || line[first] == '#') continue;
-    std::istringstream f(line);
-    CameraIntrinsics k;
-    std::string extra;
-    const std::string where = source + ":" + std::to_string(line_no);
-    if (!(f >> k.width >> k.height >> k.fx >> k.fy >> k.cx >> k.cy) || (f >> extra)) {
-      throw wf::InputError(where + ": expected `width height fx fy cx cy`");
-    }
-    k.Validate((where + ": intrinsics").c_str());
-    return k;
-  }
-  throw wf::InputError(source + ": no `width height fx fy cx cy` line");
+  return ReadIntrinsicsLine(in, source);
 }
 
 std::vector<TumListEntry> ReadTumList(const std::filesystem::path& path) {

@@ -44,8 +44,7 @@ std::vector<TumListEntry> ReadTumList(const std::filesystem::path& path);
 // The same from a stream; messages name `source` (a path, or a name for text held in memory).
 std::vector<TumListEntry> ReadTumList(std::istream& in, const std::string& source);
 
-// intrinsics.txt: the first line that is not blank or a `#` comment is `width height fx fy cx cy`.
-// Throws wf::InputError naming `source:line` for a malformed line or invalid intrinsics.
+// intrinsics.txt: ReadIntrinsicsLine (camera_intrinsics.h), whose messages name `source:line`.
 CameraIntrinsics ReadTumIntrinsics(std::istream& in, const std::string& source);
 
 // associate.py's greedy matching: indices (i into a, j into b) of pairs with |a_i - b_j| < max_dt, best

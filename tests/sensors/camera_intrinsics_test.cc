@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <numbers>
+#include <sstream>
+#include <string>
 
 #include "common/error.h"
 
@@ -55,6 +57,25 @@ TEST(CameraIntrinsics, ValidateNamesTheField) {
   k.fx = -1;
   EXPECT_THROW(k.Validate(), wf::InputError);
   EXPECT_THROW(CameraIntrinsics::FromVerticalFov(640, 480, 0.0), wf::InputError);
+}
+
+// The reader TUM's intrinsics.txt and fakenect's wayfinder_camera.txt share.
+TEST(CameraIntrinsics, ReadIntrinsicsLineTakesTheFirstLineThatIsNotACommentAndNamesSourceLine) {
+  std::istringstream in("# width height fx fy cx cy\r\n  \r\n640 480 517.3 516.5 318.6 255.3\r\nnot read\n");
+  EXPECT_EQ(ReadIntrinsicsLine(in, "k.txt"), (CameraIntrinsics{640, 480, 517.3, 516.5, 318.6, 255.3}));
+  auto error = [](const std::string& text) {
+    std::istringstream in(text);
+    try {
+      ReadIntrinsicsLine(in, "k.txt");
+    } catch (const wf::InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(error("#\n640 480 525 525 319.5\n"), "k.txt:2: expected `width height fx fy cx cy`");
+  EXPECT_EQ(error("640 480 525 525 319.5 239.5 7\n"), "k.txt:1: expected `width height fx fy cx cy`");
+  EXPECT_EQ(error("640 480 525 -1 319.5 239.5\n"), "k.txt:1: intrinsics.fy = -1: must be a finite value > 0");
+  EXPECT_EQ(error("# only a comment\n\n"), "k.txt: no `width height fx fy cx cy` line");
 }
 
 }  // namespace
