@@ -24,6 +24,7 @@ void Check(bool ok, const std::string& field, double value, const std::string& e
 }
 
 double Wrap(double a) { return std::remainder(a, 2 * kPi); }
+double AngleDiffRad(double a, double b) { return std::abs(Wrap(a - b)); }
 double AngleOf(const Eigen::Isometry2d& T) { return std::atan2(T.linear()(1, 0), T.linear()(0, 0)); }
 
 Eigen::Isometry2d Iso(double x, double y, double theta) {
@@ -64,6 +65,9 @@ void PlanLocalizerOptions::Validate() const {
         "must be in [0, pi]");
   Check(min_score >= 0 && min_score <= 1, "min_score", min_score, "must be in [0, 1]");
   Check(max_ambiguity >= 0 && max_ambiguity <= 1, "max_ambiguity", max_ambiguity, "must be in [0, 1]");
+  Check(gate_sd > 0, "gate_sd", gate_sd, "must be positive");
+  Check(max_speed_mps > 0, "max_speed_mps", max_speed_mps, "must be positive");
+  Check(max_turn_rate_rad_s > 0, "max_turn_rate_rad_s", max_turn_rate_rad_s, "must be positive");
   Check(match_floor_sd_m > 0, "match_floor_sd_m", match_floor_sd_m, "must be positive");
   Check(match_floor_sd_rad > 0, "match_floor_sd_rad", match_floor_sd_rad, "must be positive");
   Check(odometry_drift_per_m >= 0, "odometry_drift_per_m", odometry_drift_per_m, "must be >= 0");
@@ -74,6 +78,8 @@ void PlanLocalizerOptions::Validate() const {
   Check(global_below_confidence >= 0 && global_below_confidence <= 1, "global_below_confidence",
         global_below_confidence, "must be in [0, 1]");
   Check(global_interval_s > 0, "global_interval_s", global_interval_s, "must be positive");
+  Check(partial_max_turn_rad >= 0 && partial_max_turn_rad <= kPi, "partial_max_turn_rad", partial_max_turn_rad,
+        "must be in [0, pi]");
   Check(global_max_ambiguity >= 0 && global_max_ambiguity <= 1, "global_max_ambiguity", global_max_ambiguity,
         "must be in [0, 1]");
   grid.Validate();
@@ -135,12 +141,12 @@ Eigen::Isometry2d PlanLocalizer::BodyOnPlane(const Eigen::Isometry3d& T_vo_camer
 }
 
 std::vector<Eigen::Vector2d> PlanLocalizer::WallPoints(const sensors::RgbdFrame& frame,
-                                                       const Eigen::Isometry3d& T_vo_camera) const {
+                                                       const Eigen::Isometry3d& T_vo_camera, int stride) const {
   std::vector<Eigen::Vector2d> out;
   if (frame.depth_m.empty() || frame.depth_m.type() != CV_32FC1) return out;
   const double cam_h = T_body_camera_.translation().z();
   const double cam_z = T_vo_camera.translation().z();
-  const int s = options_.pixel_stride;
+  const int s = stride;
   const double r2max = options_.max_range_m * options_.max_range_m;
   for (int v = s / 2; v < frame.depth_m.rows; v += s) {
     const float* row = frame.depth_m.ptr<float>(v);
@@ -183,6 +189,8 @@ PoseEstimate PlanLocalizer::Update(const sensors::RgbdFrame& frame) {
     const Eigen::Isometry2d step = last_vo_body_.inverse() * vo_body;
     const double dist = step.translation().norm();
     const double turn = std::abs(AngleOf(step));
+    const double dt = std::max(t_s - last_t_s_, 1e-3);
+    if (dist > options_.max_speed_mps * dt || turn > options_.max_turn_rate_rad_s * dt) history_.clear();
     double grow = options_.odometry_drift_per_m * dist;
     if (!e.valid) grow += options_.lost_growth_mps * std::max(0.0, t_s - last_t_s_);
     const double sd = std::sqrt(std::max(0.0, 0.5 * P_.trace()));
@@ -198,7 +206,7 @@ PoseEstimate PlanLocalizer::Update(const sensors::RgbdFrame& frame) {
     history_.clear();  // the odometry's poses across a loss are not one frame
   } else {
     if (t_s - last_keyframe_s_ >= options_.keyframe_interval_s - 1e-9) {
-      history_.push_back({WallPoints(frame, T_vo_camera)});
+      history_.push_back({WallPoints(frame, T_vo_camera, options_.pixel_stride)});
       if (static_cast<int>(history_.size()) > options_.history_frames) history_.erase(history_.begin());
       last_keyframe_s_ = t_s;
     }
@@ -210,7 +218,8 @@ PoseEstimate PlanLocalizer::Update(const sensors::RgbdFrame& frame) {
     }
   }
   if (confidence() < options_.global_below_confidence && t_s - last_global_s_ >= options_.global_interval_s - 1e-9) {
-    RunMatch(t_s, vo_body, WallPoints(frame, T_vo_camera), true);
+    // One frame: its pixels at a quarter of the stride (a history's worth of points).
+    RunMatch(t_s, vo_body, WallPoints(frame, T_vo_camera, std::max(1, options_.pixel_stride / 4)), true);
     last_global_s_ = t_s;
   }
 
@@ -250,21 +259,63 @@ void PlanLocalizer::RunMatch(double t_s, const Eigen::Isometry2d& vo_body,
       w.angular_rad = std::clamp(3 * std::sqrt(var_rad_), w.angular_rad, std::max(w.angular_rad, kPi / 2));
       m = matcher_.Match(scan, prior, w, options_.min_score, 2);
     }
+    // The match against the pose: Mahalanobis distance of the position over P + R (R floored).
+    auto Consistent = [&](const PlanMatch& mm) {
+      const Eigen::Isometry2d z = T_world_planm_ * Iso(mm.pose.x_m, mm.pose.y_m, mm.pose.theta_rad);
+      const Eigen::Vector2d dz = z.translation() - prior_world.translation();
+      const Eigen::Matrix2d Rw = T_world_planm_.linear();
+      Eigen::Matrix2d S = P_ + Rw * mm.spread.topLeftCorner<2, 2>() * Rw.transpose() +
+                          options_.match_floor_sd_m * options_.match_floor_sd_m * Eigen::Matrix2d::Identity();
+      if (r.partial) {  // only across the ambiguity
+        const Eigen::Vector2d u = (T_world_planm_.linear() * Eigen::Vector2d(mm.modes[1].pose.x_m - mm.modes[0].pose.x_m,
+                                                                              mm.modes[1].pose.y_m - mm.modes[0].pose.y_m)).normalized();
+        S += 1e4 * u * u.transpose();
+      }
+      const double dth = Wrap(mm.pose.theta_rad + AngleOf(T_world_planm_) - AngleOf(prior_world));
+      const double sth = var_rad_ + mm.spread(2, 2) + options_.match_floor_sd_rad * options_.match_floor_sd_rad;
+      return dz.dot(S.inverse() * dz) <= options_.gate_sd * options_.gate_sd &&
+             dth * dth <= options_.gate_sd * options_.gate_sd * sth;
+    };
     r.score = m.score;
     r.runner_up_score = m.runner_up_score;
     r.pose_plan = m.pose;
     const double ratio = m.score > 0 ? m.runner_up_score / m.score : 1.0;
     const double max_amb = global ? options_.global_max_ambiguity : options_.max_ambiguity;
+    // Ambiguous along one direction only: the runner-up is the best shifted (a corridor whose walls
+    // look the same a metre on), at the same heading. Then the match still fixes the heading and
+    // the position across that direction.
+    Eigen::Vector2d along = Eigen::Vector2d::Zero();
+    if (m.found && m.score >= options_.min_score && ratio > max_amb && !global && m.modes.size() >= 2 &&
+        AngleDiffRad(m.modes[1].pose.theta_rad, m.modes[0].pose.theta_rad) <= options_.partial_max_turn_rad) {
+      along = T_world_planm_.linear() * Eigen::Vector2d(m.modes[1].pose.x_m - m.modes[0].pose.x_m,
+                                                        m.modes[1].pose.y_m - m.modes[0].pose.y_m);
+      r.partial = along.norm() > 0;
+    }
     if (!m.found || m.score < options_.min_score) {
       r.reason = "low score";
-    } else if (ratio > max_amb) {
+      // Nothing in the window fits: the pose may be off by more than it believes.
+      if (!global) {
+        P_ *= 1.5;
+        var_rad_ = std::min(1.5 * var_rad_, kPi * kPi);
+      }
+    } else if (ratio > max_amb && !r.partial) {
       r.reason = "ambiguous";
+    } else if (!global && !Consistent(m)) {
+      r.reason = "disagrees with the odometry";
+      P_ *= 2;
+      var_rad_ = std::min(2 * var_rad_, kPi * kPi);
+      r.partial = false;
     } else {
-      r.accepted = true;
+      r.accepted = !r.partial;
+      if (r.partial) r.reason = "ambiguous along the walls: heading and cross position only";
       const Eigen::Isometry2d meas = T_world_planm_ * Iso(m.pose.x_m, m.pose.y_m, m.pose.theta_rad);
       const Eigen::Matrix2d Rw = T_world_planm_.linear();
-      const Eigen::Matrix2d R = Rw * m.spread.topLeftCorner<2, 2>() * Rw.transpose() +
-                                options_.match_floor_sd_m * options_.match_floor_sd_m * Eigen::Matrix2d::Identity();
+      Eigen::Matrix2d R = Rw * m.spread.topLeftCorner<2, 2>() * Rw.transpose() +
+                          options_.match_floor_sd_m * options_.match_floor_sd_m * Eigen::Matrix2d::Identity();
+      if (r.partial) {  // says nothing along the ambiguity
+        const Eigen::Vector2d u = along.normalized();
+        R += 1e4 * u * u.transpose();
+      }
       const double Rr = m.spread(2, 2) + options_.match_floor_sd_rad * options_.match_floor_sd_rad;
       Eigen::Matrix2d K = P_ * (P_ + R).inverse();
       double kr = var_rad_ / (var_rad_ + Rr);
@@ -291,17 +342,18 @@ void PlanLocalizer::RunMatch(double t_s, const Eigen::Isometry2d& vo_body,
   if (r.tried) {
     (global ? stats_.global_matches : stats_.matches)++;
     if (r.accepted) (global ? stats_.global_accepted : stats_.accepted)++;
+    if (r.partial) stats_.partial++;
     (global ? stats_.global_ms_total : stats_.match_ms_total) += r.ms;
   }
   if (log_) {
     char b[320];
     std::snprintf(b, sizeof(b),
                   "%s: %d pts, score %.3f runner-up %.3f, %s%s, moved %.2f m %.1f deg, sd %.2f m %.1f deg, "
-                  "confidence %.2f, %.2f ms (%ld of %ld tracking matches accepted, %.2f ms mean)",
+                  "confidence %.2f, %.2f ms (%ld of %ld tracking matches accepted, %ld partly, %.2f ms mean)",
                   global ? "global" : "tracking", r.scan_points, r.score, r.runner_up_score,
-                  r.accepted ? "accepted" : "rejected: ", r.reason.c_str(), r.correction_m.norm(),
+                  r.accepted ? "accepted" : r.partial ? "partly: " : "rejected: ", r.reason.c_str(), r.correction_m.norm(),
                   r.correction_rad * 180 / kPi, MaxSd(P_), std::sqrt(var_rad_) * 180 / kPi, confidence(), r.ms,
-                  stats_.accepted, stats_.matches, stats_.matches ? stats_.match_ms_total / stats_.matches : 0.0);
+                  stats_.accepted, stats_.matches, stats_.partial, stats_.matches ? stats_.match_ms_total / stats_.matches : 0.0);
     log_(t_s, "plan_match", b);
   }
   last_match_ = r;

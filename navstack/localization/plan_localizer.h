@@ -21,9 +21,19 @@
 //    window.angular_rad) about the corrected body pose, two modes. The match is accepted when the
 //    best score is at least min_score and not ambiguous (runner-up score / best score at most
 //    max_ambiguity: a corridor whose doors repeat within the window, a symmetric room). An accepted
-//    match moves the pose toward the match by a gain P / (P + R) per axis (P: the pose's variance
-//    since the last fix, R: the match's spread plus a floor), and C is set so that the current VO
-//    pose maps to the new pose. A rejected match leaves the VO pose alone.
+//    match moves the pose toward the match by a Kalman gain P (P + R)^-1 (P: the pose's covariance
+//    since the last fix, R: the match's spread plus a floor; the heading likewise), and C is set so
+//    that the current VO pose maps to the new pose. A rejected match leaves the VO pose alone.
+//    Ambiguous along one direction only (the runner-up is the best shifted, by at least
+//    mode_separation_m, at nearly its heading: the walls of a corridor look the same a metre on),
+//    the match is applied "partly": its covariance is made huge along the shift, so the heading and
+//    the position across the corridor are corrected and the position along it stays the
+//    odometry's (reported as partial, not accepted).
+//    A match farther than gate_sd from the pose in position or heading (the pose's and the match's
+//    covariance together) is not accepted ("disagrees") and doubles the pose's covariances; a
+//    tracking match that finds nothing scoring min_score multiplies them by 1.5: a lasting
+//    disagreement widens the window and the gate until a match is taken. An odometry step faster than max_speed_mps or
+//    max_turn_rate_rad_s (a jump or restart) empties the history, since a scan would smear across it.
 //  - Uncertainty: a position variance (m^2) and a heading variance (rad^2) that grow with the
 //    distance and turn the odometry reports (odometry_drift_per_m, odometry_drift_rad_per_rad) and,
 //    while the odometry is lost, with lost_growth_mps per second (the pose is held then, the walker
@@ -31,7 +41,7 @@
 //    exp(-position_sd / confidence_scale_m) in (0, 1].
 //  - Global match: when the confidence is below global_below_confidence, at most every
 //    global_interval_s, MatchGlobal on the current frame's points alone (the VO poses of the history
-//    are not trusted then), accepted with the same score test and a stricter ambiguity test
+//    are not trusted then; its pixels at a quarter of pixel_stride), accepted with the same score test and a stricter ambiguity test
 //    (global_max_ambiguity); an accepted global match replaces the pose (gain 1).
 // Every threshold is an option in units of the sensor or the plan, none fitted to one plan.
 // Deterministic. Not thread-safe (one Update at a time, as every Localizer).
@@ -61,12 +71,25 @@ struct PlanLocalizerOptions {
   int min_scan_points = 40;     // fewer scan cells: no match, >= 1
   double match_interval_s = 0.5;  // tracking matches this often, (0, 60]
   SearchWindow window{1.5, 0.35};  // about the corrected pose
-  double min_score = 0.5;          // a match scoring less is not accepted, [0, 1]
+  // A match scoring less is not accepted, [0, 1]: the score is the mean wall likelihood of the
+  // scan's cells (exp(-d^2 / 2 sigma^2)), 0.75 is about a wall within sigma of most of them.
+  double min_score = 0.75;
   double max_ambiguity = 0.9;      // runner-up / best above this: ambiguous, not accepted, [0, 1]
+  // An ambiguous tracking match whose runner-up turns by at most this from the best is ambiguous
+  // along one direction only, and corrects the heading and the position across it. [0, pi]
+  double partial_max_turn_rad = 0.06;
+  // A match whose position is farther than this many sd (of the pose's and the match's covariance
+  // together) from the pose disagrees with the odometry: not accepted, and the pose's covariance
+  // is doubled, so that a disagreement that lasts widens the window until it is accepted. > 0
+  double gate_sd = 5.0;
+  // An odometry step faster than this (a jump, a restart on a fresh model) empties the history:
+  // the scan would smear across it. > 0
+  double max_speed_mps = 3.0;
+  double max_turn_rate_rad_s = 4.0;
   double match_floor_sd_m = 0.05;    // added to the match's spread (position sd), > 0
   double match_floor_sd_rad = 0.02;  // ... heading sd, > 0
   double odometry_drift_per_m = 0.03;       // position sd grows by this per metre walked, >= 0
-  double odometry_drift_rad_per_rad = 0.03;  // heading sd per radian turned, >= 0
+  double odometry_drift_rad_per_rad = 0.1;   // heading sd per radian turned, >= 0
   double odometry_drift_rad_per_m = 0.01;    // heading sd per metre walked, >= 0
   double lost_growth_mps = 1.0;     // position sd per second while the odometry is lost, >= 0
   double confidence_scale_m = 1.0;  // confidence = exp(-position sd / this), > 0
@@ -74,7 +97,15 @@ struct PlanLocalizerOptions {
   double global_interval_s = 2.0;        // ... at most this often, > 0
   double global_max_ambiguity = 0.8;     // [0, 1]
   PlanGridOptions grid;
-  PlanMatcherOptions matcher;
+  // The spread neighbourhood is widened (the matcher's default of 3 cells saturates at 0.1 m sd): a
+  // view of one wall face is then weighted as the loose fix it is.
+  PlanMatcherOptions matcher = WideSpread();
+  static PlanMatcherOptions WideSpread() {
+    PlanMatcherOptions o;
+    o.spread_cells = 8;
+    o.spread_steps = 5;
+    return o;
+  }
   // Throws wf::InputError naming the field, e.g. "plan_localizer.history_frames = 0: must be in [1, 100]".
   void Validate() const;
 };
@@ -85,6 +116,7 @@ struct PlanLocalizerMatch {
   bool global = false;
   bool tried = false;     // enough scan points to match
   bool accepted = false;  // score and ambiguity tests passed
+  bool partial = false;   // ambiguous along one direction: heading and cross position applied
   int scan_points = 0;
   double score = 0;
   double runner_up_score = 0;
@@ -92,11 +124,11 @@ struct PlanLocalizerMatch {
   Eigen::Vector2d correction_m = Eigen::Vector2d::Zero();  // how far it moved the pose, world
   double correction_rad = 0;
   double ms = 0;  // wall time of the match (scan building and search)
-  std::string reason;  // why not accepted ("few points", "low score", "ambiguous"), empty when accepted
+  std::string reason;  // why not (fully) accepted: "few points", "low score", "ambiguous", "ambiguous along ..."
 };
 
 struct PlanLocalizerStats {
-  long matches = 0, accepted = 0, global_matches = 0, global_accepted = 0;
+  long matches = 0, accepted = 0, partial = 0, global_matches = 0, global_accepted = 0;
   double match_ms_total = 0, global_ms_total = 0;
 };
 
@@ -129,7 +161,7 @@ class PlanLocalizer : public Localizer {
     std::vector<Eigen::Vector2d> points_vo;  // wall-height points on the plane, VO frame
   };
   std::vector<Eigen::Vector2d> WallPoints(const sensors::RgbdFrame& frame,
-                                          const Eigen::Isometry3d& T_vo_camera) const;
+                                          const Eigen::Isometry3d& T_vo_camera, int stride) const;
   Eigen::Isometry2d BodyOnPlane(const Eigen::Isometry3d& T_vo_camera) const;
   void RunMatch(double t_s, const Eigen::Isometry2d& vo_body, const std::vector<Eigen::Vector2d>& points_vo,
                 bool global);

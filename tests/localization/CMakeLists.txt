@@ -5,3 +5,7 @@ wayfinder_test(NAME localization_test
 wayfinder_test(NAME plan_matcher_test
   SOURCES plan_matcher_test.cc
   LIBS wayfinder::navstack wayfinder::worlds opencv_imgproc)
+# Mode vo+plan (PlanLocalizer) on a generated building with depth cast from its true walls.
+wayfinder_test(NAME plan_localizer_test
+  SOURCES plan_localizer_test.cc
+  LIBS wayfinder::navstack wayfinder::worlds opencv_imgproc)

@@ -1,0 +1,363 @@
+// PlanLocalizer (mode vo+plan): on a generated building, with depth cast from its true walls, an
+// odometry that drifts to 0.5 m and 5 degrees is pulled back onto the plan; after the odometry is
+// lost for 3 s (the pose held, the walker walking on) a wider match finds the walker again; in a
+// corridor that is the same under a half turn a global match is ambiguous and not accepted (the
+// held pose stays); bad options are named.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+
+#include <opencv2/imgproc.hpp>
+
+#include "common/error.h"
+#include "navstack/localization/plan_localizer.h"
+#include "worlds/plan_generator.h"
+
+namespace navstack {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+constexpr double kWallHeightM = 2.5;
+constexpr double kCameraHeightM = 0.8;
+
+double AngleDiff(double a, double b) { return std::abs(std::remainder(a - b, 2 * kPi)); }
+
+Eigen::Isometry2d Iso(double x, double y, double theta) {
+  Eigen::Isometry2d T = Eigen::Isometry2d::Identity();
+  T.linear() = Eigen::Rotation2Dd(theta).toRotationMatrix();
+  T.translation() << x, y;
+  return T;
+}
+double AngleOf(const Eigen::Isometry2d& T) { return std::atan2(T.linear()(1, 0), T.linear()(0, 0)); }
+
+// The waist camera: 0.1 m ahead of the body's centre, 0.8 m up, looking along the body's x.
+Eigen::Isometry3d Mount() {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() << 0, 0, 1, -1, 0, 0, 0, -1, 0;  // camera x = body -y, y = body -z, z = body x
+  T.translation() << 0.1, 0, kCameraHeightM;
+  return T;
+}
+
+Eigen::Isometry3d CameraOf(const Eigen::Isometry2d& body) {
+  Eigen::Isometry3d B = Eigen::Isometry3d::Identity();
+  B.linear().topLeftCorner<2, 2>() = body.linear();
+  B.translation().head<2>() = body.translation();
+  return B * Mount();
+}
+
+// A plan in metres: mask pixel (u, v) is plan (u s, (rows - 1 - v) s); the world is plan metres.
+struct Plan {
+  cv::Mat walls;  // what the camera sees (true walls), nonzero = wall
+  cv::Mat map;    // what the localizer matches against
+  double s = 0.05;
+  Eigen::Affine2d T_world_plan_px() const {
+    Eigen::Affine2d A = Eigen::Affine2d::Identity();
+    A.linear() << s, 0, 0, -s;
+    A.translation() << 0, (walls.rows - 1) * s;
+    return A;
+  }
+  bool WallAt(double x, double y) const {
+    const int u = static_cast<int>(std::lround(x / s));
+    const int v = walls.rows - 1 - static_cast<int>(std::lround(y / s));
+    if (u < 0 || v < 0 || u >= walls.cols || v >= walls.rows) return false;  // nothing beyond the plan
+    return walls.at<uint8_t>(v, u) != 0;
+  }
+};
+
+// Depth of a pinhole camera with a level optical axis in a world of vertical walls kWallHeightM high
+// on a floor: per column the horizontal ray is marched (quarter pixel) to the first wall; per row
+// the reading is that wall, the floor or the ceiling, whichever the ray meets first.
+sensors::RgbdFrame RenderDepth(const Plan& plan, const Eigen::Isometry2d& body, double t_s) {
+  sensors::RgbdFrame f;
+  f.intrinsics = sensors::CameraIntrinsics::FromVerticalFov(160, 120, 45 * kPi / 180);
+  const sensors::CameraIntrinsics& K = f.intrinsics;
+  f.timestamp = std::chrono::nanoseconds(static_cast<int64_t>(std::llround(t_s * 1e9)));
+  f.depth_m = cv::Mat(K.height, K.width, CV_32FC1, cv::Scalar(0));
+  const Eigen::Isometry3d T = CameraOf(body);
+  const Eigen::Vector2d c = T.translation().head<2>();
+  const Eigen::Vector2d fwd = T.linear().col(2).head<2>().normalized();
+  const Eigen::Vector2d right = T.linear().col(0).head<2>().normalized();
+  for (int u = 0; u < K.width; ++u) {
+    const double a = (u - K.cx) / K.fx;
+    const Eigen::Vector2d d = (fwd + a * right).normalized();
+    double r = 0;
+    const double step = plan.s / 4;
+    while (r < 8.0 && !plan.WallAt(c.x() + r * d.x(), c.y() + r * d.y())) r += step;
+    if (r >= 8.0) continue;
+    const double z_wall = r / std::sqrt(1 + a * a);
+    for (int v = 0; v < K.height; ++v) {
+      const double b = (v - K.cy) / K.fy;  // down
+      const double h = kCameraHeightM - z_wall * b;
+      double z = z_wall;
+      if (h < 0) z = kCameraHeightM / b;
+      if (h > kWallHeightM) z = (kWallHeightM - kCameraHeightM) / -b;
+      f.depth_m.at<float>(v, u) = static_cast<float>(z);
+    }
+  }
+  return f;
+}
+
+// The odometry as a script: the camera pose per frame, or lost (the last good pose, valid = false).
+class ScriptedVo : public Localizer {
+ public:
+  ScriptedVo() = default;
+  explicit ScriptedVo(const Eigen::Isometry3d& held) : held_(held) {}
+  void Next(const Eigen::Isometry3d& T, bool valid) { T_ = T; valid_ = valid; }
+  PoseEstimate Update(const sensors::RgbdFrame& frame) override {
+    if (valid_) held_ = T_;
+    PoseEstimate e;
+    e.time = frame.timestamp;
+    e.T_world_camera = held_;
+    e.position_m = held_.translation().head<2>();
+    e.valid = valid_;
+    return e;
+  }
+  std::string mode() const override { return "scripted"; }
+
+ private:
+  Eigen::Isometry3d T_ = Eigen::Isometry3d::Identity(), held_ = Eigen::Isometry3d::Identity();
+  bool valid_ = true;
+};
+
+Eigen::Isometry2d BodyOf(const PoseEstimate& e) {
+  const Eigen::Isometry3d B = e.T_world_camera * Mount().inverse();
+  const Eigen::Vector3d x = B.linear().col(0);
+  return Iso(B.translation().x(), B.translation().y(), std::atan2(x.y(), x.x()));
+}
+
+void FillQuad(cv::Mat* m, const Eigen::Vector2d& p0, const Eigen::Vector2d& p1, double thickness) {
+  const Eigen::Vector2d d = (p1 - p0).normalized();
+  const Eigen::Vector2d h = Eigen::Vector2d(-d.y(), d.x()) * (0.5 * thickness);
+  std::vector<cv::Point> quad;
+  for (const Eigen::Vector2d& p : {Eigen::Vector2d(p0 + h), Eigen::Vector2d(p1 + h), Eigen::Vector2d(p1 - h),
+                                   Eigen::Vector2d(p0 - h)}) {
+    quad.emplace_back(static_cast<int>(std::lround(p.x())), static_cast<int>(std::lround(p.y())));
+  }
+  cv::fillConvexPoly(*m, quad, cv::Scalar(255));
+}
+
+// A generated L-shaped building: the camera sees its true walls, the localizer matches against its
+// drawn image's dark ink (walls, door leaves and arcs, room numbers: no parser here).
+struct Building {
+  Plan plan;
+  std::vector<Eigen::Vector2d> route_m;  // corridor centre line, plan metres
+};
+
+Building MakeBuilding() {
+  worlds::PlanGeneratorOptions go;
+  go.seed = 3;
+  go.layout = "L";
+  go.rooms = 10;
+  const worlds::GeneratedPlan g = worlds::GeneratePlan(go);
+  Building b;
+  b.plan.s = g.truth.scale_m_per_px;
+  b.plan.walls = cv::Mat(g.clean.size(), CV_8UC1, cv::Scalar(0));
+  for (const worlds::WallSegment& w : g.truth.walls) FillQuad(&b.plan.walls, w.p0_px, w.p1_px, w.thickness_px);
+  b.plan.map = WallMaskFromPlan(g.clean, {});
+  // The route: the graph path from node 0 to the node farthest from it (hops along the edges).
+  const auto& nodes = g.truth.graph_nodes;
+  std::vector<double> dist(nodes.size(), 1e18);
+  std::vector<int> prev(nodes.size(), -1);
+  dist[0] = 0;
+  for (size_t it = 0; it < nodes.size(); ++it) {
+    for (const worlds::GraphEdge& e : g.truth.graph_edges) {
+      for (auto [a, c] : {std::pair{e.a, e.b}, std::pair{e.b, e.a}}) {
+        if (dist[a] + e.length_px < dist[c]) { dist[c] = dist[a] + e.length_px; prev[c] = a; }
+      }
+    }
+  }
+  int far = 0;
+  for (size_t i = 0; i < nodes.size(); ++i) {
+    if (dist[i] < 1e17 && dist[i] > dist[far]) far = static_cast<int>(i);
+  }
+  for (int n = far; n >= 0; n = prev[n]) b.route_m.insert(b.route_m.begin(), g.truth.PixelToWorld(nodes[n].px));
+  return b;
+}
+
+// Body poses every `step_m` along a polyline, heading along each segment, stopping 2 m short of
+// its end (the route ends at a dead end: a walker does not walk into the end wall, where the view
+// is one wall face a few cells wide).
+std::vector<Eigen::Isometry2d> Walk(const std::vector<Eigen::Vector2d>& line, double step_m) {
+  std::vector<Eigen::Isometry2d> out;
+  for (size_t i = 0; i + 1 < line.size(); ++i) {
+    const Eigen::Vector2d d = line[i + 1] - line[i];
+    const double len = d.norm();
+    if (len < 1e-6) continue;
+    const double th = std::atan2(d.y(), d.x());
+    for (double s = 0; s < len; s += step_m) {
+      const Eigen::Vector2d p = line[i] + d * (s / len);
+      out.push_back(Iso(p.x(), p.y(), th));
+    }
+  }
+  out.resize(out.size() - std::min(out.size(), static_cast<size_t>(std::lround(2.0 / step_m))));
+  return out;
+}
+
+struct RunResult {
+  double mean_err_m = 0, final_err_m = 0, final_err_rad = 0, max_err_after_m = 0;
+  double vo_final_err_m = 0, vo_final_err_rad = 0;
+  long matches = 0, accepted = 0;
+  double final_confidence = 0;
+};
+
+TEST(PlanLocalizer, PullsADriftingOdometryBackOntoTheGeneratedPlan) {
+  const Building b = MakeBuilding();
+  const std::vector<Eigen::Isometry2d> walk = Walk(b.route_m, 0.05);  // 0.5 m/s at 10 Hz
+  ASSERT_GT(walk.size(), 200u) << "route of " << walk.size() * 0.05 << " m";
+  auto vo = std::make_unique<ScriptedVo>();
+  ScriptedVo* script = vo.get();
+  PlanLocalizer loc(std::move(vo), Mount(), b.plan.map, b.plan.s, b.plan.T_world_plan_px());
+  // The odometry's error grows linearly with the frame to 0.5 m (diagonally, on world axes, so that
+  // it does not jump at the corners) and 5 degrees.
+  RunResult r;
+  for (size_t k = 0; k < walk.size(); ++k) {
+    const double f = static_cast<double>(k) / (walk.size() - 1);
+    const Eigen::Isometry2d vo_body =
+        Iso(0.5 * f * std::sqrt(0.5), 0.5 * f * std::sqrt(0.5), 0) * walk[k] * Iso(0, 0, 5 * kPi / 180 * f);
+    script->Next(CameraOf(vo_body), true);
+    const Eigen::Isometry2d est = BodyOf(loc.Update(RenderDepth(b.plan, walk[k], 0.1 * k)));
+    const double err = (est.translation() - walk[k].translation()).norm();
+    r.mean_err_m += err / walk.size();
+    r.final_err_m = err;
+    r.final_err_rad = AngleDiff(AngleOf(est), AngleOf(walk[k]));
+    r.vo_final_err_m = (vo_body.translation() - walk[k].translation()).norm();
+    r.vo_final_err_rad = AngleDiff(AngleOf(vo_body), AngleOf(walk[k]));
+    if (k > walk.size() / 4) r.max_err_after_m = std::max(r.max_err_after_m, err);
+  }
+  r.matches = loc.stats().matches;
+  r.accepted = loc.stats().accepted;
+  r.final_confidence = loc.confidence();
+  std::printf(
+      "%.1f m walked: error mean %.3f m, max after the first quarter %.3f m, final %.3f m %.2f deg (odometry "
+      "%.3f m %.2f deg); %ld of %ld matches accepted, %ld partly; confidence %.2f\n",
+      walk.size() * 0.05, r.mean_err_m, r.max_err_after_m, r.final_err_m, r.final_err_rad * 180 / kPi,
+      r.vo_final_err_m, r.vo_final_err_rad * 180 / kPi, r.accepted, r.matches, loc.stats().partial,
+      r.final_confidence);
+  EXPECT_NEAR(r.vo_final_err_m, 0.5, 1e-6);
+  // The bound: the drawn ink lies up to about a pixel and a half (the wall's drawn thickness) off the
+  // true wall faces the depth sees, the matcher's cells are 5 cm, and between two matches (0.25 m
+  // walked) the odometry adds under 1 cm: three cells of position and 2 degrees (the scan's
+  // angular step at 5 m is 0.6 degrees; along a corridor only partial fixes come), under a third
+  // of what the odometry alone is off.
+  EXPECT_LT(r.final_err_m, 0.15);
+  EXPECT_LT(r.final_err_rad, 2 * kPi / 180);
+  EXPECT_LT(r.max_err_after_m, 0.2);
+  EXPECT_GT(r.accepted + loc.stats().partial, r.matches / 2);
+  EXPECT_GT(r.final_confidence, 0.8);
+}
+
+TEST(PlanLocalizer, AfterThreeSecondsLostItFindsTheWalkerAgain) {
+  const Building b = MakeBuilding();
+  const std::vector<Eigen::Isometry2d> walk = Walk(b.route_m, 0.05);
+  ASSERT_GT(walk.size(), 200u);
+  auto vo = std::make_unique<ScriptedVo>();
+  ScriptedVo* script = vo.get();
+  PlanLocalizer loc(std::move(vo), Mount(), b.plan.map, b.plan.s, b.plan.T_world_plan_px());
+  // Lost for frames [60, 90): the pose is held; the odometry then restarts from the held pose, so
+  // from there on it is off by the 1.5 m walked blind.
+  const size_t lost0 = 60, lost1 = 90;
+  Eigen::Isometry2d offset = Eigen::Isometry2d::Identity();
+  double min_conf = 1, err_lost_end = 0;
+  for (size_t k = 0; k < walk.size(); ++k) {
+    const bool lost = k >= lost0 && k < lost1;
+    if (k == lost1) offset = walk[lost0 - 1] * walk[lost1].inverse();
+    script->Next(CameraOf(offset * walk[k]), !lost);
+    const Eigen::Isometry2d est = BodyOf(loc.Update(RenderDepth(b.plan, walk[k], 0.1 * k)));
+    min_conf = std::min(min_conf, loc.confidence());
+    if (k == lost1) err_lost_end = (est.translation() - walk[k].translation()).norm();
+    if (k + 1 == walk.size()) {
+      const double err = (est.translation() - walk[k].translation()).norm();
+      std::printf("held %.2f m off when the odometry came back; final error %.3f m %.2f deg; confidence min %.2f "
+                  "final %.2f; global matches %ld (%ld accepted)\n",
+                  err_lost_end, err, AngleDiff(AngleOf(est), AngleOf(walk[k])) * 180 / kPi, min_conf,
+                  loc.confidence(), loc.stats().global_matches, loc.stats().global_accepted);
+      EXPECT_LT(err, 0.15);
+      EXPECT_LT(AngleDiff(AngleOf(est), AngleOf(walk[k])), 2 * kPi / 180);
+    }
+  }
+  EXPECT_GT(err_lost_end, 1.0);  // the held pose was really off
+  EXPECT_LT(min_conf, 0.2);      // the loss showed in the confidence ...
+  EXPECT_GT(loc.confidence(), 0.8);  // ... and it came back
+}
+
+// 20 m x 2 m, closed at both ends, doors at x 4.5-5.5 and 15.45-16.45 on both sides: the same
+// under a half turn about its centre (the matcher test's corridor).
+Plan Corridor() {
+  Plan p;
+  p.walls = cv::Mat(60, 420, CV_8UC1, cv::Scalar(0));
+  auto wall = [&](double x0, double y0, double x1, double y1) {
+    const int H = p.walls.rows;
+    cv::rectangle(p.walls, cv::Point(static_cast<int>(std::lround(x0 / p.s)), H - 1 - static_cast<int>(std::lround(y0 / p.s))),
+                  cv::Point(static_cast<int>(std::lround(x1 / p.s)), H - 1 - static_cast<int>(std::lround(y1 / p.s))),
+                  cv::Scalar(255), cv::FILLED);
+  };
+  const double t = 0.1, y0 = 0.5, y1 = 2.45;
+  for (double y : {y0, y1 - t}) {
+    wall(0.5, y, 4.5, y + t);
+    wall(5.5, y, 15.45, y + t);
+    wall(16.45, y, 20.45, y + t);
+  }
+  wall(0.5, y0, 0.5 + t, y1);
+  wall(20.45 - t, y0, 20.45, y1);
+  p.map = p.walls.clone();
+  return p;
+}
+
+// Standing at x = 3 facing the near doors while the odometry is lost: the confidence falls and the
+// global match runs on the current frame.
+PlanLocalizerMatch LostInCorridor(const Plan& plan, Eigen::Isometry2d* held, Eigen::Isometry2d* est,
+                                  double* confidence) {
+  const Eigen::Isometry2d truth = Iso(3.0, 1.475, 0.0);
+  *held = Iso(2.6, 1.3, 0.1);  // where the odometry was when it lost its track
+  auto vo = std::make_unique<ScriptedVo>(CameraOf(*held));
+  ScriptedVo* script = vo.get();
+  PlanLocalizer loc(std::move(vo), Mount(), plan.map, plan.s, plan.T_world_plan_px());
+  PlanLocalizerMatch global;
+  for (int k = 0; k < 60; ++k) {
+    script->Next(CameraOf(*held), false);
+    *est = BodyOf(loc.Update(RenderDepth(plan, truth, 0.1 * k)));
+    if (loc.last_match().global) global = loc.last_match();
+  }
+  *confidence = loc.confidence();
+  EXPECT_GE(loc.stats().global_matches, 1);
+  return global;
+}
+
+TEST(PlanLocalizer, AnAmbiguousGlobalMatchInASymmetricCorridorIsNotAccepted) {
+  Eigen::Isometry2d held, est;
+  double confidence = 0;
+  const PlanLocalizerMatch m = LostInCorridor(Corridor(), &held, &est, &confidence);
+  std::printf("symmetric: best (%.2f, %.2f) %.1f deg, score %.3f runner-up %.3f, %s %s\n", m.pose_plan.x_m,
+              m.pose_plan.y_m, m.pose_plan.theta_rad * 180 / kPi, m.score, m.runner_up_score,
+              m.accepted ? "accepted" : "rejected:", m.reason.c_str());
+  ASSERT_TRUE(m.tried);
+  EXPECT_FALSE(m.accepted);
+  EXPECT_EQ(m.reason, "ambiguous");
+  EXPECT_GT(m.runner_up_score, 0.8 * m.score);
+  // The pose is held, the confidence stays low.
+  EXPECT_LT((est.translation() - held.translation()).norm(), 1e-6);
+  EXPECT_LT(confidence, 0.2);
+
+}
+
+TEST(PlanLocalizer, BadOptionsAndRegistrationAreNamed) {
+  const Plan p = Corridor();
+  PlanLocalizerOptions o;
+  o.history_frames = 0;
+  try {
+    PlanLocalizer(std::make_unique<ScriptedVo>(), Mount(), p.map, p.s, p.T_world_plan_px(), o);
+    ADD_FAILURE() << "no throw";
+  } catch (const wf::InputError& e) {
+    EXPECT_STREQ(e.what(), "plan_localizer.history_frames = 0: must be in [1, 100]");
+  }
+  Eigen::Affine2d scaled = p.T_world_plan_px();
+  scaled.linear() *= 2;  // not the plan's scale
+  EXPECT_THROW(PlanLocalizer(std::make_unique<ScriptedVo>(), Mount(), p.map, p.s, scaled), wf::InputError);
+  EXPECT_THROW(WallMaskFromPlan(cv::Mat(), {}), wf::InputError);
+}
+
+}  // namespace
+}  // namespace navstack
