@@ -12,6 +12,7 @@
 #include "sensors/record.h"
 #include "common/atomic_file.h"
 #include "common/error.h"
+#include "common/num.h"
 #include "sensors/depth_io.h"
 
 namespace sensors {
@@ -40,16 +41,24 @@ double ReadDepthScaleTxt(const std::filesystem::path& path) {
     std::istringstream f(line);
     double units = 0;
     std::string extra;
-    if (!(f >> units) || (f >> extra) || !(units > 0 && units <= 1e6)) {
-      throw wf::InputError(path.string() + ":" + std::to_string(line_no) +
-                           ": expected one number, depth units per metre in (0, 1e6]");
+    const std::string where = path.string() + ":" + std::to_string(line_no);
+    if (!(f >> units) || (f >> extra)) {
+      throw wf::InputError(where + ": expected one number, depth units per metre");
     }
-    return units;
+    return CheckDepthUnitsPerM(units, where + ": depth_units_per_m");
   }
   throw wf::InputError(path.string() + ": no depth units per metre line");
 }
 
 }  // namespace
+
+double CheckDepthUnitsPerM(double units_per_m, const std::string& name) {
+  if (!(units_per_m > 0 && units_per_m <= kMaxDepthUnitsPerM)) {
+    throw wf::InputError(name + " = " + wf::Num(units_per_m) + ": must be in (0, " + wf::Num(kMaxDepthUnitsPerM) +
+                         "] depth units per metre (1000 for millimetres)");
+  }
+  return units_per_m;
+}
 
 void TumLogOptions::Validate() const {
   if (!(max_association_dt_s > 0 && max_association_dt_s <= 1)) {
@@ -64,10 +73,7 @@ void TumLogOptions::Validate() const {
     throw wf::InputError("tum.max_frames = " + std::to_string(max_frames) + ": must be >= 0");
   }
   if (intrinsics) intrinsics->Validate("tum.intrinsics");
-  if (depth_units_per_m && !(*depth_units_per_m > 0 && *depth_units_per_m <= 1e6)) {
-    throw wf::InputError("tum.depth_units_per_m = " + std::to_string(*depth_units_per_m) +
-                         ": must be in (0, 1e6]");
-  }
+  if (depth_units_per_m) CheckDepthUnitsPerM(*depth_units_per_m, "tum.depth_units_per_m");
 }
 
 CameraIntrinsics ReadTumIntrinsics(std::istream& in, const std::string& source) {

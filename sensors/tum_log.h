@@ -21,11 +21,18 @@
 
 namespace sensors {
 
+// Depth PNG units per metre that a log (depth_scale.txt), TumLogOptions or a command-line flag may
+// declare: (0, kMaxDepthUnitsPerM]; 1e6 is a micrometre unit, finer than any depth sensor resolves.
+inline constexpr double kMaxDepthUnitsPerM = 1e6;
+// Returns `units_per_m` when it is in that range; else throws wf::InputError
+// "<name> = <value>: must be in (0, 1e+06] depth units per metre (1000 for millimetres)".
+double CheckDepthUnitsPerM(double units_per_m, const std::string& name);
+
 struct TumLogOptions {
   // Intrinsics of the frames; when unset, intrinsics.txt in the log, else TUM's default for registered
   // depth (525, 525, 319.5, 239.5 at 640x480).
   std::optional<CameraIntrinsics> intrinsics;
-  // Depth PNG units per metre; when unset, depth_scale.txt in the log, else TUM's 5000. (0, 1e6].
+  // Depth PNG units per metre; when unset, depth_scale.txt in the log, else TUM's 5000. CheckDepthUnitsPerM.
   std::optional<double> depth_units_per_m;
   double max_association_dt_s = 0.02;   // (0, 1]
   double max_groundtruth_gap_s = 0.05;  // (0, 10]: longer gaps give no pose

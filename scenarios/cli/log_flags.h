@@ -7,6 +7,7 @@
 #include <string>
 
 #include "scenarios/sensor_sources.h"
+#include "sensors/tum_log.h"
 
 namespace wfcli {
 
@@ -22,7 +23,9 @@ class LogFlags {
   }
   // Checks the flags that were given (wf::InputError naming the flag) and sets them on `so`.
   void Apply(scenarios::SourceSpecOptions& so) const {
-    if (depth_scale_opt_ && depth_scale_opt_->count() > 0) so.depth_units_per_m = scenarios::CheckDepthScaleFlag(depth_scale_);
+    if (depth_scale_opt_ && depth_scale_opt_->count() > 0) {
+      so.depth_units_per_m = sensors::CheckDepthUnitsPerM(depth_scale_, "--depth-scale");
+    }
     if (!intrinsics_.empty()) so.intrinsics = scenarios::ParseIntrinsicsFlag(intrinsics_);
   }
 

@@ -214,6 +214,28 @@ TEST_F(TumBadInput, MalformedTimestamp) {
 
 // Found by fuzz/tum: an invalid value in intrinsics.txt was reported as "intrinsics.txt.fx = 0", with
 // no line and the file name run into the field's.
+// One range for depth units per metre, whoever declares them: depth_scale.txt, TumLogOptions, a flag.
+TEST_F(TumBadInput, DepthScaleOutOfRangeNamesTheFileLineOrField) {
+  const std::string path = (dir_ / "depth_scale.txt").string();
+  WriteText(dir_ / "depth_scale.txt", "# depth units per metre\n1000001\n");
+  ExpectError({path + ":2: depth_units_per_m = 1000001: must be in (0, 1e+06] depth units per metre"});
+  WriteText(dir_ / "depth_scale.txt", "1000 mm\n");
+  ExpectError({path + ":1: expected one number, depth units per metre"});
+  WriteText(dir_ / "depth_scale.txt", "1e6\n");
+  EXPECT_EQ(TumSource(dir_).depth_units_per_m(), 1e6);
+  TumLogOptions o;
+  o.depth_units_per_m = 0;
+  try {
+    o.Validate();
+    FAIL();
+  } catch (const wf::InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "tum.depth_units_per_m = 0: must be in (0, 1e+06] depth units per metre (1000 for millimetres)");
+  }
+  EXPECT_EQ(CheckDepthUnitsPerM(kMaxDepthUnitsPerM, "--depth-scale"), 1e6);
+  EXPECT_THROW(CheckDepthUnitsPerM(-5000, "--depth-scale"), wf::InputError);
+}
+
 TEST_F(TumBadInput, InvalidIntrinsicsNameTheFileLineAndField) {
   WriteText(dir_ / "intrinsics.txt", "# width height fx fy cx cy\n640 480 0 525 319.5 239.5\n");
   const std::string path = (dir_ / "intrinsics.txt").string();
