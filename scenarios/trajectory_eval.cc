@@ -8,6 +8,7 @@
 #include <Eigen/SVD>
 
 #include "common/error.h"
+#include "common/num.h"
 #include "sensors/tum_log.h"
 
 namespace scenarios {
@@ -32,18 +33,19 @@ double AbsSeconds(sensors::Timestamp a, sensors::Timestamp b) {
 
 }  // namespace
 
-void TrajectoryEvalOptions::Validate() const {
-  if (!(max_dt_s > 0 && max_dt_s <= 1)) {
-    throw wf::InputError("eval.max_dt_s = " + std::to_string(max_dt_s) + ": must be in (0, 1]");
-  }
-  if (!(delta_s > 0 && delta_s <= kMaxDeltaS)) {
-    throw wf::InputError("eval.delta_s = " + std::to_string(delta_s) + ": must be in (0, " +
-                         std::to_string(static_cast<int>(kMaxDeltaS)) + "] s");
-  }
-  if (!(rpe_max_dt_s > 0 && rpe_max_dt_s <= 1)) {
-    throw wf::InputError("eval.rpe_max_dt_s = " + std::to_string(rpe_max_dt_s) +
-                         ": must be in (0, 1]");
-  }
+void TrajectoryEvalOptions::Validate(const FieldNames& names) const {
+  // Each value in (0, hi] seconds.
+  auto check = [&](const char* field, double value, double hi) {
+    if (value > 0 && value <= hi) return;
+    const std::string option = std::string("eval.") + field;
+    const auto flag = names.find(field);
+    throw wf::InputError((flag != names.end() ? flag->second : option) + " = " + wf::Num(value) +
+                         ": must be in (0, " + wf::Num(hi) + "] seconds" +
+                         (flag != names.end() ? " (" + option + ")" : ""));
+  };
+  check("max_dt_s", max_dt_s, 1);
+  check("delta_s", delta_s, kMaxDeltaS);
+  check("rpe_max_dt_s", rpe_max_dt_s, 1);
 }
 
 ErrorStats ComputeStats(std::vector<double> values) {

@@ -15,6 +15,9 @@
 // by default) keeps every pair of a 30 Hz log whose partner exists (the closest stamp is within 1/60 s).
 #pragma once
 
+#include <map>
+#include <string>
+
 #include <Eigen/Geometry>
 
 #include "sensors/trajectory.h"
@@ -27,7 +30,12 @@ struct TrajectoryEvalOptions {
   double max_dt_s = 0.02;      // ATE association and RPE delta tolerance, (0, 1]
   double delta_s = 1.0;        // RPE time delta, (0, kMaxDeltaS]
   double rpe_max_dt_s = 0.01;  // (0, 1]
-  void Validate() const;       // throws wf::InputError naming the field
+  // Throws wf::InputError naming the field, e.g. `eval.delta_s = 0: must be in (0, 86400] seconds`. A
+  // field that `names` maps (e.g. "delta_s" -> "--delta") is named so instead, the field after it: a
+  // command that sets the field from a flag reports `--delta = 0: must be in (0, 86400] seconds
+  // (eval.delta_s)`.
+  using FieldNames = std::map<std::string, std::string>;
+  void Validate(const FieldNames& names = {}) const;
 };
 
 struct ErrorStats {

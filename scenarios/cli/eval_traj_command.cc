@@ -2,7 +2,6 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
-#include <sstream>
 
 #include <nlohmann/json.hpp>
 
@@ -13,12 +12,6 @@
 
 namespace wfcli {
 namespace {
-
-std::string Num(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
 
 nlohmann::json StatsJson(const scenarios::ErrorStats& s) {
   return {{"count", s.count}, {"rmse", s.rmse}, {"mean", s.mean}, {"median", s.median},
@@ -41,15 +34,7 @@ class EvalTrajCommand : public Command {
   }
 
   int Run() override {
-    // The flags by their own names first; then the options' own check.
-    if (!(options_.delta_s > 0 && options_.delta_s <= scenarios::kMaxDeltaS)) {
-      throw wf::InputError("--delta = " + Num(options_.delta_s) + ": must be in (0, " + Num(scenarios::kMaxDeltaS) +
-                           "] seconds (the RPE time delta, eval.delta_s)");
-    }
-    if (!(options_.max_dt_s > 0 && options_.max_dt_s <= 1)) {
-      throw wf::InputError("--max-dt = " + Num(options_.max_dt_s) + ": must be in (0, 1] seconds");
-    }
-    options_.Validate();
+    options_.Validate({{"delta_s", "--delta"}, {"max_dt_s", "--max-dt"}});
     const sensors::Trajectory gt = sensors::ReadTumTrajectory(gt_);
     const sensors::Trajectory est = sensors::ReadTumTrajectory(est_);
     const scenarios::TrajectoryEvalResult r = scenarios::EvaluateTrajectory(gt, est, options_);

@@ -105,6 +105,30 @@ TEST(TrajectoryEval, RpePairsOnlyPosesDeltaApart) {
   EXPECT_THROW(EvaluateTrajectory(gt, gt, o), wf::InputError);
 }
 
+// One range per field; a command names its flag instead of the field (wayfinder eval traj --delta).
+TEST(TrajectoryEval, ValidateNamesTheFieldOrTheFlagThatSetIt) {
+  auto message = [](const TrajectoryEvalOptions& o, const TrajectoryEvalOptions::FieldNames& names) {
+    try {
+      o.Validate(names);
+    } catch (const wf::InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  TrajectoryEvalOptions o;
+  EXPECT_EQ(message(o, {}), "no error");
+  o.delta_s = 1e9;
+  EXPECT_EQ(message(o, {}), "eval.delta_s = 1e+09: must be in (0, 86400] seconds");
+  EXPECT_EQ(message(o, {{"delta_s", "--delta"}}), "--delta = 1e+09: must be in (0, 86400] seconds (eval.delta_s)");
+  o.delta_s = kMaxDeltaS;
+  o.max_dt_s = 0;
+  EXPECT_EQ(message(o, {{"delta_s", "--delta"}, {"max_dt_s", "--max-dt"}}),
+            "--max-dt = 0: must be in (0, 1] seconds (eval.max_dt_s)");
+  o.max_dt_s = 1;
+  o.rpe_max_dt_s = 1.5;
+  EXPECT_EQ(message(o, {{"max_dt_s", "--max-dt"}}), "eval.rpe_max_dt_s = 1.5: must be in (0, 1] seconds");
+}
+
 TEST(TrajectoryEval, TooFewMatchesIsAnInputError) {
   auto gt = Circle(10, 30);
   auto est = gt;
