@@ -9,24 +9,31 @@
 #include <opencv2/core.hpp>
 
 #include "common/error.h"
+#include "common/num.h"
 #include "sim/mujoco_model.h"
 
 namespace sim {
 
-void RenderOptions::Validate() const {
-  auto check = [](const char* field, int value, int lo, int hi) {
+void RenderOptions::Validate(const FieldNames& names) const {
+  auto fail = [&](const char* field, const std::string& value, const std::string& expected) {
+    const std::string option = std::string("render.") + field;
+    const auto flag = names.find(field);
+    throw wf::InputError((flag != names.end() ? flag->second : option) + " = " + value + ": " + expected +
+                         (flag != names.end() ? " (" + option + ")" : ""));
+  };
+  auto check = [&](const char* field, int value, int lo, int hi, const char* unit) {
     if (value < lo || value > hi) {
-      throw wf::InputError(std::string("render.") + field + " = " + std::to_string(value) +
-                           ": must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+      fail(field, std::to_string(value),
+           "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]" + unit);
     }
   };
-  check("width", width, 1, 4096);
-  check("height", height, 1, 4096);
-  check("shadow_map_size", shadow_map_size, 256, 8192);
-  check("box_quads", box_quads, 1, 16);
-  check("curve_slices", curve_slices, 4, 64);
+  check("width", width, 1, 4096, " pixels");
+  check("height", height, 1, 4096, " pixels");
+  check("shadow_map_size", shadow_map_size, 256, 8192, " pixels");
+  check("box_quads", box_quads, 1, 16, "");
+  check("curve_slices", curve_slices, 4, 64, "");
   if (!(plane_grid_m >= 0.0) || !std::isfinite(plane_grid_m)) {
-    throw wf::InputError("render.plane_grid_m = " + std::to_string(plane_grid_m) + ": must be >= 0");
+    fail("plane_grid_m", wf::Num(plane_grid_m), "must be a finite value >= 0 m");
   }
 }
 

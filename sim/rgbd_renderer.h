@@ -13,7 +13,9 @@
 // One renderer owns one EGL context and must be used from the thread that created it.
 #pragma once
 
+#include <map>
 #include <memory>
+#include <string>
 
 #include <Eigen/Geometry>
 #include <mujoco/mujoco.h>
@@ -37,8 +39,12 @@ struct RenderOptions {
   int box_quads = 1;           // [1, 16]
   double plane_grid_m = 1.0;   // >= 0; 0 keeps each plane's own grid
   int curve_slices = 16;       // slices/stacks of spheres, cylinders, capsules: [4, 64] (MuJoCo: 28)
-  // Throws wf::InputError naming the field, e.g. `render.width = 0: must be in [1, 4096]`.
-  void Validate() const;
+  // Throws wf::InputError naming the field, e.g. `render.width = 0: must be in [1, 4096] pixels`. A
+  // field that `names` maps (e.g. "width" -> "--width") is named so instead, the field after it: a
+  // command that sets the field from a flag reports `--width = 0: must be in [1, 4096] pixels
+  // (render.width)`.
+  using FieldNames = std::map<std::string, std::string>;
+  void Validate(const FieldNames& names = {}) const;
 };
 
 class RgbdRenderer {

@@ -11,6 +11,7 @@
 
 #include "common/atomic_file.h"
 #include "common/error.h"
+#include "common/num.h"
 #include "scenarios/cli/command.h"
 #include "sensors/depth_io.h"
 #include "sim/mujoco_model.h"
@@ -30,13 +31,8 @@ constexpr double kMaxPositionM = 1e4;
 constexpr double kMaxYawDeg = 360.0;
 constexpr double kMaxPitchDeg = 90.0;
 constexpr double kMinFovyDeg = 1.0, kMaxFovyDeg = 170.0;
-constexpr int kMaxImageSide = 4096;  // sim::RenderOptions' own limit
 
-std::string Num(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
+using wf::Num;
 
 // "x,y,z,yaw,pitch" (metres, degrees); every value finite and in range, else wf::InputError naming the
 // flag and the value.
@@ -68,13 +64,6 @@ Eigen::Isometry3d ParseCameraPose(const std::string& text) {
   return sim::CameraPoseFromYawPitch({v[0], v[1], v[2]}, v[3] * kDegToRad, v[4] * kDegToRad);
 }
 
-void CheckSide(const char* flag, int pixels) {
-  if (pixels < 1 || pixels > kMaxImageSide) {
-    throw wf::InputError(std::string(flag) + " = " + std::to_string(pixels) + ": must be in [1, " +
-                         std::to_string(kMaxImageSide) + "] pixels");
-  }
-}
-
 class RenderCommand : public Command {
  public:
   void Configure(CLI::App& app) override {
@@ -100,9 +89,7 @@ class RenderCommand : public Command {
   int Run() override {
     // Every flag is checked, by its own name, before the world is loaded.
     render_.shadows = !no_shadows_;
-    CheckSide("--width", render_.width);
-    CheckSide("--height", render_.height);
-    render_.Validate();
+    render_.Validate({{"width", "--width"}, {"height", "--height"}});
     if (camera_.empty() && pose_.empty()) {
       throw wf::InputError("render: give --camera NAME or --camera-pose x,y,z,yaw,pitch");
     }

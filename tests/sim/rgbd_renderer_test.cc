@@ -187,10 +187,27 @@ TEST(RgbdRenderer, OptionsAreValidatedWithTheFieldName) {
     o.Validate();
     FAIL();
   } catch (const wf::InputError& e) {
-    EXPECT_STREQ(e.what(), "render.width = 0: must be in [1, 4096]");
+    EXPECT_STREQ(e.what(), "render.width = 0: must be in [1, 4096] pixels");
   }
   o.width = 100000;
   EXPECT_THROW(o.Validate(), wf::InputError);
+  // A command names the flag that set the field, then the field.
+  o.width = 640;
+  o.height = 100000;
+  try {
+    o.Validate({{"width", "--width"}, {"height", "--height"}});
+    FAIL();
+  } catch (const wf::InputError& e) {
+    EXPECT_STREQ(e.what(), "--height = 100000: must be in [1, 4096] pixels (render.height)");
+  }
+  o.height = 480;
+  o.plane_grid_m = -0.5;
+  try {
+    o.Validate({{"width", "--width"}});
+    FAIL();
+  } catch (const wf::InputError& e) {
+    EXPECT_STREQ(e.what(), "render.plane_grid_m = -0.5: must be a finite value >= 0 m");
+  }
 }
 
 TEST(RgbdRenderer, LinearDepthInvertsTheProjection) {
