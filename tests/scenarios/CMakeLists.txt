@@ -4,10 +4,12 @@
 file(GLOB scenario_files CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/scenarios/*.yaml")
 # Scenarios whose pass criteria do not hold yet, listed by ctest as disabled, not hidden, each with
 # its reason here.
-#  - default_vo: visual odometry alone (issue #12) loses its track where the walker brushes the first
-#    cylinder (the view is all red, no features) and misses the turn into the door (27 frames without
-#    enough correspondences); the walker is then guided on a pose metres off (offline on the same walk:
-#    8.7 % drift at 320x240). Floor-plan matching (issue #13) is what corrects this.
+#  - default_vo: visual odometry alone (issue #12). Where the walker brushes the first cylinder the
+#    waist camera is nearer than depth reads; corners tracked in the image carry the pose through
+#    part of it, but the first alignment after the gap settles 5-7 degrees off, and the walker,
+#    guided on that heading, scrapes the corridor wall (contacts blind the camera again) and ends
+#    pinned. Offline on the oracle walk with the Kinect model: 6.3 % drift (OpenCV's best 15 %).
+#    Floor-plan matching (issue #13) and fewer contacts (issue #16) are what correct this.
 #  - long_route_vo_plan: visual odometry corrected by plan matching (issue #13). It passed (0.14 m
 #    mean error) on the odometry of commit 1430a52; on the odometry being reworked now (3229ffc)
 #    the odometry is lost for seconds near the turns, its heading jumps 20+ degrees, and the
