@@ -9,12 +9,13 @@
 #include <opencv2/imgproc.hpp>
 
 #include "common/error.h"
+#include "common/num.h"
 #include "worlds/annotations.h"
 
 namespace worlds {
 namespace {
 
-std::string Num(double v) { return std::to_string(v); }
+using wf::Num;
 
 Eigen::Vector2d Perp(const Eigen::Vector2d& d) { return {-d.y(), d.x()}; }
 

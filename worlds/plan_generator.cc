@@ -1,9 +1,9 @@
 #include "worlds/plan_generator.h"
 
 #include <random>
-#include <sstream>
 
 #include "common/error.h"
+#include "common/num.h"
 #include "worlds/plan_drawing.h"
 #include "worlds/plan_layout.h"
 
@@ -12,11 +12,7 @@ namespace {
 
 std::string Quoted(const std::string& s) { return "\"" + s + "\""; }
 
-std::string Num(double v) {
-  std::ostringstream os;
-  os << v;
-  return os.str();
-}
+using wf::Num;
 
 }  // namespace
 
