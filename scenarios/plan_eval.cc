@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cctype>
 #include <cstdio>
-#include <fstream>
 #include <map>
 #include <random>
 #include <regex>
@@ -15,6 +14,7 @@
 
 #include "common/error.h"
 #include "navstack/route.h"
+#include "worlds/annotations.h"
 #include "worlds/plan_generator.h"
 #include "worlds/plan_truth.h"
 
@@ -100,30 +100,16 @@ std::vector<PlanScore> EvaluateCmuq(const std::filesystem::path& dir, navstack::
       if (a == b) found = e.path();
     }
     if (found.empty()) continue;  // a graph without its image is not scored
-    nlohmann::json j;
-    try {
-      std::ifstream in(g);
-      j = nlohmann::json::parse(in);
-    } catch (const std::exception& e) {
-      throw wf::InputError(g.string() + ": not valid JSON");
-    }
-    if (!j.is_object() || !j.contains("nodes") || !j["nodes"].is_array()) {
-      throw wf::InputError(g.string() + ": nodes: expected an array of {id, name, x, y}");
-    }
+    // The graph through the strict reader (worlds/annotations.h); rooms and doors by this scorer's own
+    // naming rules, the ones PlanParser's labels are compared under.
+    const worlds::PlanAnnotations graph = worlds::ReadPlanAnnotations(g);
     std::map<std::string, Vec> rooms;
     std::map<std::string, std::vector<Vec>> doors;
     static const std::regex kDoor("^(.+)_door(_[0-9]+)?$");
-    for (size_t i = 0; i < j["nodes"].size(); ++i) {
-      const auto& n = j["nodes"][i];
-      if (!n.is_object() || !n.contains("name") || !n["name"].is_string() || !n.contains("x") ||
-          !n["x"].is_number() || !n.contains("y") || !n["y"].is_number()) {
-        throw wf::InputError(g.string() + ": nodes[" + std::to_string(i) + "]: expected {id, name, x, y}");
-      }
-      const std::string name = n["name"];
-      const Vec p(n["x"].get<double>(), n["y"].get<double>());
+    for (const worlds::AnnotationNode& n : graph.nodes) {
       std::smatch m;
-      if (IsRoomName(name)) rooms[name] = p;
-      else if (std::regex_match(name, m, kDoor)) doors[m[1]].push_back(p);
+      if (IsRoomName(n.name)) rooms[n.name] = n.px;
+      else if (std::regex_match(n.name, m, kDoor)) doors[m[1]].push_back(n.px);
     }
     const auto t0 = std::chrono::steady_clock::now();
     const navstack::PlanParse parse = parser.Parse(ReadPlanImage(found));

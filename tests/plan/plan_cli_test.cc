@@ -46,6 +46,20 @@ TEST(PlanCli, BadInputGivesOneLineErrors) {
   ExpectError(RunWayfinder({"plan", "eval", "--generated", "1", "--rooms", "3"}), 2, "--rooms = 3");
 }
 
+// plan eval --cmuq reads each graph with the strict CMU-Q reader (worlds::ReadPlanAnnotations): a graph
+// whose edge names a missing node is refused, naming the file and the JSON path, before any parse.
+TEST(PlanCli, EvalCmuqReadsGraphsStrictly) {
+  const auto dir = wftest::FreshTempDir("plan_eval_cmuq");
+  cv::imwrite((dir / "Tiny-labelled.png").string(), cv::Mat(200, 300, CV_8UC1, cv::Scalar(255)));
+  std::ofstream(dir / "Tiny.json") << R"({"nodes": [{"id": 1, "name": "1013", "x": 10, "y": 20}],)"
+                                      R"( "edges": [{"id_1": 1, "id_2": 9}]})";
+  ExpectError(RunWayfinder({"plan", "eval", "--cmuq", dir.string()}), 2,
+              "Tiny.json: edges[0].id_2: 9: no node with this id");
+  std::ofstream(dir / "Tiny.json") << R"({"nodes": [{"id": 1, "name": "1013", "x": 10, "y": 20, "z": 0}],)"
+                                      R"( "edges": []})";
+  ExpectError(RunWayfinder({"plan", "eval", "--cmuq", dir.string()}), 2, "Tiny.json: nodes[0].z: unknown key");
+}
+
 TEST(PlanCli, EvalOnAGeneratedPlanWritesScores) {
   const auto dir = wftest::FreshTempDir("plan_eval_gen");
   const std::string out = (dir / "scores.json").string();
