@@ -128,10 +128,7 @@ std::array<double, 4> ParseIntrinsicsFlag(const std::string& text) {
 }
 
 double CheckDepthScaleFlag(double units_per_m) {
-  if (!(units_per_m > 0 && units_per_m <= 1e6)) {
-    throw wf::InputError("--depth-scale = " + std::to_string(units_per_m) +
-                         ": expected depth units per metre in (0, 1e6] (1000 for millimetres)");
-  }
+  sensors::CheckDepthUnitsPerM(units_per_m, "--depth-scale");
   return units_per_m;
 }
 
