@@ -11,10 +11,12 @@ file(GLOB scenario_files CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/scenarios/*.ya
 #    pinned. Offline on the oracle walk with the Kinect model: 6.3 % drift (OpenCV's best 15 %).
 #    Floor-plan matching (issue #13) and fewer contacts (issue #16) are what correct this.
 #  - long_route_vo_plan: visual odometry corrected by plan matching (issue #13). It passed (0.14 m
-#    mean error) on the odometry of commit 1430a52; on the odometry being reworked now (3229ffc)
-#    the odometry is lost for seconds near the turns, its heading jumps 20+ degrees, and the
-#    walker ends 2.2 m short of 606 (cannot_continue, 0.41 m mean error): the lost stretches are
-#    where only a global match could help, and one frame's depth is too ambiguous for it.
+#    mean error) on the odometry of commit 1430a52; on 3229ffc's the walk differs (the closed loop
+#    amplifies any change: offline, on one recorded oracle walk of this route, 3229ffc's odometry
+#    drifts 4.4 % against 5.5 % without its corner tracking), the odometry is lost for seconds near
+#    the turns where the walker meets walls, its heading jumps 20+ degrees, and the walker ends short
+#    of 606 (0.41-1.28 m mean error, 7 contacts > 6): the lost stretches are where only a global match
+#    could help, and one frame's depth is too ambiguous for it.
 set(known_failing default_vo long_route_vo_plan)
 foreach(file ${scenario_files})
   get_filename_component(name "${file}" NAME_WE)
