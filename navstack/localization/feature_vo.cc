@@ -524,47 +524,42 @@ void FeatureVo::KeepForTracking(const std::vector<Feature>& features, const Eige
   const FeatureVoOptions& o = options_;
   if (!o.track_corners) return;
   cv::swap(prev_grey_, grey_);
-  prev_px_.clear();
-  prev_world_.clear();
-  prev_cov_.clear();
-  // This frame's features, then the corners still tracked from the anchor that no feature
-  // duplicates: a view losing its depth (a wall coming nearer than the sensor reads) keeps the
-  // corners it had while they are still seen.
-  cv::Mat taken(prev_grey_.size(), CV_8U, cv::Scalar(0));
-  const int r = std::max(1, static_cast<int>(o.min_corner_distance_px));
+  kept_.clear();
   for (const Feature& f : features) {
-    prev_px_.push_back(f.px);
-    prev_world_.push_back(T * f.p_camera);
-    prev_cov_.push_back(T.linear() * f.cov_camera * T.linear().transpose());
-    cv::circle(taken, f.px, r, cv::Scalar(255), cv::FILLED);
+    kept_.push_back({f.px, T * f.p_camera, T.linear() * f.cov_camera * T.linear().transpose()});
   }
-  const size_t cap = 2 * static_cast<size_t>(o.max_features);
-  for (size_t i = 0; i < tracked_px_.size() && prev_px_.size() < cap; ++i) {
-    const cv::Point p(cvRound(tracked_px_[i].x), cvRound(tracked_px_[i].y));
-    if (p.x < 0 || p.y < 0 || p.x >= taken.cols || p.y >= taken.rows || taken.at<uchar>(p)) continue;
-    prev_px_.push_back(tracked_px_[i]);
-    prev_world_.push_back(tracked_world_[i]);
-    prev_cov_.push_back(tracked_cov_[i]);
+  // Then the corners still tracked from before that no feature duplicates: a view losing its depth
+  // (a wall coming nearer than the sensor reads) keeps the corners it had while they are seen.
+  if (!tracked_.empty()) {
+    taken_.create(prev_grey_.size(), CV_8U);
+    taken_.setTo(0);
+    const int r = std::max(1, static_cast<int>(o.min_corner_distance_px));
+    for (const Feature& f : features) cv::circle(taken_, f.px, r, cv::Scalar(255), cv::FILLED);
+    const size_t cap = 2 * static_cast<size_t>(o.max_features);
+    for (const Corner& c : tracked_) {
+      if (kept_.size() >= cap) break;
+      const cv::Point p(cvRound(c.px.x), cvRound(c.px.y));
+      if (p.x < 0 || p.y < 0 || p.x >= taken_.cols || p.y >= taken_.rows || taken_.at<uchar>(p)) continue;
+      kept_.push_back(c);
+    }
+    tracked_.clear();
   }
-  tracked_px_.clear();
-  tracked_world_.clear();
-  tracked_cov_.clear();
   have_prev_ = true;
 }
 
 bool FeatureVo::TrackedGuess(const sensors::CameraIntrinsics& k, Eigen::Isometry3d* T,
                              Eigen::Matrix<double, 6, 6>* covariance, int* inliers_out) {
   const FeatureVoOptions& o = options_;
-  tracked_px_.clear();
-  tracked_world_.clear();
-  tracked_cov_.clear();
+  tracked_.clear();
   if (!o.track_corners || !have_prev_ || prev_grey_.size() != grey_.size()) return false;
   const double px_scale = grey_.cols / 640.0;
   const int win = std::max(5, static_cast<int>(std::lround(o.track_window_px * px_scale)) | 1);
-  std::vector<cv::Point2f> next;
+  std::vector<cv::Point2f> prev_px, next;
+  prev_px.reserve(kept_.size());
+  for (const Corner& c : kept_) prev_px.push_back(c.px);
   std::vector<uchar> status;
   std::vector<float> err;
-  cv::calcOpticalFlowPyrLK(prev_grey_, grey_, prev_px_, next, status, err, cv::Size(win, win),
+  cv::calcOpticalFlowPyrLK(prev_grey_, grey_, prev_px, next, status, err, cv::Size(win, win),
                            o.track_levels);
   // The points in the last pose's camera frame (a frame near the solution keeps PnP well conditioned).
   const Eigen::Isometry3d to_last = T_last_.inverse();
@@ -573,7 +568,7 @@ bool FeatureVo::TrackedGuess(const sensors::CameraIntrinsics& k, Eigen::Isometry
   std::vector<size_t> source;
   for (size_t i = 0; i < next.size(); ++i) {
     if (!status[i]) continue;
-    const Eigen::Vector3d p = to_last * prev_world_[i];
+    const Eigen::Vector3d p = to_last * kept_[i].world;
     object.emplace_back(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
     image.push_back(next[i]);
     source.push_back(i);
@@ -600,43 +595,36 @@ bool FeatureVo::TrackedGuess(const sensors::CameraIntrinsics& k, Eigen::Isometry
   }
   *T = T_last_ * m.inverse();
   *inliers_out = static_cast<int>(inliers.size());
-  for (int idx : inliers) {
-    tracked_px_.push_back(image[idx]);
-    tracked_world_.push_back(prev_world_[source[idx]]);
-    tracked_cov_.push_back(prev_cov_[source[idx]]);
+  for (int idx : inliers) tracked_.push_back({image[idx], kept_[source[idx]].world, kept_[source[idx]].cov});
+  // The covariance: Gauss-Newton on the reprojection error over the perturbation R = exp(d_theta) R,
+  // c = c + d_p of the camera (as in Align): a camera point x = R^T (w - c) moves by
+  // -R^T d_p + R^T [w - c]x d_theta.
+  const Eigen::Matrix3d rt = T->linear().transpose();
+  const Eigen::Vector3d centre = T->translation();
+  Eigen::Matrix<double, 6, 6> h = Eigen::Matrix<double, 6, 6>::Zero();
+  double chi2 = 0;
+  const double s2 = o.pixel_sigma_px * o.pixel_sigma_px;
+  for (const Corner& c : tracked_) {
+    const Eigen::Vector3d x = rt * (c.world - centre);
+    if (x.z() <= 0) continue;
+    Eigen::Matrix<double, 2, 3> p;
+    p << k.fx / x.z(), 0, -k.fx * x.x() / (x.z() * x.z()),  //
+        0, k.fy / x.z(), -k.fy * x.y() / (x.z() * x.z());
+    Eigen::Matrix<double, 3, 6> dx;
+    dx.leftCols<3>() = -rt;
+    dx.rightCols<3>() = rt * Skew(c.world - centre);
+    const Eigen::Matrix<double, 2, 6> j = p * dx;
+    // The pixel's noise and the world point's own uncertainty seen in the image.
+    const Eigen::Matrix2d info =
+        (p * rt * c.cov * rt.transpose() * p.transpose() + Eigen::Matrix2d::Identity() * s2).inverse();
+    const Eigen::Vector2d e = k.Project(x) - Eigen::Vector2d(c.px.x, c.px.y);
+    h += j.transpose() * info * j;
+    chi2 += e.dot(info * e);
   }
-  {
-    // Gauss-Newton on the reprojection error over the perturbation R = exp(d_theta) R, c = c + d_p
-    // of the camera (as in Align): a camera point x = R^T (w - c) moves by -R^T d_p + R^T [w - c]x d_theta.
-    const Eigen::Matrix3d rt = T->linear().transpose();
-    const Eigen::Vector3d c = T->translation();
-    Eigen::Matrix<double, 6, 6> h = Eigen::Matrix<double, 6, 6>::Zero();
-    double chi2 = 0;
-    const double s2 = o.pixel_sigma_px * o.pixel_sigma_px;
-    for (size_t i = 0; i < tracked_px_.size(); ++i) {
-      const Eigen::Vector3d& w = tracked_world_[i];
-      const Eigen::Vector3d x = rt * (w - c);
-      if (x.z() <= 0) continue;
-      Eigen::Matrix<double, 2, 3> p;
-      p << k.fx / x.z(), 0, -k.fx * x.x() / (x.z() * x.z()),  //
-          0, k.fy / x.z(), -k.fy * x.y() / (x.z() * x.z());
-      Eigen::Matrix<double, 3, 6> dx;
-      dx.leftCols<3>() = -rt;
-      dx.rightCols<3>() = rt * Skew(w - c);
-      const Eigen::Matrix<double, 2, 6> j = p * dx;
-      // The pixel's noise and the world point's own uncertainty seen in the image.
-      const Eigen::Matrix2d c = p * rt * tracked_cov_[i] * rt.transpose() * p.transpose() +
-                                Eigen::Matrix2d::Identity() * s2;
-      const Eigen::Matrix2d info = c.inverse();
-      const Eigen::Vector2d e = k.Project(x) - Eigen::Vector2d(tracked_px_[i].x, tracked_px_[i].y);
-      h += j.transpose() * info * j;
-      chi2 += e.dot(info * e);
-    }
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eig(h);
-    if (eig.eigenvalues()(0) <= 1e-9 * eig.eigenvalues()(5)) return false;
-    const double dof = std::max(1, 2 * static_cast<int>(tracked_px_.size()) - 6);
-    *covariance = h.inverse() * std::max(1.0, chi2 / dof);
-  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eig(h);
+  if (eig.eigenvalues()(0) <= 1e-9 * eig.eigenvalues()(5)) return false;
+  const double dof = std::max(1, 2 * static_cast<int>(tracked_.size()) - 6);
+  *covariance = h.inverse() * std::max(1.0, chi2 / dof);
   return true;
 }
 

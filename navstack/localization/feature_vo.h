@@ -198,15 +198,17 @@ class FeatureVo : public VisualOdometry {
   cv::Mat grey_, mask_;  // reused buffers
   // Corner tracking: the corners of the last frame with features (and those still tracked into it),
   // their world points, that frame's image (or of the last frame they were tracked into since).
+  struct Corner {
+    cv::Point2f px;          // in the image it was last seen in
+    Eigen::Vector3d world;   // its point
+    Eigen::Matrix3d cov;     // that point's covariance
+  };
   bool have_prev_ = false;
   cv::Mat prev_grey_;
-  std::vector<cv::Point2f> prev_px_;
-  std::vector<Eigen::Vector3d> prev_world_;
-  std::vector<Eigen::Matrix3d> prev_cov_;  // the world points' covariances
-  // The last TrackedGuess's inliers: where they are in this image, their world points.
-  std::vector<cv::Point2f> tracked_px_;
-  std::vector<Eigen::Vector3d> tracked_world_;
-  std::vector<Eigen::Matrix3d> tracked_cov_;
+  std::vector<Corner> kept_;
+  // The last TrackedGuess's inliers, at where they are in this image.
+  std::vector<Corner> tracked_;
+  cv::Mat taken_;  // reused: pixels near this frame's features
 };
 
 }  // namespace navstack
