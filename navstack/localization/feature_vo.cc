@@ -11,6 +11,7 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/video/tracking.hpp>
 
+#include "common/check_option.h"
 #include "common/error.h"
 
 namespace navstack {
@@ -40,11 +41,7 @@ double MsSince(Clock::time_point t0) {
 }
 
 void Check(bool ok, const std::string& field, double value, const std::string& rule) {
-  if (!ok) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%g", value);
-    throw wf::InputError("vo." + field + " = " + buf + ": " + rule);
-  }
+  wf::CheckOption(ok, "vo." + field, value, rule);
 }
 
 Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {

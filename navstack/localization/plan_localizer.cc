@@ -9,7 +9,10 @@
 #include <Eigen/Eigenvalues>
 #include <opencv2/imgproc.hpp>
 
+#include "belt_model/belt_geometry.h"
+#include "common/check_option.h"
 #include "common/error.h"
+#include "navstack/localization/vo_localizer.h"
 
 namespace navstack {
 namespace {
@@ -17,13 +20,10 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 
 void Check(bool ok, const std::string& field, double value, const std::string& expectation) {
-  if (ok) return;
-  char b[64];
-  std::snprintf(b, sizeof(b), "%g", value);
-  throw wf::InputError("plan_localizer." + field + " = " + b + ": " + expectation);
+  wf::CheckOption(ok, "plan_localizer." + field, value, expectation);
 }
 
-double Wrap(double a) { return std::remainder(a, 2 * kPi); }
+double Wrap(double a) { return belt_model::WrapAngle(a); }
 double AngleDiffRad(double a, double b) { return std::abs(Wrap(a - b)); }
 double AngleOf(const Eigen::Isometry2d& T) { return std::atan2(T.linear()(1, 0), T.linear()(0, 0)); }
 
@@ -225,8 +225,7 @@ PoseEstimate PlanLocalizer::Update(const sensors::RgbdFrame& frame) {
 
   e.T_world_camera = Lift(C_) * T_vo_camera;
   e.position_m = e.T_world_camera.translation().head<2>();
-  const Eigen::Vector3d f = e.T_world_camera.linear().col(2);
-  e.heading_rad = std::atan2(f.y(), f.x());
+  e.heading_rad = CameraHeadingRad(e.T_world_camera);
   return e;
 }
 

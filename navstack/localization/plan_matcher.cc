@@ -2,13 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <numbers>
 #include <string>
 
 #include <opencv2/imgproc.hpp>
 
+#include "belt_model/belt_geometry.h"
+#include "common/check_option.h"
 #include "common/error.h"
 
 namespace navstack {
@@ -17,21 +18,13 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 constexpr long kMaxCells = 1L << 24;
 
-std::string Num(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%g", v);
-  return buf;
-}
-
 void Check(bool ok, const std::string& prefix, const std::string& field, double value,
            const std::string& rule) {
-  if (!ok) throw wf::InputError(prefix + "." + field + " = " + Num(value) + ": " + rule);
+  wf::CheckOption(ok, prefix + "." + field, value, rule);
 }
 
-double WrapAngle(double a) {
-  a = std::remainder(a, 2 * kPi);  // [-pi, pi]
-  return a <= -kPi ? a + 2 * kPi : a;
-}
+using belt_model::WrapAngle;
+using wf::Num;
 
 }  // namespace
 
@@ -272,7 +265,14 @@ struct PlanMatcher::Search {
   std::vector<Candidate> modes;
   long scored = 0;
 
-  Search(const PlanMatcher& matcher, const PlanScan& s) : m(matcher), scan(s) {}
+  Search(const PlanMatcher& matcher, const PlanScan& s) : m(matcher), scan(s) {
+    double weight_sum = static_cast<double>(s.points_m.size());
+    if (!s.weights.empty()) {
+      weight_sum = 0;
+      for (double w : s.weights) weight_sum += w;
+    }
+    norm = 1.0 / (static_cast<double>(PlanGrid::kMaxValue) * weight_sum);
+  }
 
   // Bins the scan at rotation theta about the prior position.
   void Bin(double theta, std::vector<int>* bx, std::vector<int>* by) const {
@@ -417,12 +417,6 @@ PlanMatch PlanMatcher::Run(const PlanScan& scan, const Pose2& prior_in, const Se
   Search s(*this, scan);
   s.min_score = min_score;
   s.num_modes = num_modes;
-  double weight_sum = static_cast<double>(scan.points_m.size());
-  if (!scan.weights.empty()) {
-    weight_sum = 0;
-    for (double w : scan.weights) weight_sum += w;
-  }
-  s.norm = 1.0 / (static_cast<double>(PlanGrid::kMaxValue) * weight_sum);
 
   // Rotations.
   // The range of the points that count (weight > 0), within [cell, max_range_m].
@@ -517,7 +511,6 @@ PlanMatch PlanMatcher::Run(const PlanScan& scan, const Pose2& prior_in, const Se
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   Eigen::Matrix3d sum2 = Eigen::Matrix3d::Zero();
   long count = 0;
-  std::vector<int> bx, by;
   for (int dk = -options_.spread_steps; dk <= options_.spread_steps; ++dk) {
     int k = best.k + dk;
     if (s.full_circle) {
@@ -566,12 +559,6 @@ double PlanMatcher::Score(const PlanScan& scan, const Pose2& pose) const {
   ValidateScan(scan);
   Search s(*this, scan);
   s.prior = pose;
-  double weight_sum = static_cast<double>(scan.points_m.size());
-  if (!scan.weights.empty()) {
-    weight_sum = 0;
-    for (double w : scan.weights) weight_sum += w;
-  }
-  s.norm = 1.0 / (static_cast<double>(PlanGrid::kMaxValue) * weight_sum);
   std::vector<int> bx, by;
   s.Bin(pose.theta_rad, &bx, &by);
   return s.ScoreCells(bx, by, 0, 0, 0);
