@@ -781,7 +781,7 @@ Metrics RunPrepared(const Scenario& sc, const RunOptions& ro, const Prepared& p,
       for (const navstack::TextRead& r : parse.texts) boxes.push_back(r.box_px);
       vo = std::make_unique<navstack::PlanLocalizer>(
           std::move(vo), T_body_camera, navstack::WallMaskFromPlan(p.plan_image, boxes),
-          schema.scale_m_per_px().value_or(p.scale_m_per_px), registration.T_world_plan,
+          p.scale_m_per_px, registration.T_world_plan,
           navstack::PlanLocalizerOptions{}, log);
     }
     localizer = std::make_unique<navstack::MountedCameraLocalizer>(std::move(vo), T_body_camera);
