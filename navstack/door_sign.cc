@@ -261,8 +261,10 @@ std::vector<SignReading> DoorSignReader::Read(const cv::Mat& rgb, std::vector<Si
   for (const auto& [text, c] : ranked) plates.push_back(c);
   // Lines of text (once each, whichever polarity found them), largest first.
   std::vector<Candidate> found_lines, lines;
-  FindTextLines(dark_chars, work, options_, &found_lines);
-  FindTextLines(light_chars, negative, options_, &found_lines);
+  if (options_.max_text_lines > 0) {
+    FindTextLines(dark_chars, work, options_, &found_lines);
+    FindTextLines(light_chars, negative, options_, &found_lines);
+  }
   std::sort(found_lines.begin(), found_lines.end(),
             [](const Candidate& a, const Candidate& b) { return a.area > b.area; });
   for (const Candidate& c : found_lines) {
@@ -519,7 +521,13 @@ std::optional<SignEvent> DoorSignCheck::Consume(const cv::Mat& rgb, const sensor
   WF_DEMAND(rgb.cols == k.width && rgb.rows == k.height && k.fx > 0 && k.fy > 0);
   if (current_ < 0 || doors_[current_].done) return std::nullopt;
   Door& door = doors_[current_];
-  if (!reader_) reader_ = std::make_unique<DoorSignReader>(options_.reader);
+  if (!reader_) {
+    // Lines of text with no plate around them have no plate height to range them by, and are
+    // dropped below: the check's reader does not spend OCR on them.
+    DoorSignReaderOptions reader = options_.reader;
+    reader.max_text_lines = 0;
+    reader_ = std::make_unique<DoorSignReader>(reader);
+  }
   const auto t0 = std::chrono::steady_clock::now();
   const std::vector<SignReading> readings = reader_->Read(rgb);
   read_ms_ += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();

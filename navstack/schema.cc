@@ -78,14 +78,8 @@ const SchemaRoom* Schema::FindRoom(const std::string& label) const {
 }
 
 int Schema::FindNode(const std::string& label) const {
-  for (const SchemaNode& n : p_.nodes) {
-    if (n.kind == NodeKind::kRoom && n.label == label) return n.id;
-  }
-  const std::string l = Lower(label);
-  for (const SchemaNode& n : p_.nodes) {
-    if (n.kind == NodeKind::kLandmark && Lower(n.label) == l) return n.id;
-  }
-  return -1;
+  const std::vector<int> found = FindNodes(label);
+  return found.empty() ? -1 : found.front();
 }
 
 std::vector<int> Schema::FindNodes(const std::string& label) const {
