@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 
 #include "navstack/localization/feature_vo.h"
@@ -89,8 +90,7 @@ int main(int argc, char** argv) {
       logs.push_back(argv[i]);
     }
   }
-  std::string json = "{\"methods\": [";
-  char buf[512];
+  nlohmann::ordered_json json = {{"methods", nlohmann::ordered_json::array()}};
   if (logs.empty()) logs.push_back(WAYFINDER_SOURCE_DIR "/../shared/data/tum_fr1_xyz");
   cv::setNumThreads(1);  // one core, for every method
   const long rss_start = RssKb();
@@ -113,14 +113,19 @@ int main(int argc, char** argv) {
       }
       std::printf("%-28s %-16s %6ld %5ld %9.4f %9.4f %8.2f", log.substr(log.rfind('/') + 1).c_str(),
                   navstack::ToString(m), s.frames, s.lost, ate, rpe, s.mean_ms.total_ms);
-      std::snprintf(buf, sizeof buf,
-                    "%s{\"log\": \"%s\", \"method\": \"%s\", \"frames\": %ld, \"lost\": %ld, "
-                    "\"ate_rmse_m\": %.6f, \"rpe_1s_m\": %.6f, \"ms_per_frame\": %.4f, \"stages_ms\": "
-                    "{\"features\": %.4f, \"index\": %.4f, \"track\": %.4f, \"icp\": %.4f, \"update\": %.4f}}",
-                    json.back() == '[' ? "" : ", ", log.c_str(), navstack::ToString(m), s.frames, s.lost,
-                    ate, rpe, s.mean_ms.total_ms, s.mean_ms.features_ms, s.mean_ms.index_ms,
-                    s.mean_ms.track_ms, s.mean_ms.icp_ms, s.mean_ms.update_ms);
-      json += buf;
+      json["methods"].push_back({{"log", log},
+                                 {"method", navstack::ToString(m)},
+                                 {"frames", s.frames},
+                                 {"lost", s.lost},
+                                 {"ate_rmse_m", ate},
+                                 {"rpe_1s_m", rpe},
+                                 {"ms_per_frame", s.mean_ms.total_ms},
+                                 {"stages_ms",
+                                  {{"features", s.mean_ms.features_ms},
+                                   {"index", s.mean_ms.index_ms},
+                                   {"track", s.mean_ms.track_ms},
+                                   {"icp", s.mean_ms.icp_ms},
+                                   {"update", s.mean_ms.update_ms}}}});
       if (m == navstack::VoMethod::kWayfinder) {
         std::printf("  %.2f / %.2f / %.2f / %.2f / %.2f", s.mean_ms.features_ms, s.mean_ms.index_ms,
                     s.mean_ms.track_ms, s.mean_ms.icp_ms, s.mean_ms.update_ms);
@@ -128,7 +133,6 @@ int main(int argc, char** argv) {
       std::printf("\n");
     }
   }
-  json += "]";
   // The long run: flat cost and memory with the model at its bound.
   if (long_frames > 0) {
   std::vector<sensors::RgbdFrame> frames;
@@ -158,18 +162,19 @@ int main(int argc, char** argv) {
   const long rss_after = RssKb();
   std::printf("  RSS: program start %ld kB, before the long run %ld kB, after %ld kB\n", rss_start,
               rss_before, rss_after);
-  std::snprintf(buf, sizeof buf,
-                ", \"long_run\": {\"frames\": %ld, \"lost\": %ld, \"model_features\": %d, "
-                "\"ms_frames_100_199\": %.4f, \"ms_last_100\": %.4f, \"ms_mean\": %.4f, "
-                "\"rss_kb_start\": %ld, \"rss_kb_before\": %ld, \"rss_kb_after\": %ld}",
-                s.frames, s.lost, run.results.back().model_size, window_ms(100), window_ms(last),
-                s.mean_ms.total_ms, rss_start, rss_before, rss_after);
-  json += buf;
+  json["long_run"] = {{"frames", s.frames},
+                      {"lost", s.lost},
+                      {"model_features", run.results.back().model_size},
+                      {"ms_frames_100_199", window_ms(100)},
+                      {"ms_last_100", window_ms(last)},
+                      {"ms_mean", s.mean_ms.total_ms},
+                      {"rss_kb_start", rss_start},
+                      {"rss_kb_before", rss_before},
+                      {"rss_kb_after", rss_after}};
   }
-  json += "}\n";
   if (!json_path.empty()) {
     std::ofstream out(json_path);
-    out << json;
+    out << json.dump(2) << "\n";
     if (!out) {
       std::fprintf(stderr, "vo_bench: %s: cannot write\n", json_path.c_str());
       return 1;
