@@ -242,7 +242,9 @@ TEST(Tunables, EveryDefaultLiesInItsOwnRangeAndLoadsBack) {
   belt.resize(belt.size() - 2);
   const Scenario s = LoadScenario(Write(wftest::FreshTempDir("tunables"), "d.yaml", Small(kStart, walker + "}\n" + belt + "}\n")));
   for (const Tunable& t : Tunables()) {
-    if (t.Section() == "walker" || t.Section() == "belt") EXPECT_EQ(t.ValueText(s), t.ValueText(defaults)) << t.key;
+    if (t.Section() == "walker" || t.Section() == "belt") {
+      EXPECT_EQ(t.ValueText(s), t.ValueText(defaults)) << t.key;
+    }
   }
 }
 
