@@ -237,20 +237,38 @@ Route Unknown(RouteStatus status, const Schema& s, const std::string& label) {
 
 }  // namespace
 
+// The shortest route over every pair of start and end nodes (a landmark word printed several times
+// names several); when none routes, the first pair's failure.
+Route ShortestBetween(const Schema& s, const std::vector<int>& as, const std::vector<int>& bs,
+                      const std::string& from, const std::string& to, const RouteOptions& options) {
+  Route best;
+  bool have = false;
+  for (int a : as) {
+    for (int b : bs) {
+      Route r = RouteBetween(s, a, b, from, to, options);
+      if (!have || (r.ok() && (!best.ok() || r.length_px < best.length_px))) {
+        best = std::move(r);
+        have = true;
+      }
+    }
+  }
+  return best;
+}
+
 Route PlanRoute(const Schema& s, const std::string& from, const std::string& to,
                 const RouteOptions& options) {
   options.Validate();
-  const int a = s.FindNode(from), b = s.FindNode(to);
-  if (a < 0) return Unknown(RouteStatus::kUnknownFrom, s, from);
-  if (b < 0) return Unknown(RouteStatus::kUnknownTo, s, to);
-  return RouteBetween(s, a, b, from, to, options);
+  const std::vector<int> as = s.FindNodes(from), bs = s.FindNodes(to);
+  if (as.empty()) return Unknown(RouteStatus::kUnknownFrom, s, from);
+  if (bs.empty()) return Unknown(RouteStatus::kUnknownTo, s, to);
+  return ShortestBetween(s, as, bs, from, to, options);
 }
 
 Route PlanRouteFromPoint(const Schema& s, const Eigen::Vector2d& from_px, const std::string& to,
                          const RouteOptions& options) {
   options.Validate();
-  const int b = s.FindNode(to);
-  if (b < 0) return Unknown(RouteStatus::kUnknownTo, s, to);
+  const std::vector<int> bs = s.FindNodes(to);
+  if (bs.empty()) return Unknown(RouteStatus::kUnknownTo, s, to);
   int a = -1;
   for (const SchemaNode& node : s.nodes()) {
     if (node.kind == NodeKind::kHallway &&
@@ -264,7 +282,7 @@ Route PlanRouteFromPoint(const Schema& s, const Eigen::Vector2d& from_px, const 
     r.message = "no route to \"" + to + "\": the plan has no hallway to start from";
     return r;
   }
-  return RouteBetween(s, a, b, "here", to, options);
+  return ShortestBetween(s, {a}, bs, "here", to, options);
 }
 
 std::string FormatRoute(const Route& r) {

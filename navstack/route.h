@@ -52,12 +52,15 @@ struct RouteOptions {
   void Validate() const;             // throws wf::InputError naming the field
 };
 
-// Route from the room (or landmark) labelled `from` to the one labelled `to`. Thread-safe (const).
+// Route from the room (or landmark) labelled `from` to the one labelled `to`; a landmark word printed
+// several times (EXIT at each exit) names several nodes, and the route is the shortest over them at
+// either end (node_path says which). Thread-safe (const).
 Route PlanRoute(const Schema& schema, const std::string& from, const std::string& to,
                 const RouteOptions& options = {});
 
 // Route from a point of the plan (pixels: where the walker stands, e.g. a corridor) to the room or
-// landmark labelled `to`: it starts at the hallway way point nearest the point. Thread-safe (const).
+// landmark labelled `to` (the nearest by route of several so labelled): it starts at the hallway way
+// point nearest the point. Thread-safe (const).
 Route PlanRouteFromPoint(const Schema& schema, const Eigen::Vector2d& from_px, const std::string& to,
                          const RouteOptions& options = {});
 // The route as lines a user reads: goals and landmarks, with distances (metres when a scale is known).

@@ -69,7 +69,6 @@ class Schema {
   const std::vector<SchemaLandmark>& landmarks() const { return p_.landmarks; }
   const std::vector<SchemaNode>& nodes() const { return p_.nodes; }
   const std::vector<SchemaEdge>& edges() const { return p_.edges; }
-  const Parts& parts() const { return p_; }  // a copy of these, changed, builds a variant
 
   // (1) where is room X; (2) its door and anchor are in the returned room. Null when unknown.
   const SchemaRoom* FindRoom(const std::string& label) const;

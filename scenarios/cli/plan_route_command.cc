@@ -2,7 +2,6 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
-#include <regex>
 #include <string>
 #include <vector>
 
@@ -32,36 +31,16 @@ class PlanRouteCommand : public Command {
     if (from_.empty() == from_px_.empty()) throw wf::InputError("plan route: give --from LABEL or --from-px X,Y");
     const navstack::Schema schema = navstack::ReadSchema(schema_);
     // A landmark word printed several times (EXIT at each exit, "hall" along a corridor) names several
-    // nodes: the route is the shortest over them, at either end, and says which one it took.
-    const std::vector<int> froms = from_px_.empty() ? schema.FindNodes(from_) : std::vector<int>{-1};
-    const std::vector<int> tos = schema.FindNodes(to_);
-    navstack::Route route;
-    std::string chosen;
-    bool any = false;
-    for (int a : froms) {
-      for (int b : tos) {
-        const navstack::Schema s = KeepOnly(KeepOnly(schema, from_, a), to_, b);
-        navstack::Route r = from_px_.empty() ? navstack::PlanRoute(s, from_, to_)
-                                             : navstack::PlanRouteFromPoint(s, {from_px_[0], from_px_[1]}, to_);
-        if (r.ok() && (!any || r.length_px < route.length_px)) {
-          route = std::move(r), any = true;
-          chosen.clear();
-          if (froms.size() > 1) chosen += Where(schema, a, from_, froms.size());
-          if (tos.size() > 1) chosen += Where(schema, b, to_, tos.size());
-        }
-      }
+    // nodes: the route is the shortest over them, at either end; say which one it took.
+    const navstack::Route route = from_px_.empty()
+                                      ? navstack::PlanRoute(schema, from_, to_)
+                                      : navstack::PlanRouteFromPoint(schema, {from_px_[0], from_px_[1]}, to_);
+    if (route.ok()) {
+      const size_t froms = from_px_.empty() ? schema.FindNodes(from_).size() : 1;
+      const size_t tos = schema.FindNodes(to_).size();
+      if (froms > 1) std::printf("%s", Where(schema, route.node_path.front(), from_, froms).c_str());
+      if (tos > 1) std::printf("%s", Where(schema, route.node_path.back(), to_, tos).c_str());
     }
-    if (!any) {
-      route = from_px_.empty() ? navstack::PlanRoute(schema, from_, to_)
-                               : navstack::PlanRouteFromPoint(schema, {from_px_[0], from_px_[1]}, to_);
-    }
-    if (!chosen.empty()) std::printf("%s", chosen.c_str());
-    // The other nodes' temporary names ("hall#2") are not what the plan prints.
-    static const std::regex kMark("#[0-9]+");
-    for (navstack::InstantGoal& g : route.goals) {
-      g.label = std::regex_replace(g.label, kMark, ""), g.what = std::regex_replace(g.what, kMark, "");
-    }
-    for (navstack::PassedLandmark& l : route.landmarks) l.label = std::regex_replace(l.label, kMark, "");
     if (route.status == navstack::RouteStatus::kUnknownFrom || route.status == navstack::RouteStatus::kUnknownTo) {
       throw wf::InputError(schema_ + ": " + route.message);
     }
@@ -74,18 +53,6 @@ class PlanRouteCommand : public Command {
   }
 
  private:
-  // The schema with every other node that `label` names renamed "<label>#n", so that routing by
-  // label takes node `keep` (unchanged when the label names one node or none, or keep < 0).
-  static navstack::Schema KeepOnly(const navstack::Schema& s, const std::string& label, int keep) {
-    const std::vector<int> same = s.FindNodes(label);
-    if (keep < 0 || same.size() < 2) return s;
-    navstack::Schema::Parts parts = s.parts();
-    int k = 2;
-    for (int id : same) {
-      if (id != keep) parts.nodes[id].label.append("#").append(std::to_string(k++));
-    }
-    return navstack::Schema::Build(std::move(parts), "schema");
-  }
   static std::string Where(const navstack::Schema& s, int id, const std::string& label, size_t count) {
     char line[160];
     std::snprintf(line, sizeof line, "%s: the one at %.0f,%.0f px (nearest of %zu)\n", label.c_str(),
