@@ -10,6 +10,7 @@
 
 #include "belt_model/belt_geometry.h"
 #include "common/error.h"
+#include "navstack/localization/sign_landmarks.h"
 #include "navstack/quad_corners.h"
 
 namespace navstack {
@@ -517,10 +518,9 @@ SignCheckStep DoorSignCheck::Update(const PoseEstimate& pose, const std::vector<
 }
 
 std::optional<SignEvent> DoorSignCheck::Consume(const cv::Mat& rgb, const sensors::CameraIntrinsics& k,
-                                                const PoseEstimate& pose, std::chrono::nanoseconds) {
+                                                const PoseEstimate& pose, std::chrono::nanoseconds now) {
   WF_DEMAND(rgb.cols == k.width && rgb.rows == k.height && k.fx > 0 && k.fy > 0);
   if (current_ < 0 || doors_[current_].done) return std::nullopt;
-  Door& door = doors_[current_];
   if (!reader_) {
     // Lines of text with no plate around them have no plate height to range them by, and are
     // dropped below: the check's reader does not spend OCR on them.
@@ -531,23 +531,32 @@ std::optional<SignEvent> DoorSignCheck::Consume(const cv::Mat& rgb, const sensor
   const auto t0 = std::chrono::steady_clock::now();
   const std::vector<SignReading> readings = reader_->Read(rgb);
   read_ms_ += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return Consume(readings, k, pose, now);
+}
+
+std::optional<SignEvent> DoorSignCheck::Consume(const std::vector<SignReading>& readings,
+                                                const sensors::CameraIntrinsics& k, const PoseEstimate& pose,
+                                                std::chrono::nanoseconds) {
+  WF_DEMAND(k.fx > 0 && k.fy > 0);
+  if (current_ < 0 || doors_[current_].done) return std::nullopt;
+  Door& door = doors_[current_];
   ++frames_;
   ++door.frames;
-  // Where each plate is: range from its known height, bearing from its centre column (x right).
-  const Eigen::Vector2d forward(std::cos(pose.heading_rad), std::sin(pose.heading_rad));
-  const Eigen::Vector2d right(forward.y(), -forward.x());
+  // Where each plate is: range from its known height, bearing from its centre column.
+  SignLandmarkOptions ranging;
+  ranging.plate_height_m = options_.plate_height_m;
+  ranging.camera_height_m = options_.head_camera_height_m;
   bool matched = false;
   std::string matched_text;
   last_plates_.clear();
   for (const SignReading& r : readings) {
-    if (r.text_only) continue;  // no plate outline: no plate height to range it by
-    const double z_m = k.fy * options_.plate_height_m / std::max(1.0, r.plate_height_px);
-    const double x_m = (r.box_px.x + 0.5 * r.box_px.width - k.cx) / k.fx * z_m;
-    const double height_m = options_.head_camera_height_m - (r.box_px.y + 0.5 * r.box_px.height - k.cy) / k.fy * z_m;
-    const Eigen::Vector2d at_m = pose.position_m + z_m * forward + x_m * right;
-    last_plates_.push_back({r, (at_m - door.position_m).norm(), height_m});
+    const std::optional<SignSighting> s = SightSign(r, k, ranging);
+    if (!s) continue;  // no plate outline: no plate height to range it by
+    const double a = pose.heading_rad + s->bearing_rad;
+    const Eigen::Vector2d at_m = pose.position_m + s->range_m * Eigen::Vector2d(std::cos(a), std::sin(a));
+    last_plates_.push_back({r, (at_m - door.position_m).norm(), s->height_m});
     if (last_plates_.back().from_door_m > options_.max_sign_from_door_m ||
-        std::abs(height_m - options_.sign_height_m) > options_.max_height_error_m) {
+        std::abs(s->height_m - options_.sign_height_m) > options_.max_height_error_m) {
       continue;
     }
     ++signs_read_;

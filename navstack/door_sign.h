@@ -157,6 +157,11 @@ class DoorSignCheck {
   // this frame settles it. `intrinsics` must match the frame's size (checked: WF_DEMAND).
   std::optional<SignEvent> Consume(const cv::Mat& rgb, const sensors::CameraIntrinsics& intrinsics,
                                    const PoseEstimate& pose, std::chrono::nanoseconds now);
+  // The same for a frame whose plates were read already (by the caller's DoorSignReader, shared with
+  // the door-sign landmarks of localisation mode "full"); lines of text with no plate are skipped.
+  std::optional<SignEvent> Consume(const std::vector<SignReading>& readings,
+                                   const sensors::CameraIntrinsics& intrinsics, const PoseEstimate& pose,
+                                   std::chrono::nanoseconds now);
 
   int frames() const { return frames_; }            // head frames consumed
   int signs_read() const { return signs_read_; }    // plates read near the door, over all frames

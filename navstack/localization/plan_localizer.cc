@@ -82,6 +82,14 @@ void PlanLocalizerOptions::Validate() const {
         "must be in [0, pi]");
   Check(global_max_ambiguity >= 0 && global_max_ambiguity <= 1, "global_max_ambiguity", global_max_ambiguity,
         "must be in [0, 1]");
+  Check(sign_ask_within_m > 0 && sign_ask_within_m <= 50, "sign_ask_within_m", sign_ask_within_m,
+        "must be in (0, 50]");
+  Check(sign_ask_bearing_rad > 0 && sign_ask_bearing_rad <= kPi, "sign_ask_bearing_rad", sign_ask_bearing_rad,
+        "must be in (0, pi]");
+  Check(sign_min_interval_s > 0, "sign_min_interval_s", sign_min_interval_s, "must be positive");
+  Check(sign_min_move_m >= 0, "sign_min_move_m", sign_min_move_m, "must be >= 0");
+  Check(sign_min_turn_rad >= 0, "sign_min_turn_rad", sign_min_turn_rad, "must be >= 0");
+  Check(sign_lost_interval_s > 0, "sign_lost_interval_s", sign_lost_interval_s, "must be positive");
   grid.Validate();
   matcher.Validate();
 }
@@ -293,16 +301,12 @@ void PlanLocalizer::RunMatch(double t_s, const Eigen::Isometry2d& vo_body,
     if (!m.found || m.score < options_.min_score) {
       r.reason = "low score";
       // Nothing in the window fits: the pose may be off by more than it believes.
-      if (!global) {
-        P_ *= 1.5;
-        var_rad_ = std::min(1.5 * var_rad_, kPi * kPi);
-      }
+      if (!global) Widen(1.5);
     } else if (ratio > max_amb && !r.partial) {
       r.reason = "ambiguous";
     } else if (!global && !Consistent(m)) {
       r.reason = "disagrees with the odometry";
-      P_ *= 2;
-      var_rad_ = std::min(2 * var_rad_, kPi * kPi);
+      Widen(2);
       r.partial = false;
     } else {
       r.accepted = !r.partial;
@@ -356,6 +360,82 @@ void PlanLocalizer::RunMatch(double t_s, const Eigen::Isometry2d& vo_body,
     log_(t_s, "plan_match", b);
   }
   last_match_ = r;
+}
+
+}  // namespace navstack
+
+namespace navstack {
+
+void PlanLocalizer::Widen(double factor) {
+  P_ *= factor;
+  var_rad_ = std::min(factor * var_rad_, kPi * kPi);
+}
+
+void PlanLocalizer::SetSignLandmarks(std::vector<SignLandmark> landmarks, const SignLandmarkOptions& options) {
+  options.Validate();
+  landmarks_ = std::move(landmarks);
+  sign_options_ = options;
+}
+
+bool PlanLocalizer::WantsHeadFrame(double t_s) {
+  if (landmarks_.empty() || !started_) return false;
+  const PlanLocalizerOptions& o = options_;
+  const Eigen::Isometry2d pose = C_ * last_vo_body_;
+  const Eigen::Isometry2d since = last_ask_pose_.inverse() * pose;
+  bool want = false;
+  if (confidence() < o.global_below_confidence) {
+    want = t_s - last_ask_s_ >= o.sign_lost_interval_s - 1e-9;
+  } else if (t_s - last_ask_s_ >= o.sign_min_interval_s - 1e-9 &&
+             (since.translation().norm() >= o.sign_min_move_m || std::abs(AngleOf(since)) >= o.sign_min_turn_rad)) {
+    const Eigen::Vector3d x(pose.translation().x(), pose.translation().y(), AngleOf(pose));
+    for (const SignLandmark& l : landmarks_) {
+      for (int side : {1, -1}) {
+        const Eigen::Vector2d place = l.door_m + side * sign_options_.side_offset_m * l.along;
+        const Eigen::Vector2d rb = SignMeasurement(x, place, sign_options_.head_offset_m);
+        if (rb(0) <= o.sign_ask_within_m && std::abs(rb(1)) <= o.sign_ask_bearing_rad) want = true;
+      }
+      if (want) break;
+    }
+  }
+  if (want) {
+    last_ask_s_ = t_s;
+    last_ask_pose_ = pose;
+    ++stats_.head_frames;
+  }
+  return want;
+}
+
+std::vector<SignFix> PlanLocalizer::ObserveSigns(const std::vector<SignSighting>& sightings, double t_s) {
+  std::vector<SignFix> fixes;
+  for (const SignSighting& s : sightings) {
+    ++stats_.sign_sightings;
+    const Eigen::Isometry2d before = C_ * last_vo_body_;
+    const Eigen::Vector3d x(before.translation().x(), before.translation().y(), AngleOf(before));
+    SignFix f = FixFromSign(x, covariance(), s, landmarks_, sign_options_);
+    if (f.accepted) {
+      ++stats_.sign_fixes;
+      P_ = f.covariance.topLeftCorner<2, 2>();
+      var_rad_ = std::clamp(f.covariance(2, 2), 1e-8, kPi * kPi);
+      C_ = Iso(f.pose(0), f.pose(1), f.pose(2)) * last_vo_body_.inverse();
+    } else if (f.reason.rfind("disagrees", 0) == 0) {
+      ++stats_.sign_disagreements;
+      Widen(1.5);
+    }
+    if (log_) {
+      char b[320];
+      const Eigen::Vector2d moved = f.pose.head<2>() - x.head<2>();
+      std::snprintf(b, sizeof(b),
+                    "\"%s\" at %.2f m, %.1f deg: %s%s, chi2 %.2f, side %s, moved %.2f m %.1f deg, sd %.2f m %.1f deg, "
+                    "confidence %.2f (%ld fixes of %ld sightings)",
+                    s.text.c_str(), s.range_m, s.bearing_rad * 180 / kPi, f.accepted ? "fix" : "no fix: ",
+                    f.reason.c_str(), f.chi2, f.side > 0 ? "+" : f.side < 0 ? "-" : "either", moved.norm(),
+                    Wrap(f.pose(2) - x(2)) * 180 / kPi, MaxSd(P_), std::sqrt(var_rad_) * 180 / kPi, confidence(),
+                    stats_.sign_fixes, stats_.sign_sightings);
+      log_(t_s, "sign_fix", b);
+    }
+    fixes.push_back(std::move(f));
+  }
+  return fixes;
 }
 
 }  // namespace navstack

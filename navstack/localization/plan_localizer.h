@@ -43,6 +43,15 @@
 //    global_interval_s, MatchGlobal on the current frame's points alone (the VO poses of the history
 //    are not trusted then; its pixels at a quarter of pixel_stride), accepted with the same score test and a stricter ambiguity test
 //    (global_max_ambiguity); an accepted global match replaces the pose (gain 1).
+//  - Door signs (mode "full", once SetSignLandmarks has given the schema's door signs): the caller
+//    asks WantsHeadFrame each step; it says yes when a sign's place is within sign_ask_within_m
+//    and sign_ask_bearing_rad of the head camera's view at the corrected pose, at most every
+//    sign_min_interval_s and after sign_min_move_m or sign_min_turn_rad of motion since the last
+//    frame, or every sign_lost_interval_s whatever the view while the confidence is below
+//    global_below_confidence (a sign anywhere finds the walker again). The plates read in that frame
+//    go to ObserveSigns, which updates the pose by each (FixFromSign, sign_landmarks.h: range and
+//    bearing from the head camera, iterated EKF over position and heading) and sets C as a match
+//    does; a sighting that disagrees with the pose widens its covariances by 1.5.
 // Every threshold is an option in units of the sensor or the plan, none fitted to one plan.
 // Deterministic. Not thread-safe (one Update at a time, as every Localizer).
 #pragma once
@@ -57,6 +66,7 @@
 
 #include "navstack/localization.h"
 #include "navstack/localization/plan_matcher.h"
+#include "navstack/localization/sign_landmarks.h"
 
 namespace navstack {
 
@@ -96,6 +106,13 @@ struct PlanLocalizerOptions {
   double global_below_confidence = 0.2;  // a global match is tried below this confidence, [0, 1]
   double global_interval_s = 2.0;        // ... at most this often, > 0
   double global_max_ambiguity = 0.8;     // [0, 1]
+  // Door signs (mode "full").
+  double sign_ask_within_m = 5.0;       // (0, 50]
+  double sign_ask_bearing_rad = 0.45;   // (0, pi]: the head camera's half view is 0.48 rad at 4:3
+  double sign_min_interval_s = 0.5;     // > 0
+  double sign_min_move_m = 0.5;         // >= 0
+  double sign_min_turn_rad = 0.17;      // >= 0
+  double sign_lost_interval_s = 1.0;    // > 0
   PlanGridOptions grid;
   // The spread neighbourhood is widened (the matcher's default of 3 cells saturates at 0.1 m sd): a
   // view of one wall face is then weighted as the loose fix it is.
@@ -129,6 +146,7 @@ struct PlanLocalizerMatch {
 
 struct PlanLocalizerStats {
   long matches = 0, accepted = 0, partial = 0, global_matches = 0, global_accepted = 0;
+  long head_frames = 0, sign_sightings = 0, sign_fixes = 0, sign_disagreements = 0;
   double match_ms_total = 0, global_ms_total = 0;
 };
 
@@ -145,7 +163,19 @@ class PlanLocalizer : public Localizer {
                 const PlanLocalizerOptions& options = {},
                 std::function<void(double, const std::string&, const std::string&)> log = {});
   PoseEstimate Update(const sensors::RgbdFrame& frame) override;
-  std::string mode() const override { return "vo+plan"; }
+  std::string mode() const override { return landmarks_.empty() ? "vo+plan" : "full"; }
+
+  // Door signs as landmarks (mode "full"): world places from the parsed schema
+  // (SignLandmarksFromSchema). Throws wf::InputError for bad options.
+  void SetSignLandmarks(std::vector<SignLandmark> landmarks, const SignLandmarkOptions& options = {});
+  // Whether a head frame now could show a sign (see above); `t_s` the last Update's frame time.
+  // Counts the frame as asked for when it says yes.
+  bool WantsHeadFrame(double t_s);
+  // The sightings of the head frame asked for, taken at the last Update's state: each updates the
+  // pose (or not, the fix says why).
+  std::vector<SignFix> ObserveSigns(const std::vector<SignSighting>& sightings, double t_s);
+  const std::vector<SignLandmark>& sign_landmarks() const { return landmarks_; }
+  const SignLandmarkOptions& sign_options() const { return sign_options_; }
 
   double confidence() const;
   // (x, y, theta) covariance of the corrected body pose, world axes (the model above).
@@ -165,6 +195,8 @@ class PlanLocalizer : public Localizer {
   Eigen::Isometry2d BodyOnPlane(const Eigen::Isometry3d& T_vo_camera) const;
   void RunMatch(double t_s, const Eigen::Isometry2d& vo_body, const std::vector<Eigen::Vector2d>& points_vo,
                 bool global);
+  // Widens the pose's covariances by `factor` (a match or sign that disagrees, a window with no fit).
+  void Widen(double factor);
 
   std::unique_ptr<Localizer> vo_;
   Eigen::Isometry3d T_body_camera_;
@@ -183,6 +215,10 @@ class PlanLocalizer : public Localizer {
   std::vector<Keyframe> history_;
   PlanLocalizerMatch last_match_;
   PlanLocalizerStats stats_;
+  std::vector<SignLandmark> landmarks_;
+  SignLandmarkOptions sign_options_;
+  double last_ask_s_ = -1e18;
+  Eigen::Isometry2d last_ask_pose_ = Eigen::Isometry2d::Identity();
 };
 
 // The plan's wall mask as the matcher wants it: the dark ink of `plan_image` (CV_8UC1 or CV_8UC3 BGR;

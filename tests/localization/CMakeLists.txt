@@ -9,3 +9,7 @@ wayfinder_test(NAME plan_matcher_test
 wayfinder_test(NAME plan_localizer_test
   SOURCES plan_localizer_test.cc
   LIBS wayfinder::navstack wayfinder::worlds opencv_imgproc)
+# Door signs as landmarks (mode full): the measurement, ranging a plate, the fix and its refusals.
+wayfinder_test(NAME sign_landmarks_test
+  SOURCES sign_landmarks_test.cc
+  LIBS wayfinder::navstack)
