@@ -90,6 +90,11 @@ void PlanLocalizerOptions::Validate() const {
   Check(sign_min_move_m >= 0, "sign_min_move_m", sign_min_move_m, "must be >= 0");
   Check(sign_min_turn_rad >= 0, "sign_min_turn_rad", sign_min_turn_rad, "must be >= 0");
   Check(sign_lost_interval_s > 0, "sign_lost_interval_s", sign_lost_interval_s, "must be positive");
+  Check(sign_max_heading_sd_rad > 0 && sign_max_heading_sd_rad <= kPi, "sign_max_heading_sd_rad",
+        sign_max_heading_sd_rad, "must be in (0, pi]");
+  Check(global_modes >= 2 && global_modes <= 16, "global_modes", global_modes, "must be in [2, 16]");
+  Check(hypothesis_sd_m > 0, "hypothesis_sd_m", hypothesis_sd_m, "must be positive");
+  Check(hypothesis_sd_rad > 0, "hypothesis_sd_rad", hypothesis_sd_rad, "must be positive");
   grid.Validate();
   matcher.Validate();
 }
@@ -258,7 +263,7 @@ void PlanLocalizer::RunMatch(double t_s, const Eigen::Isometry2d& vo_body,
     r.tried = true;
     PlanMatch m;
     if (global) {
-      m = matcher_.MatchGlobal(scan, options_.min_score, 2);
+      m = matcher_.MatchGlobal(scan, options_.min_score, options_.global_modes);
     } else {
       // The window covers the pose's own uncertainty (3 sd) when that is wider.
       SearchWindow w = options_.window;
@@ -304,12 +309,22 @@ void PlanLocalizer::RunMatch(double t_s, const Eigen::Isometry2d& vo_body,
       if (!global) Widen(1.5);
     } else if (ratio > max_amb && !r.partial) {
       r.reason = "ambiguous";
+      if (global) {
+        // Its modes are hypotheses a sign can choose between.
+        hypotheses_.clear();
+        for (const PlanMode& mode : m.modes) {
+          if (mode.score < options_.min_score) continue;
+          hypotheses_.push_back(T_world_planm_ * Iso(mode.pose.x_m, mode.pose.y_m, mode.pose.theta_rad) *
+                                vo_body.inverse());
+        }
+      }
     } else if (!global && !Consistent(m)) {
       r.reason = "disagrees with the odometry";
       Widen(2);
       r.partial = false;
     } else {
       r.accepted = !r.partial;
+      if (r.accepted) hypotheses_.clear();
       if (r.partial) r.reason = "ambiguous along the walls: heading and cross position only";
       const Eigen::Isometry2d meas = T_world_planm_ * Iso(m.pose.x_m, m.pose.y_m, m.pose.theta_rad);
       const Eigen::Matrix2d Rw = T_world_planm_.linear();
@@ -405,30 +420,77 @@ bool PlanLocalizer::WantsHeadFrame(double t_s) {
   return want;
 }
 
+std::vector<Eigen::Isometry2d> PlanLocalizer::hypotheses() const {
+  std::vector<Eigen::Isometry2d> out;
+  for (const Eigen::Isometry2d& C : hypotheses_) out.push_back(C * last_vo_body_);
+  return out;
+}
+
 std::vector<SignFix> PlanLocalizer::ObserveSigns(const std::vector<SignSighting>& sightings, double t_s) {
   std::vector<SignFix> fixes;
+  auto vec = [](const Eigen::Isometry2d& T) {
+    return Eigen::Vector3d(T.translation().x(), T.translation().y(), AngleOf(T));
+  };
   for (const SignSighting& s : sightings) {
     ++stats_.sign_sightings;
-    const Eigen::Isometry2d before = C_ * last_vo_body_;
-    const Eigen::Vector3d x(before.translation().x(), before.translation().y(), AngleOf(before));
-    SignFix f = FixFromSign(x, covariance(), s, landmarks_, sign_options_);
+    const Eigen::Vector3d x = vec(C_ * last_vo_body_);
+    SignFix f;
+    std::string how;
+    if (!hypotheses_.empty()) {
+      // Fitted from each hypothesis; taken when exactly one agrees.
+      const Eigen::Matrix3d Ph =
+          Eigen::Vector3d(options_.hypothesis_sd_m * options_.hypothesis_sd_m,
+                          options_.hypothesis_sd_m * options_.hypothesis_sd_m,
+                          options_.hypothesis_sd_rad * options_.hypothesis_sd_rad).asDiagonal();
+      std::vector<SignFix> per;
+      int agree = 0, chosen = -1;
+      for (size_t k = 0; k < hypotheses_.size(); ++k) {
+        per.push_back(FixFromSign(vec(hypotheses_[k] * last_vo_body_), Ph, s, landmarks_, sign_options_));
+        if (per.back().accepted) {
+          ++agree;
+          chosen = static_cast<int>(k);
+        }
+      }
+      char b[96];
+      if (agree == 1) {
+        f = per[chosen];
+        std::snprintf(b, sizeof(b), "; hypothesis %d of %zu chosen", chosen + 1, hypotheses_.size());
+        ++stats_.hypotheses_resolved;
+      } else {
+        f = per.front();
+        f.accepted = false;
+        f.reason = agree > 1 ? "the hypotheses are not told apart" : "no hypothesis agrees (" + f.reason + ")";
+        f.pose = x;
+        f.covariance = covariance();
+        std::snprintf(b, sizeof(b), "; %d of %zu hypotheses agree", agree, hypotheses_.size());
+      }
+      how = b;
+    } else if (std::sqrt(var_rad_) > options_.sign_max_heading_sd_rad) {
+      f.text = s.text;
+      f.pose = x;
+      f.reason = "heading too uncertain";
+    } else {
+      f = FixFromSign(x, covariance(), s, landmarks_, sign_options_);
+      if (!f.accepted && f.reason.rfind("disagrees", 0) == 0) {
+        ++stats_.sign_disagreements;
+        Widen(1.5);
+      }
+    }
     if (f.accepted) {
       ++stats_.sign_fixes;
       P_ = f.covariance.topLeftCorner<2, 2>();
       var_rad_ = std::clamp(f.covariance(2, 2), 1e-8, kPi * kPi);
       C_ = Iso(f.pose(0), f.pose(1), f.pose(2)) * last_vo_body_.inverse();
-    } else if (f.reason.rfind("disagrees", 0) == 0) {
-      ++stats_.sign_disagreements;
-      Widen(1.5);
+      hypotheses_.clear();
     }
     if (log_) {
-      char b[320];
+      char b[360];
       const Eigen::Vector2d moved = f.pose.head<2>() - x.head<2>();
       std::snprintf(b, sizeof(b),
-                    "\"%s\" at %.2f m, %.1f deg: %s%s, chi2 %.2f, side %s, moved %.2f m %.1f deg, sd %.2f m %.1f deg, "
+                    "\"%s\" at %.2f m, %.1f deg: %s%s%s, chi2 %.2f, side %s, moved %.2f m %.1f deg, sd %.2f m %.1f deg, "
                     "confidence %.2f (%ld fixes of %ld sightings)",
                     s.text.c_str(), s.range_m, s.bearing_rad * 180 / kPi, f.accepted ? "fix" : "no fix: ",
-                    f.reason.c_str(), f.chi2, f.side > 0 ? "+" : f.side < 0 ? "-" : "either", moved.norm(),
+                    f.reason.c_str(), how.c_str(), f.chi2, f.side > 0 ? "+" : f.side < 0 ? "-" : "either", moved.norm(),
                     Wrap(f.pose(2) - x(2)) * 180 / kPi, MaxSd(P_), std::sqrt(var_rad_) * 180 / kPi, confidence(),
                     stats_.sign_fixes, stats_.sign_sightings);
       log_(t_s, "sign_fix", b);

@@ -51,7 +51,14 @@
 //    global_below_confidence (a sign anywhere finds the walker again). The plates read in that frame
 //    go to ObserveSigns, which updates the pose by each (FixFromSign, sign_landmarks.h: range and
 //    bearing from the head camera, iterated EKF over position and heading) and sets C as a match
-//    does; a sighting that disagrees with the pose widens its covariances by 1.5.
+//    does; a sighting that disagrees with the pose widens its covariances by 1.5. One sign read
+//    with the heading unknown places the walker anywhere on a circle about it, so no fix is made
+//    from the pose alone while its heading sd exceeds sign_max_heading_sd_rad; instead:
+//  - Hypotheses: a global match that is ambiguous (a corridor the same under a half turn, doors
+//    that repeat) keeps its modes as hypotheses (each a correction C_i, moving with the odometry).
+//    A sign read then is fitted from each hypothesis (its pose known to hypothesis_sd_m and
+//    hypothesis_sd_rad); when exactly one agrees, it is taken (the fix's pose, gain 1); the
+//    hypotheses are dropped at any accepted match or fix.
 // Every threshold is an option in units of the sensor or the plan, none fitted to one plan.
 // Deterministic. Not thread-safe (one Update at a time, as every Localizer).
 #pragma once
@@ -113,6 +120,10 @@ struct PlanLocalizerOptions {
   double sign_min_move_m = 0.5;         // >= 0
   double sign_min_turn_rad = 0.17;      // >= 0
   double sign_lost_interval_s = 1.0;    // > 0
+  double sign_max_heading_sd_rad = 0.5;  // (0, pi]: above it a sign alone fixes nothing
+  int global_modes = 4;                  // [2, 16]: distinct poses a global match keeps (hypotheses)
+  double hypothesis_sd_m = 0.3;          // > 0: a global match's mode, as a prior for a sign
+  double hypothesis_sd_rad = 0.1;        // > 0
   PlanGridOptions grid;
   // The spread neighbourhood is widened (the matcher's default of 3 cells saturates at 0.1 m sd): a
   // view of one wall face is then weighted as the loose fix it is.
@@ -147,6 +158,7 @@ struct PlanLocalizerMatch {
 struct PlanLocalizerStats {
   long matches = 0, accepted = 0, partial = 0, global_matches = 0, global_accepted = 0;
   long head_frames = 0, sign_sightings = 0, sign_fixes = 0, sign_disagreements = 0;
+  long hypotheses_resolved = 0;  // ambiguous global matches a sign settled
   double match_ms_total = 0, global_ms_total = 0;
 };
 
@@ -175,6 +187,8 @@ class PlanLocalizer : public Localizer {
   // pose (or not, the fix says why).
   std::vector<SignFix> ObserveSigns(const std::vector<SignSighting>& sightings, double t_s);
   const std::vector<SignLandmark>& sign_landmarks() const { return landmarks_; }
+  // The poses of the hypotheses held (the modes of the last ambiguous global match), world plane.
+  std::vector<Eigen::Isometry2d> hypotheses() const;
   const SignLandmarkOptions& sign_options() const { return sign_options_; }
 
   double confidence() const;
@@ -217,6 +231,7 @@ class PlanLocalizer : public Localizer {
   PlanLocalizerStats stats_;
   std::vector<SignLandmark> landmarks_;
   SignLandmarkOptions sign_options_;
+  std::vector<Eigen::Isometry2d> hypotheses_;  // corrections (world <- VO frame), best first
   double last_ask_s_ = -1e18;
   Eigen::Isometry2d last_ask_pose_ = Eigen::Isometry2d::Identity();
 };

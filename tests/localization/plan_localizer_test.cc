@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <tuple>
 
 #include <opencv2/imgproc.hpp>
 
@@ -341,6 +342,98 @@ TEST(PlanLocalizer, AnAmbiguousGlobalMatchInASymmetricCorridorIsNotAccepted) {
   EXPECT_LT((est.translation() - held.translation()).norm(), 1e-6);
   EXPECT_LT(confidence, 0.2);
 
+}
+
+// Lost in the symmetric corridor with the held pose at the mirror image of the truth: the global
+// match cannot tell the two apart and keeps both as hypotheses; a door sign read from the true pose
+// names a room that only the true one can see, and the walker is put there. (Looking down the
+// corridor's middle instead, the view is two parallel walls with gaps, which fit anywhere along it:
+// the matcher scores wall likelihood only, and no hypothesis need be the true one.)
+TEST(PlanLocalizer, ASignChoosesBetweenTheHypothesesOfASymmetricCorridor) {
+  const Plan plan = Corridor();
+  // Facing the west end wall from 2.4 m: its half turn (18.05, 1.6, 0) sees the same.
+  const Eigen::Isometry2d truth = Iso(3.0, 1.35, kPi);
+  const Eigen::Isometry2d mirrored = Iso(17.8, 1.65, 0.05);
+  auto vo = std::make_unique<ScriptedVo>(CameraOf(mirrored));
+  ScriptedVo* script = vo.get();
+  PlanLocalizer loc(std::move(vo), Mount(), plan.map, plan.s, plan.T_world_plan_px());
+  // Rooms off the corridor's doorways (x 4.5-5.5 and 15.45-16.45, both walls): 101 and 102 below
+  // and above at the west end, 103 and 104 at the east end; and 100 and 105 through the end walls
+  // (their doors not drawn: the landmarks need only the doors' places).
+  std::vector<SignLandmark> signs;
+  for (auto [text, x, y] : {std::tuple{"100", 0.6, 1.475}, std::tuple{"101", 5.0, 0.55}, std::tuple{"102", 5.0, 2.4},
+                            std::tuple{"103", 15.95, 0.55}, std::tuple{"104", 15.95, 2.4},
+                            std::tuple{"105", 20.35, 1.475}}) {
+    signs.push_back({text, {x, y}, x < 1 || x > 20 ? Eigen::Vector2d(0.0, 1.0) : Eigen::Vector2d(1.0, 0.0)});
+  }
+  loc.SetSignLandmarks(signs);
+  for (int k = 0; k < 60; ++k) {
+    script->Next(CameraOf(mirrored), false);
+    loc.Update(RenderDepth(plan, truth, 0.1 * k));
+  }
+  ASSERT_GE(loc.stats().global_matches, 1);
+  const std::vector<Eigen::Isometry2d> h = loc.hypotheses();
+  ASSERT_GE(h.size(), 2u) << "the ambiguous global match keeps its modes";
+  double nearest = 1e9;
+  for (const Eigen::Isometry2d& p : h) {
+    std::printf("hypothesis (%.2f, %.2f) %.1f deg\n", p.translation().x(), p.translation().y(), AngleOf(p) * 180 / kPi);
+    nearest = std::min(nearest, (p.translation() - truth.translation()).norm());
+  }
+  EXPECT_LT(nearest, 0.3) << "the true pose is among the hypotheses";
+  // The sign of 100 on the end wall (beside its door, on the +y side), 2.5 m ahead.
+  const SignLandmarkOptions so = loc.sign_options();
+  const Eigen::Vector2d place = signs[0].door_m + so.side_offset_m * signs[0].along;
+  const Eigen::Vector3d x(truth.translation().x(), truth.translation().y(), AngleOf(truth));
+  const Eigen::Vector2d rb = SignMeasurement(x, place, so.head_offset_m);
+  SignSighting s;
+  s.text = "100";
+  s.range_m = rb(0);
+  s.bearing_rad = rb(1);
+  s.height_m = so.sign_height_m;
+  s.range_sd_m = 0.1 * rb(0);
+  s.bearing_sd_rad = 0.01;
+  const std::vector<SignFix> fixes = loc.ObserveSigns({s}, 6.0);
+  ASSERT_EQ(fixes.size(), 1u);
+  EXPECT_TRUE(fixes[0].accepted) << fixes[0].reason;
+  EXPECT_EQ(loc.stats().hypotheses_resolved, 1);
+  EXPECT_TRUE(loc.hypotheses().empty());
+  // The next update reports the walker where they are.
+  script->Next(CameraOf(mirrored), true);
+  const Eigen::Isometry2d est = BodyOf(loc.Update(RenderDepth(plan, truth, 6.1)));
+  EXPECT_LT((est.translation() - truth.translation()).norm(), 0.3) << est.translation().transpose();
+  EXPECT_LT(AngleDiff(AngleOf(est), kPi), 0.1);
+}
+
+// A sign read while the heading is less certain than sign_max_heading_sd_rad, with no match
+// offering hypotheses, fixes nothing (it would place the walker anywhere on a circle about the sign).
+TEST(PlanLocalizer, NoSignFixWhileTheHeadingIsUncertain) {
+  const Plan plan = Corridor();
+  const Eigen::Isometry2d truth = Iso(3.0, 1.475, 0.0);
+  PlanLocalizerOptions o;
+  o.sign_max_heading_sd_rad = 0.01;  // the start's heading is known to 0.02 rad
+  auto at_truth = [&]() {
+    auto vo = std::make_unique<ScriptedVo>();
+    vo->Next(CameraOf(truth), true);
+    return vo;
+  };
+  PlanLocalizer loc(at_truth(), Mount(), plan.map, plan.s, plan.T_world_plan_px(), o);
+  loc.SetSignLandmarks({{"101", {5.0, 0.55}, {1.0, 0.0}}});
+  sensors::RgbdFrame blank;  // no depth: no match
+  blank.intrinsics = sensors::CameraIntrinsics::FromVerticalFov(160, 120, 45 * kPi / 180);
+  blank.depth_m = cv::Mat(120, 160, CV_32FC1, cv::Scalar(0));
+  loc.Update(blank);
+  const Eigen::Vector2d rb = SignMeasurement({3.0, 1.475, 0.0}, {4.25, 0.55}, loc.sign_options().head_offset_m);
+  const SignSighting s{"101", rb(0), rb(1), 1.5, 0.1 * rb(0), 0.01};
+  std::vector<SignFix> fixes = loc.ObserveSigns({s}, 0.0);
+  ASSERT_EQ(fixes.size(), 1u);
+  EXPECT_FALSE(fixes[0].accepted);
+  EXPECT_EQ(fixes[0].reason, "heading too uncertain");
+  // With the default bound the same sighting fixes the pose.
+  PlanLocalizer sure(at_truth(), Mount(), plan.map, plan.s, plan.T_world_plan_px());
+  sure.SetSignLandmarks({{"101", {5.0, 0.55}, {1.0, 0.0}}});
+  sure.Update(blank);
+  fixes = sure.ObserveSigns({s}, 0.0);
+  EXPECT_TRUE(fixes[0].accepted) << fixes[0].reason;
 }
 
 TEST(PlanLocalizer, BadOptionsAndRegistrationAreNamed) {
