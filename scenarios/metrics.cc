@@ -43,7 +43,11 @@ std::string MetricsToJson(const Metrics& m) {
                        {"registration", m.registration},
                        {"position_error_m", {{"mean", m.loc_error_mean_m}, {"std", m.loc_error_std_m}, {"max", m.loc_error_max_m}}},
                        {"heading_error_deg",
-                        {{"mean", m.loc_heading_error_mean_deg}, {"std", m.loc_heading_error_std_deg}, {"max", m.loc_heading_error_max_deg}}}};
+                        {{"mean", m.loc_heading_error_mean_deg}, {"std", m.loc_heading_error_std_deg}, {"max", m.loc_heading_error_max_deg}}},
+                       {"plan_matches", {{"tracking", m.plan_matches}, {"tracking_accepted", m.plan_matches_accepted},
+                                         {"global", m.global_matches}, {"global_accepted", m.global_matches_accepted}}},
+                       {"door_signs", {{"sightings", m.sign_sightings}, {"fixes", m.sign_fixes},
+                                       {"disagreements", m.sign_disagreements}}}};
   j["belt_cue_changes"] = m.belt_cue_changes;
   j["voice_messages"] = m.voice_messages;
   j["instant_goals"] = m.instant_goals;

@@ -45,6 +45,10 @@ struct Metrics {
   double loc_heading_error_mean_deg = 0, loc_heading_error_std_deg = 0, loc_heading_error_max_deg = 0;
   std::string localization_mode = "oracle";
   std::string registration;
+  // Modes vo+plan and full: plan matches tried and accepted (tracking, global); mode full: door signs
+  // read in head frames (sightings), those that fixed the pose, those that disagreed with it.
+  long plan_matches = 0, plan_matches_accepted = 0, global_matches = 0, global_matches_accepted = 0;
+  long sign_sightings = 0, sign_fixes = 0, sign_disagreements = 0;
   long belt_cue_changes = 0;
   int voice_messages = 0;
   int instant_goals = 0;

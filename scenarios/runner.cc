@@ -684,8 +684,8 @@ Metrics RunPrepared(const Scenario& sc, const RunOptions& ro, const Prepared& p,
                 "given by the scenario: plan pixels -> world as PlanTruth::PixelToWorld, %.4f m/px, image height %d px",
                 p.scale_m_per_px, p.image_height);
   m.registration = reg;
-  if (sc.localization == "vo+plan") {
-    m.registration += "; vo+plan places its plan matches in the world by it (interim: the stack should localise in "
+  if (sc.localization == "vo+plan" || sc.localization == "full") {
+    m.registration += "; " + sc.localization + " places its plan matches in the world by it (interim: the stack should localise in "
                       "plan metres without it, issue #13 section 0)";
   }
 
@@ -704,6 +704,11 @@ Metrics RunPrepared(const Scenario& sc, const RunOptions& ro, const Prepared& p,
           ? "mode vo+plan: visual odometry (ours) from the true start pose, corrected by matching the waist depth's "
             "wall-height points against the parsed plan image's walls (branch and bound); the plan is placed in the "
             "world by the scenario's registration (interim: the stack should not have it, issue #13)"
+      : sc.localization == "full"
+          ? "mode full: visual odometry (ours) from the true start pose, corrected by matching the waist depth's "
+            "wall-height points against the parsed plan image's walls and by the door signs the head camera reads "
+            "(placed beside the parsed plan's doors); the plan is placed in the world by the scenario's registration "
+            "(interim: the stack should not have it, issue #13)"
           : "mode oracle: the stack reads the walker's true pose from the sim pose sensor");
   log(0, "registration", m.registration);
 
@@ -766,7 +771,8 @@ Metrics RunPrepared(const Scenario& sc, const RunOptions& ro, const Prepared& p,
   // The stack's localisation: the sim's truth (oracle), or visual odometry started from the true start, alone (vo)
   // or corrected by plan matching (vo+plan).
   std::unique_ptr<navstack::Localizer> localizer;
-  if (sc.localization == "vo" || sc.localization == "vo+plan") {
+  navstack::PlanLocalizer* plan_localizer = nullptr;  // modes vo+plan and full
+  if (sc.localization == "vo" || sc.localization == "vo+plan" || sc.localization == "full") {
     // The odometry tracks the waist camera; the walker is where the mount puts the body.
     const sim::AvatarPose start = avatar.pose();
     Eigen::Isometry3d T_world_body = Eigen::Isometry3d::Identity();
@@ -775,14 +781,23 @@ Metrics RunPrepared(const Scenario& sc, const RunOptions& ro, const Prepared& p,
     const Eigen::Isometry3d T_body_camera = T_world_body.inverse() * start.T_world_waist_camera;
     std::unique_ptr<navstack::Localizer> vo = std::make_unique<navstack::VoLocalizer>(
         navstack::CreateVisualOdometry(navstack::VoMethod::kWayfinder), start.T_world_waist_camera);
-    if (sc.localization == "vo+plan") {
+    if (sc.localization == "vo+plan" || sc.localization == "full") {
       // The map: the plan image's dark ink, the parser's text boxes erased, at the plan's scale.
       std::vector<std::vector<cv::Point2d>> boxes;
       for (const navstack::TextRead& r : parse.texts) boxes.push_back(r.box_px);
-      vo = std::make_unique<navstack::PlanLocalizer>(
+      auto plan = std::make_unique<navstack::PlanLocalizer>(
           std::move(vo), T_body_camera, navstack::WallMaskFromPlan(p.plan_image, boxes),
           p.scale_m_per_px, registration.T_world_plan,
           navstack::PlanLocalizerOptions{}, log);
+      plan_localizer = plan.get();
+      if (sc.localization == "full") {
+        // Door signs beside the parsed plan's doors, the head camera where the avatar carries it.
+        navstack::SignLandmarkOptions lo;
+        lo.camera_height_m = aopts.head_camera_height_m;
+        plan->SetSignLandmarks(navstack::SignLandmarksFromSchema(schema, registration), lo);
+        log(0, "sign_landmarks", std::to_string(plan->sign_landmarks().size()) + " door signs from the parsed plan");
+      }
+      vo = std::move(plan);
     }
     localizer = std::make_unique<navstack::MountedCameraLocalizer>(std::move(vo), T_body_camera);
   } else {
@@ -825,8 +840,14 @@ Metrics RunPrepared(const Scenario& sc, const RunOptions& ro, const Prepared& p,
   std::unique_ptr<sim::RgbdRenderer> head_renderer_owned;
   sim::RgbdRenderer* head_renderer = nullptr;
   m.head_camera = sc.head_camera;
+  std::unique_ptr<navstack::DoorSignReader> sign_reader;  // one reader for the check and the landmarks
   if (sc.head_camera) {
     signs.emplace();
+    // Lines of text with no plate around them have no plate height to range them by: neither the check
+    // nor the landmarks use them, so the reader spends no OCR on them.
+    navstack::DoorSignReaderOptions ro_reader = navstack::DoorSignCheckOptions{}.reader;
+    ro_reader.max_text_lines = 0;
+    sign_reader = std::make_unique<navstack::DoorSignReader>(ro_reader);
     m.head_width = kHeadWidth;
     m.head_height = kHeadHeight;
     if (m.width == kHeadWidth && m.height == kHeadHeight) {
@@ -921,23 +942,47 @@ Metrics RunPrepared(const Scenario& sc, const RunOptions& ro, const Prepared& p,
           const navstack::SignCheckStep ask = signs->Update(step->estimate, nav.goals_m(), step->guidance.goal_index, now);
           std::vector<navstack::SignEvent> verdicts;
           if (ask.event) verdicts.push_back(*ask.event);
-          if (ask.wants_frame) {
+          // Mode full: the door signs as landmarks want frames where a sign could be in view.
+          const bool landmarks_want = plan_localizer && plan_localizer->WantsHeadFrame(Seconds(now));
+          if (ask.wants_frame || landmarks_want) {
             const auto t_head = Clock::now();
             const sensors::RgbdFrame head = head_renderer->RenderCamera(*data, avatar.head_camera_id());
             m.stages.head_camera_s += duration<double>(Clock::now() - t_head).count();
-            const double read_ms = signs->read_ms();
-            if (auto v = signs->Consume(head.rgb, head.intrinsics, step->estimate, now)) verdicts.push_back(*v);
-            m.stages.sign_reading_s += (signs->read_ms() - read_ms) / 1000;
-            std::string seen;
-            for (const navstack::DoorSignCheck::PlateSeen& ps : signs->last_plates()) {
-              char b[128];
-              std::snprintf(b, sizeof(b), "%s\"%s\" (confidence %.0f, %.1f m from the door, %.1f m high)",
-                            seen.empty() ? "" : ", ", ps.reading.text.c_str(), ps.reading.confidence, ps.from_door_m,
-                            ps.height_m);
-              seen += b;
+            ++m.head_frames;
+            const auto t_read = Clock::now();
+            const std::vector<navstack::SignReading> readings = sign_reader->Read(head.rgb);
+            m.stages.sign_reading_s += duration<double>(Clock::now() - t_read).count();
+            if (ask.wants_frame) {
+              if (auto v = signs->Consume(readings, head.intrinsics, step->estimate, now)) verdicts.push_back(*v);
+              std::string seen;
+              for (const navstack::DoorSignCheck::PlateSeen& ps : signs->last_plates()) {
+                char b[128];
+                std::snprintf(b, sizeof(b), "%s\"%s\" (confidence %.0f, %.1f m from the door, %.1f m high)",
+                              seen.empty() ? "" : ", ", ps.reading.text.c_str(), ps.reading.confidence, ps.from_door_m,
+                              ps.height_m);
+                seen += b;
+              }
+              const std::string& goal_what = nav.goals_m()[step->guidance.goal_index].what;
+              log(Seconds(now), "head_frame", goal_what + ": " + (seen.empty() ? "no sign read" : "read " + seen));
+            } else {
+              std::string seen;
+              for (const navstack::SignReading& r : readings) {
+                if (!seen.empty()) seen += ", ";
+                seen += "\"" + r.text + "\"";
+              }
+              log(Seconds(now), "head_frame", "landmarks: " + (seen.empty() ? std::string("no sign read") : "read " + seen));
             }
-            const std::string& goal_what = nav.goals_m()[step->guidance.goal_index].what;
-            log(Seconds(now), "head_frame", goal_what + ": " + (seen.empty() ? "no sign read" : "read " + seen));
+            if (plan_localizer && !plan_localizer->sign_landmarks().empty()) {
+              std::vector<navstack::SignSighting> sightings;
+              for (const navstack::SignReading& r : readings) {
+                if (auto sg = navstack::SightSign(r, head.intrinsics, plan_localizer->sign_options())) {
+                  sightings.push_back(*sg);
+                }
+              }
+              for (const navstack::SignFix& f : plan_localizer->ObserveSigns(sightings, Seconds(now))) {
+                if (f.accepted) ++m.sign_fixes;
+              }
+            }
             if (sc.save_frames == "png") {
               char name[40];
               std::snprintf(name, sizeof(name), "head_%06d_rgb.png", m.frames);
@@ -1020,8 +1065,16 @@ Metrics RunPrepared(const Scenario& sc, const RunOptions& ro, const Prepared& p,
   }
   flush_events();
   if (recorder) recorder->Finish();
+  if (plan_localizer) {
+    const navstack::PlanLocalizerStats& st = plan_localizer->stats();
+    m.plan_matches = st.matches;
+    m.plan_matches_accepted = st.accepted;
+    m.global_matches = st.global_matches;
+    m.global_matches_accepted = st.global_accepted;
+    m.sign_sightings = st.sign_sightings;
+    m.sign_disagreements = st.sign_disagreements;
+  }
   if (signs) {
-    m.head_frames = signs->frames();
     m.doors_met = signs->doors_met();
     m.doors_checked = signs->doors_checked();
     m.doors_matched = signs->doors_matched();

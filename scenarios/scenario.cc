@@ -346,6 +346,10 @@ Scenario ParseScenario(const std::string& text, const std::filesystem::path& fil
     if (s.near_mode && s.sensor_model != "kinect_v1") r.Fail("sensors.near_mode", "only with model: kinect_v1");
   }
   r.ReadTunables(root, "", s);
+  if (s.localization == "full" && !s.head_camera) {
+    r.Fail("localization: full", "reads door signs with the head camera: needs sensors.head_camera on (or another "
+           "localization: vo+plan, vo, oracle)");
+  }
   if (const YAML::Node v = root["save_frames"]) {
     if (!v.IsScalar()) r.Fail("save_frames", "must be off, png, tum or fakenect (or true / false)");
     s.save_frames = v.Scalar();

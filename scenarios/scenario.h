@@ -16,8 +16,10 @@
 // sensors:      width, height, rate_hz, model: ideal | kinect_v1, near_mode (kinect_v1 only),
 //               head_camera: on | off (default on: near a door goal the stack asks for head-camera RGB
 //               frames, 640x480, and reads the door's sign; navstack/door_sign.h)
-// localization: oracle | vo (visual odometry alone, from the true start pose) | vo+plan (that odometry
-//   corrected by matching the waist depth against the parsed plan)
+// localization: full (default: visual odometry from the true start pose, corrected by matching the waist
+//   depth against the parsed plan and by the door signs the head camera reads, placed by the parsed
+//   plan; needs head_camera on) | vo+plan (without the signs) | vo (visual odometry alone) | oracle
+//   (the sim's true pose: guidance-isolation tests only, which say so)
 // time_limit_s, seed, expect: arrive | no_route
 // save_frames:  off (false) | png (true: frames/NNNNNN_rgb.png, _depth.png in mm) | tum (a TUM RGB-D log
 //               in tum/, with the camera's true poses as groundtruth.txt) | fakenect (a fakenect dump in
@@ -88,7 +90,7 @@ struct Scenario {
   std::string sensor_model = "ideal";  // ideal (the renderer's exact depth) | kinect_v1 (sensors::KinectModel)
   bool near_mode = false;              // kinect_v1: readings from 0.5 m instead of 0.8 m
   bool head_camera = true;             // render the head camera when the stack asks (door signs)
-  std::string localization = "oracle";
+  std::string localization = "full";
   double time_limit_s = 120.0;
   unsigned seed = 1;
   std::string save_frames = "off";  // off | png | tum | fakenect

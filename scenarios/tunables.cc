@@ -109,9 +109,11 @@ std::vector<Tunable> MakeTunables() {
   t.push_back(Flag("sensors.near_mode", "kinect_v1 only: readings from 0.5 m instead of 0.8 m", &S::near_mode));
   t.push_back(Flag("sensors.head_camera", "render the head camera when the stack asks (door signs)", &S::head_camera));
   // The run.
-  t.push_back(Choice("localization", {"oracle", "vo", "vo+plan"},
-                     "where the stack's pose comes from: the sim's truth, visual odometry from the true start, or "
-                     "that odometry corrected by matching the depth against the plan",
+  t.push_back(Choice("localization", {"full", "vo+plan", "vo", "oracle"},
+                     "where the stack's pose comes from: visual odometry from the true start corrected by matching "
+                     "the depth against the plan and by the door signs the head camera reads (full, the default: "
+                     "needs sensors.head_camera on), without the signs (vo+plan), the odometry alone (vo), or the "
+                     "sim's truth (oracle: guidance-isolation tests only)",
                      &S::localization));
   t.push_back(Real("time_limit_s", "s", 0, 3600, true, "simulated time after which the run stops (incomplete)",
                    &S::time_limit_s));

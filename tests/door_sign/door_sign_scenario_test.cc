@@ -1,5 +1,5 @@
 // The scenario key sensors.head_camera: on by default, on/off (YAML booleans), anything else an error
-// naming the key.
+// naming the key; off only with a localisation mode that reads no signs (the default, full, does).
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -22,8 +22,21 @@ std::filesystem::path Write(const std::string& sensors) {
 TEST(HeadCameraKey, OnByDefaultAndSwitchedOffByTheKey) {
   EXPECT_TRUE(LoadScenario(Write("")).head_camera);
   EXPECT_TRUE(LoadScenario(Write("sensors: {head_camera: on}\n")).head_camera);
-  EXPECT_FALSE(LoadScenario(Write("sensors: {head_camera: off}\n")).head_camera);
-  EXPECT_FALSE(LoadScenario(Write("sensors: {width: 320, height: 240, head_camera: false}\n")).head_camera);
+  EXPECT_FALSE(LoadScenario(Write("sensors: {head_camera: off}\nlocalization: vo+plan\n")).head_camera);
+  EXPECT_FALSE(
+      LoadScenario(Write("sensors: {width: 320, height: 240, head_camera: false}\nlocalization: oracle\n")).head_camera);
+}
+
+TEST(HeadCameraKey, OffWithTheDefaultFullLocalisationIsAnErrorNamingBoth) {
+  EXPECT_EQ(LoadScenario(Write("")).localization, "full");
+  try {
+    LoadScenario(Write("sensors: {head_camera: off}\n"));
+    FAIL() << "no throw";
+  } catch (const wf::InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("localization: full"), std::string::npos) << what;
+    EXPECT_NE(what.find("sensors.head_camera"), std::string::npos) << what;
+  }
 }
 
 TEST(HeadCameraKey, AnythingElseIsAnErrorNamingTheKey) {

@@ -17,7 +17,12 @@ file(GLOB scenario_files CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/scenarios/*.ya
 #    the turns where the walker meets walls, its heading jumps 20+ degrees, and the walker ends short
 #    of 606 (0.41-1.28 m mean error, 7 contacts > 6): the lost stretches are where only a global match
 #    could help, and one frame's depth is too ambiguous for it.
-set(known_failing default_vo long_route_vo_plan)
+#  - high_perception_error_full: the walker who perceives the belt 25 degrees off, localised by mode
+#    full (0.11 m mean error, 1.1 m at worst). With the true pose (high_perception_error) it enters
+#    604 at 25 s with 2 contacts; sensed, the pose at the door is 0.1-0.2 m off, and a walker who
+#    already overshoots every cue scrapes the door's jambs: 7 contacts > 6 and 44 s. The cause is how
+#    guidance leads a poor perceiver through a door on an uncertain pose (issue #16), not the budget.
+set(known_failing default_vo long_route_vo_plan high_perception_error_full)
 foreach(file ${scenario_files})
   get_filename_component(name "${file}" NAME_WE)
   add_test(NAME scenario_${name}

@@ -123,7 +123,7 @@ void ExpectIncomplete(const std::filesystem::path& out, const std::string& outco
   EXPECT_FALSE(j["completed"].get<bool>());
   EXPECT_FALSE(j["passed"].get<bool>());
   EXPECT_EQ(j["outcome"], outcome);
-  EXPECT_EQ(j["localization"]["mode"], "oracle");
+  EXPECT_EQ(j["localization"]["mode"], "full");
   EXPECT_GT(j["frames"].get<int>(), 0);
   const std::string csv = wftest::ReadFile(out / "trajectory.csv");
   EXPECT_GT(std::count(csv.begin(), csv.end(), '\n'), 2);
