@@ -18,6 +18,8 @@ const char* OutcomeName(Outcome o) {
     case Outcome::kArrived: return "arrived";
     case Outcome::kNoRoute: return "no_route";
     case Outcome::kCannotContinue: return "cannot_continue";
+    case Outcome::kPositionUncertain: return "position_uncertain";
+    case Outcome::kPositionFound: return "position_found";
   }
   return "?";
 }
@@ -33,6 +35,11 @@ GuidanceEvent Announce(Outcome outcome, const std::string& detail) {
     case Outcome::kArrived: e.message = "You have arrived at " + detail; e.stop_belt = true; break;
     case Outcome::kNoRoute: e.message = "No route. " + detail; e.stop_belt = true; break;
     case Outcome::kCannotContinue: e.message = "I cannot continue. " + detail; e.stop_belt = true; break;
+    case Outcome::kPositionUncertain:
+      e.message = "Please stop. I am not sure where you are.";
+      e.stop_belt = true;
+      break;
+    case Outcome::kPositionFound: e.message = "Position found, carry on."; break;
   }
   return e;
 }
@@ -64,6 +71,17 @@ void GuidanceOptions::Validate() const {
   if (!(arrive_slack_m >= 0 && arrive_slack_m <= 2)) fail("arrive_slack_m", arrive_slack_m, "in [0, 2]");
   if (!(caution_m >= 0 && caution_m <= 10)) fail("caution_m", caution_m, "in [0, 10]");
   if (!(door_check_m >= 0 && door_check_m <= 10)) fail("door_check_m", door_check_m, "in [0, 10]");
+  if (!(min_confidence >= 0 && min_confidence <= 1)) fail("min_confidence", min_confidence, "in [0, 1]");
+  if (!(resume_confidence >= min_confidence && resume_confidence <= 1)) {
+    fail("resume_confidence", resume_confidence, "in [min_confidence, 1]");
+  }
+  if (!(uncertain_after_s >= 0 && uncertain_after_s <= 10)) fail("uncertain_after_s", uncertain_after_s, "in [0, 10]");
+  if (!(max_heading_sd_deg > 0 && max_heading_sd_deg <= 90)) fail("max_heading_sd_deg", max_heading_sd_deg, "in (0, 90]");
+  if (!(max_cross_sd_m > 0 && max_cross_sd_m <= 5)) fail("max_cross_sd_m", max_cross_sd_m, "in (0, 5]");
+  if (!(along_sd_factor >= 0 && along_sd_factor <= 20)) fail("along_sd_factor", along_sd_factor, "in [0, 20]");
+  if (!(uncertain_give_up_s > 0 && uncertain_give_up_s <= 600)) {
+    fail("uncertain_give_up_s", uncertain_give_up_s, "in (0, 600]");
+  }
   model.Validate();
   prediction.Validate();
 }
@@ -173,6 +191,58 @@ GuidanceStep Guidance::Update(const PoseEstimate& pose, const std::vector<Percei
     step.goal_index = static_cast<int>(goal_);
     step.goal_m = goals_[goal_].position_m;
     return step;
+  }
+  // Fail-safe: no cue from a pose the localizer is not sure of.
+  {
+    bool sure = pose.valid && pose.confidence >= (uncertain_ ? options_.resume_confidence : options_.min_confidence);
+    if (!sure && pose.valid && pose.covariance) {
+      // Sure where it matters on this leg: the heading, across the leg, and along it short of the goal.
+      const Eigen::Vector2d goal_m = goals_[goal_].position_m;
+      const Eigen::Vector2d from = goal_ > 0 ? goals_[goal_ - 1].position_m : (started_ ? leg_start_m_ : p);
+      Eigen::Vector2d along = goal_m - from;
+      if (along.norm() < 1e-6) along = goal_m - p;
+      if (along.norm() > 1e-6) {
+        along.normalize();
+        const Eigen::Matrix2d P = pose.covariance->topLeftCorner<2, 2>();
+        const Eigen::Vector2d across = LeftOf(along);
+        const double sd_along = std::sqrt(std::max(0.0, along.dot(P * along)));
+        const double sd_across = std::sqrt(std::max(0.0, across.dot(P * across)));
+        const double sd_heading = std::sqrt(std::max(0.0, (*pose.covariance)(2, 2)));
+        sure = sd_heading <= options_.max_heading_sd_deg * M_PI / 180.0 && sd_across <= options_.max_cross_sd_m &&
+               options_.along_sd_factor * sd_along + options_.reach_m < (goal_m - p).norm();
+      }
+    }
+    if (!sure) {
+      if (!unsure_since_) unsure_since_ = now;
+      const double unsure_s = duration<double>(now - *unsure_since_).count();
+      if (!uncertain_ && unsure_s >= options_.uncertain_after_s) {
+        uncertain_ = true;
+        step.events.push_back(Announce(Outcome::kPositionUncertain, ""));
+      }
+      if (unsure_s >= options_.uncertain_give_up_s) {
+        failed_ = true;
+        outcome_ = Outcome::kCannotContinue;
+        step.events.push_back(Announce(Outcome::kCannotContinue, "I do not know where you are"));
+        step.request.stop = true;
+        step.uncertain = true;
+        return step;
+      }
+    } else {
+      unsure_since_.reset();
+      if (uncertain_) {
+        uncertain_ = false;
+        step.events.push_back(Announce(Outcome::kPositionFound, ""));
+        best_since_ = now;  // the wait is not a lack of progress
+      }
+    }
+    if (uncertain_) {
+      step.request.stop = true;
+      step.uncertain = true;
+      step.goal_index = static_cast<int>(goal_);
+      step.goal_m = goals_[goal_].position_m;
+      best_since_ = now;
+      return step;
+    }
   }
   Remember(obstacles, now);
   // The first frame: begin at the end of the route leg nearest the walker (the route starts at the

@@ -62,6 +62,8 @@ enum class Outcome {
   kArrived,
   kNoRoute,
   kCannotContinue,
+  kPositionUncertain,  // the localizer is not sure where the walker is: stop pattern until it is
+  kPositionFound,      // ... and is again
 };
 const char* OutcomeName(Outcome outcome);  // "route_started", "instant_goal_reached", ...
 
@@ -122,6 +124,20 @@ struct GuidanceOptions {
   double arrive_slack_m = 0.25;   // [0, 2]: a stopped walker this far beyond arrive_m has arrived
   double caution_m = 2.5;         // [0, 10]: cues ask to slow down this close to the destination
   double door_check_m = 2.5;      // [0, 10]: a door this close ahead is checked for being closed
+  // Fail-safe: a pose that is not sure for uncertain_after_s stops the walker with the stop pattern,
+  // said once; cues resume when it is sure again. Sure: valid, and either its confidence at least
+  // min_confidence (resume_confidence to resume), or, with a covariance, sure where it matters on a
+  // corridor leg: heading sd at most max_heading_sd_deg, sd across the leg at most max_cross_sd_m,
+  // and along it small against the way left to the goal (along_sd_factor sd short of it: the walker
+  // is not led past a turn or a door the pose cannot place). Not sure for uncertain_give_up_s:
+  // cannot continue. Confident wrong guidance is the failure that matters most.
+  double min_confidence = 0.5;     // [0, 1]
+  double resume_confidence = 0.6;  // [min_confidence, 1]
+  double uncertain_after_s = 0.5;  // [0, 10]: a lost frame or two does not stop the walker
+  double max_heading_sd_deg = 8.0; // (0, 90]
+  double max_cross_sd_m = 0.3;     // (0, 5]
+  double along_sd_factor = 3.0;    // [0, 20]
+  double uncertain_give_up_s = 40.0;  // (0, 600]
   FajenWarrenOptions model;       // the walker as the stack predicts them
   PredictionOptions prediction;
   void Validate() const;          // throws wf::InputError naming the field (guidance.*)
@@ -133,6 +149,7 @@ struct GuidanceStep {
   int goal_index = 0;
   Eigen::Vector2d goal_m = Eigen::Vector2d::Zero();
   double cue_heading_rad = 0.0;   // world heading the belt points the walker to
+  bool uncertain = false;         // stopped by the fail-safe (the pose is not sure)
   int obstacles_in_way = 0;
   bool predicted = false;
   std::chrono::duration<double, std::milli> prediction_ms{0};
@@ -149,6 +166,7 @@ class Guidance {
                       std::chrono::nanoseconds now);
   bool arrived() const { return arrived_; }
   bool failed() const { return failed_; }
+  const GuidanceOptions& options() const { return options_; }
   bool finished() const { return arrived_ || failed_; }
   // How the route ended: kArrived, kCannotContinue or kNoRoute (a door found closed); nullopt while
   // it runs.
@@ -179,6 +197,8 @@ class Guidance {
   std::optional<PoseEstimate> last_pose_;
   double best_goal_distance_m_ = 1e18;
   std::chrono::nanoseconds best_since_{0};
+  bool uncertain_ = false;  // the fail-safe holds the walker
+  std::optional<std::chrono::nanoseconds> unsure_since_;
   std::optional<std::chrono::nanoseconds> last_obstacle_message_;
   // Where the current leg starts: the previous goal, or the walker's start when away from the route.
   Eigen::Vector2d leg_start_m_ = Eigen::Vector2d::Zero();

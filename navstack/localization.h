@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include <Eigen/Geometry>
@@ -20,6 +21,12 @@ struct PoseEstimate {
   double heading_rad = 0.0;                               // counter-clockwise from +x
   Eigen::Isometry3d T_world_camera = Eigen::Isometry3d::Identity();  // the frame's camera (waist)
   bool valid = false;
+  // How sure the localizer is of the pose, [0, 1]: 1 for the oracle and for odometry that tracks
+  // (it has no measure of its drift), 0 while it is lost; plan matching and signs: exp(-position
+  // sd / 1 m). Guidance stops the walker below GuidanceOptions::min_confidence.
+  double confidence = 1.0;
+  // (x, y, heading) covariance, world axes, when the localizer has one (plan matching and signs).
+  std::optional<Eigen::Matrix3d> covariance;
 };
 
 class Localizer {

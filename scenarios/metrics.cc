@@ -47,7 +47,20 @@ std::string MetricsToJson(const Metrics& m) {
                        {"plan_matches", {{"tracking", m.plan_matches}, {"tracking_accepted", m.plan_matches_accepted},
                                          {"global", m.global_matches}, {"global_accepted", m.global_matches_accepted}}},
                        {"door_signs", {{"sightings", m.sign_sightings}, {"fixes", m.sign_fixes},
-                                       {"disagreements", m.sign_disagreements}}}};
+                                       {"disagreements", m.sign_disagreements}}},
+                       {"uncertain_s", m.uncertain_s},
+                       {"confident_wrong_guidance_s", m.confident_wrong_guidance_s},
+                       {"position_error_outside_recovery_max_m", m.loc_error_outside_recovery_max_m}};
+  nlohmann::ordered_json recoveries = nlohmann::ordered_json::array();
+  for (const Recovery& r : m.recoveries) {
+    nlohmann::ordered_json one = {{"kind", r.kind}, {"at_s", r.at_s}, {"recovered", r.recovered}};
+    if (r.recovered) {
+      one["seconds"] = r.seconds;
+      one["metres"] = r.metres;
+    }
+    recoveries.push_back(one);
+  }
+  j["localization"]["recoveries"] = recoveries;
   j["belt_cue_changes"] = m.belt_cue_changes;
   j["voice_messages"] = m.voice_messages;
   j["instant_goals"] = m.instant_goals;

@@ -25,6 +25,17 @@ struct StageTimes {
   double sign_reading_s = 0;  // finding and reading sign plates in them (navstack::DoorSignReader)
 };
 
+// How the localisation came back after a scenario fault: from the fault's end (a kidnap's moment, a
+// blackout's last dark frame) until the position error is within 0.5 m and stays there for 1 s.
+struct Recovery {
+  std::string kind;  // kidnap | blackout
+  double at_s = 0, end_s = 0;
+  bool recovered = false;
+  double seconds = 0, metres = 0;  // from the end to the recovery: sim time, and distance walked
+  // While the run goes: since when the error is within bounds, the distance walked then and at the end.
+  double good_since_s = -1, good_walked_m = 0, end_walked_m = -1;
+};
+
 struct Metrics {
   std::string scenario;
   std::string outcome;  // arrived, no_route, label_not_parsed, cannot_continue, time_limit, interrupted
@@ -49,6 +60,12 @@ struct Metrics {
   // read in head frames (sightings), those that fixed the pose, those that disagreed with it.
   long plan_matches = 0, plan_matches_accepted = 0, global_matches = 0, global_matches_accepted = 0;
   long sign_sightings = 0, sign_fixes = 0, sign_disagreements = 0;
+  // The fail-safe: seconds the walker was held with the stop pattern because the pose was not sure;
+  // seconds of confident wrong guidance (a cue, while the stack was sure of the pose, more than 45
+  // degrees off the one its guidance would give from the true pose); recoveries from the faults; the
+  // largest position error outside their recoveries.
+  double uncertain_s = 0, confident_wrong_guidance_s = 0, loc_error_outside_recovery_max_m = 0;
+  std::vector<Recovery> recoveries;
   long belt_cue_changes = 0;
   int voice_messages = 0;
   int instant_goals = 0;

@@ -48,6 +48,7 @@ using std::chrono::nanoseconds;
 using Clock = std::chrono::steady_clock;
 constexpr double kDeg = M_PI / 180.0;
 constexpr double kBodyRadiusM = 0.25;
+constexpr double kRecoveredM = 0.5;  // a fault is recovered from once the pose is back this close
 // The head camera's size when the stack asks for a frame (door signs). Signs faced from 1.5 m read at
 // 320x240 too, but seen obliquely down the corridor (2 m before them, 66 degrees from their face)
 // 19 of 20 read at 640x480 and 6 of 20 at 320x240 (door_sign_sim_test); a frame costs ~25 ms.
@@ -276,6 +277,37 @@ class AvatarWaistSource : public sensors::RgbdSource {
   sensors::CameraIntrinsics intrinsics_;
 };
 
+// Whether sim time `t` falls in one of the scenario's blackouts.
+bool InBlackout(const std::vector<ScenarioFault>& faults, std::chrono::nanoseconds t) {
+  const double s = std::chrono::duration<double>(t).count();
+  for (const ScenarioFault& f : faults) {
+    if (f.kind == "blackout" && s >= f.at_s && s < f.at_s + f.duration_s) return true;
+  }
+  return false;
+}
+
+// Decorator: frames taken during a blackout fault come out black with no depth (the camera covered,
+// its cable loose), the others unchanged.
+class BlackoutSource : public sensors::RgbdSource {
+ public:
+  BlackoutSource(std::unique_ptr<sensors::RgbdSource> inner, std::vector<ScenarioFault> faults)
+      : inner_(std::move(inner)), faults_(std::move(faults)) {}
+  std::string name() const override { return inner_->name(); }
+  sensors::CameraIntrinsics intrinsics() const override { return inner_->intrinsics(); }
+
+ private:
+  std::optional<sensors::RgbdFrame> DoNext() override {
+    std::optional<sensors::RgbdFrame> f = inner_->Next();
+    if (f && InBlackout(faults_, f->timestamp)) {
+      f->rgb.setTo(cv::Scalar::all(0));
+      f->depth_m.setTo(cv::Scalar(0));
+    }
+    return f;
+  }
+  std::unique_ptr<sensors::RgbdSource> inner_;
+  std::vector<ScenarioFault> faults_;
+};
+
 // Decorator: hands frames on unchanged and saves each one as the stack saw it (after the sensor model):
 // numbered PNGs, a TUM RGB-D log or a fakenect dump. Finish() indexes the log; a run stopped early
 // calls it too, so the frames written so far form a valid log.
@@ -474,6 +506,15 @@ Prepared Prepare(const Scenario& sc, const std::filesystem::path& cache_dir) {
   if (!reaches_a_door) {
     throw wf::InputError(sc.file.string() + ": start: " + Point(p.start_m) +
                          " is not inside the building: no door of the plan can be walked to from there");
+  }
+  for (size_t i = 0; i < sc.faults.size(); ++i) {
+    const ScenarioFault& f = sc.faults[i];
+    if (f.kind != "kidnap") continue;
+    const std::string where = sc.file.string() + ": faults[" + std::to_string(i) + "].to: " + Point(f.to_m);
+    if (bare_grid.Clearance(f.to_m) < kBodyRadiusM) throw wf::InputError(where + " is inside a wall (or within 0.25 m of one)");
+    if (!bare_grid.Reached(reachable, f.to_m, kBodyRadiusM)) {
+      throw wf::InputError(where + " cannot be walked to from the start: not inside the same building");
+    }
   }
   if (sc.expect == "arrive" && !bare_grid.Reached(reachable, p.goal_m, kBodyRadiusM)) {
     throw wf::InputError(sc.file.string() + ": goal: room \"" + sc.goal + "\" cannot be walked to from the start " +
@@ -826,6 +867,9 @@ Metrics RunPrepared(const Scenario& sc, const RunOptions& ro, const Prepared& p,
     if (sc.near_mode) kopts.min_range_m = 0.5;
     waist = std::make_unique<sensors::KinectModelSource>(std::move(waist), kopts, std::mt19937(sc.seed));
   }
+  if (std::any_of(sc.faults.begin(), sc.faults.end(), [](const ScenarioFault& f) { return f.kind == "blackout"; })) {
+    waist = std::make_unique<BlackoutSource>(std::move(waist), sc.faults);
+  }
   RecordingSource* recorder = nullptr;
   if (sc.save_frames != "off") {
     const std::filesystem::path dir = ro.out_dir / (sc.save_frames == "png" ? "frames" : sc.save_frames);
@@ -883,6 +927,7 @@ Metrics RunPrepared(const Scenario& sc, const RunOptions& ro, const Prepared& p,
   std::vector<ReportSample> samples;
   std::vector<Eigen::Vector2d> walked;
   std::vector<double> loc_err, loc_head_err, route_dist;
+  double loc_err_outside = 0;  // the largest position error outside every fault's recovery
   std::vector<Eigen::Vector2d> route_m, route_line;
   std::vector<std::string> goal_names;
   double min_clear = 1e9;
@@ -929,11 +974,32 @@ Metrics RunPrepared(const Scenario& sc, const RunOptions& ro, const Prepared& p,
           duration<double>(std::min(sc.time_limit_s, ro.max_sim_s.value_or(1e9))));
       size_t seen_collisions = 0;
       int last_progress_s = -1;
+      size_t next_fault = 0;
+      double walked_m = 0;
       while (true) {
         const nanoseconds now = avatar.time();
         if (Interrupted(ro)) { interrupted = true; break; }
         if (now >= limit) { time_limit = true; break; }
         if (stop_at.count() >= 0 && now >= stop_at) break;
+        // Faults, unknown to the stack, before the frame is taken.
+        for (; next_fault < sc.faults.size() && Seconds(now) >= sc.faults[next_fault].at_s - 1e-9; ++next_fault) {
+          const ScenarioFault& f = sc.faults[next_fault];
+          Recovery r;
+          r.kind = f.kind;
+          r.at_s = f.at_s;
+          r.end_s = f.at_s + f.duration_s;
+          if (f.kind == "kidnap") {
+            const Eigen::Vector2d from = avatar.pose().position_m;
+            avatar.MoveTo(f.to_m);
+            log(Seconds(now), "fault", "kidnap: the walker is moved from " + Point(from) + " to " + Point(f.to_m) +
+                                           " (the stack is not told)");
+          } else {
+            char b[96];
+            std::snprintf(b, sizeof(b), "blackout: the cameras see nothing for %.1f s", f.duration_s);
+            log(Seconds(now), "fault", b);
+          }
+          m.recoveries.push_back(r);
+        }
         std::optional<navstack::NavigatorStep> step = nav.Step();
         if (!step) break;
         flush_events();
@@ -946,7 +1012,8 @@ Metrics RunPrepared(const Scenario& sc, const RunOptions& ro, const Prepared& p,
           const bool landmarks_want = plan_localizer && plan_localizer->WantsHeadFrame(Seconds(now));
           if (ask.wants_frame || landmarks_want) {
             const auto t_head = Clock::now();
-            const sensors::RgbdFrame head = head_renderer->RenderCamera(*data, avatar.head_camera_id());
+            sensors::RgbdFrame head = head_renderer->RenderCamera(*data, avatar.head_camera_id());
+            if (InBlackout(sc.faults, now)) head.rgb.setTo(cv::Scalar::all(0));
             m.stages.head_camera_s += duration<double>(Clock::now() - t_head).count();
             ++m.head_frames;
             const auto t_read = Clock::now();
@@ -1000,6 +1067,46 @@ Metrics RunPrepared(const Scenario& sc, const RunOptions& ro, const Prepared& p,
         // Per-frame truth-side measures.
         const double le = (step->estimate.position_m - truth.position_m).norm();
         loc_err.push_back(le);
+        if (!walked.empty()) walked_m += (truth.position_m - walked.back()).norm();
+        // Recovery from each fault: the pose back within kRecoveredM of the truth, and held there 1 s.
+        bool in_recovery = false;
+        for (Recovery& r : m.recoveries) {
+          if (r.recovered) continue;
+          in_recovery = true;
+          if (Seconds(now) < r.end_s) continue;
+          if (r.end_walked_m < 0) r.end_walked_m = walked_m;
+          if (le > kRecoveredM) {
+            r.good_since_s = -1;
+          } else if (r.good_since_s < 0) {
+            r.good_since_s = Seconds(now);
+            r.good_walked_m = walked_m;
+          } else if (Seconds(now) - r.good_since_s >= 1.0) {
+            r.recovered = true;
+            r.seconds = r.good_since_s - r.end_s;
+            r.metres = r.good_walked_m - r.end_walked_m;
+            char b[160];
+            std::snprintf(b, sizeof(b), "%s at %.1f s: the pose is back within %.1f m %.1f s and %.1f m walked after it",
+                          r.kind.c_str(), r.at_s, kRecoveredM, r.seconds, r.metres);
+            log(r.good_since_s, "recovered", b);
+          }
+        }
+        if (!in_recovery) loc_err_outside = std::max(loc_err_outside, le);
+        // Confident wrong guidance: a cue sent while the stack is sure of the pose that points the walker more
+        // than 45 degrees off where the same guidance would point them from their true pose (the cue's own
+        // offset from the line to its goal kept: a wide turn cue is not wrong).
+        if (step->guidance.uncertain || step->guidance.request.stop) {
+          if (step->guidance.uncertain) m.uncertain_s += 1.0 / sc.rate_hz;
+        } else if (step->estimate.confidence >= nopts.guidance.min_confidence) {
+          const Eigen::Vector2d g = step->guidance.goal_m;
+          const Eigen::Vector2d to_est = g - step->estimate.position_m, to_true = g - truth.position_m;
+          if (to_est.norm() > 1.0 && to_true.norm() > 1.0) {
+            const double cue = step->guidance.cue_heading_rad;
+            const double offset = navstack::WrapAngle(cue - std::atan2(to_est.y(), to_est.x()));
+            const double sent = cue + navstack::WrapAngle(truth.heading_rad - step->estimate.heading_rad);
+            const double right = std::atan2(to_true.y(), to_true.x()) + offset;
+            if (std::abs(navstack::WrapAngle(sent - right)) > 45 * kDeg) m.confident_wrong_guidance_s += 1.0 / sc.rate_hz;
+          }
+        }
         loc_head_err.push_back(std::abs(navstack::WrapAngle(step->estimate.heading_rad - truth.heading_rad)) / kDeg);
         const double clear = p.grid->Clearance(truth.position_m) - kBodyRadiusM;
         min_clear = std::min(min_clear, clear);
@@ -1097,6 +1204,7 @@ Metrics RunPrepared(const Scenario& sc, const RunOptions& ro, const Prepared& p,
   m.route_distance_mean_m = rd.mean;
   m.route_distance_max_m = rd.max;
   m.loc_error_mean_m = le.mean; m.loc_error_std_m = le.std; m.loc_error_max_m = le.max;
+  m.loc_error_outside_recovery_max_m = loc_err_outside;
   m.loc_heading_error_mean_deg = he.mean; m.loc_heading_error_std_deg = he.std; m.loc_heading_error_max_deg = he.max;
   m.belt_cue_changes = policy.changes();
   m.voice_messages = static_cast<int>(speech.messages().size());

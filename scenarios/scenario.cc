@@ -207,7 +207,7 @@ Scenario ParseScenario(const std::string& text, const std::filesystem::path& fil
   Scenario s;
   s.file = file;
   s.name = file.stem().string();
-  r.Keys(root, "", {"description", "world", "start", "goal", "obstacles", "walker", "belt", "sensors", "save_frames", "pass"});
+  r.Keys(root, "", {"description", "world", "start", "goal", "obstacles", "walker", "belt", "sensors", "save_frames", "faults", "pass"});
   const std::filesystem::path dir = file.parent_path();
   auto resolve = [&](std::string p) {
     const std::string tag = "${shared}";
@@ -357,6 +357,34 @@ Scenario ParseScenario(const std::string& text, const std::filesystem::path& fil
     if (s.save_frames == "false") s.save_frames = "off";
     if (s.save_frames != "off" && s.save_frames != "png" && s.save_frames != "tum" && s.save_frames != "fakenect") {
       r.Fail("save_frames", s.save_frames + ": must be off, png, tum or fakenect (or true / false)");
+    }
+  }
+  if (const YAML::Node f = root["faults"]) {
+    if (!f.IsSequence()) r.Fail("faults", "must be a list");
+    for (size_t i = 0; i < f.size(); ++i) {
+      const std::string where = "faults[" + std::to_string(i) + "]";
+      const YAML::Node it = f[i];
+      r.Keys(it, where, {"kind", "at_s", "duration_s", "to"});
+      ScenarioFault fault;
+      r.Get(it, where, "kind", fault.kind);
+      if (fault.kind != "kidnap" && fault.kind != "blackout") r.Fail(where + ".kind", "must be kidnap or blackout");
+      if (!it["at_s"]) r.Fail(where + ".at_s", "missing: when it happens (sim seconds)");
+      r.GetFinite(it, where, "at_s", 0, 3600, fault.at_s);
+      if (fault.kind == "blackout") {
+        if (!it["duration_s"]) r.Fail(where + ".duration_s", "missing: how long the cameras see nothing");
+        if (it["to"]) r.Fail(where + ".to", "only for kind: kidnap");
+        r.GetFinite(it, where, "duration_s", 0.01, 600, fault.duration_s);
+      } else {
+        if (it["duration_s"]) r.Fail(where + ".duration_s", "only for kind: blackout");
+        const YAML::Node to = it["to"];
+        if (!to) r.Fail(where + ".to", "missing: {x, y}, where the walker is put");
+        r.Keys(to, where + ".to", {"x", "y"});
+        if (!to["x"] || !to["y"]) r.Fail(where + ".to", "give both x and y");
+        r.GetFinite(to, where + ".to", "x", -1e5, 1e5, fault.to_m.x());
+        r.GetFinite(to, where + ".to", "y", -1e5, 1e5, fault.to_m.y());
+      }
+      if (!s.faults.empty() && fault.at_s < s.faults.back().at_s) r.Fail(where + ".at_s", "faults must be listed by time");
+      s.faults.push_back(fault);
     }
   }
   if (const YAML::Node p = root["pass"]) {

@@ -21,6 +21,10 @@
 //   plan; needs head_camera on) | vo+plan (without the signs) | vo (visual odometry alone) | oracle
 //   (the sim's true pose: guidance-isolation tests only, which say so)
 // time_limit_s, seed, expect: arrive | no_route
+// faults:       [{kind: kidnap, at_s, to: {x, y}} (the walker is moved there, heading kept, the stack
+//               not told) | {kind: blackout, at_s, duration_s} (waist and head cameras see nothing:
+//               black images, no depth)]; metrics.json's localization.recoveries says how long and
+//               how far the walker went until the pose was back within 0.5 m
 // save_frames:  off (false) | png (true: frames/NNNNNN_rgb.png, _depth.png in mm) | tum (a TUM RGB-D log
 //               in tum/, with the camera's true poses as groundtruth.txt) | fakenect (a fakenect dump in
 //               fakenect/, replayable through libfreenect)
@@ -47,6 +51,14 @@ struct ScenarioObstacle {
   double height_m = 1.0;
   std::filesystem::path mesh;  // mesh: the file, resolved against the YAML's folder
   double mesh_scale = 1.0;     // mesh units to metres
+};
+
+// A fault the run injects, unknown to the stack (issue #13's fail-safe).
+struct ScenarioFault {
+  std::string kind;       // kidnap (the walker is moved) | blackout (the cameras see nothing)
+  double at_s = 0;        // sim time it happens
+  double duration_s = 0;  // blackout: how long
+  Eigen::Vector2d to_m = Eigen::Vector2d::Zero();  // kidnap: where the walker is put (heading kept)
 };
 
 struct Scenario {
@@ -94,6 +106,7 @@ struct Scenario {
   double time_limit_s = 120.0;
   unsigned seed = 1;
   std::string save_frames = "off";  // off | png | tum | fakenect
+  std::vector<ScenarioFault> faults;  // by time
   std::string expect = "arrive";  // arrive | no_route
   // Pass criteria.
   double goal_radius_m = 1.0;

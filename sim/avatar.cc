@@ -284,6 +284,17 @@ void Avatar::Step() {
   state_.position_m = Eigen::Vector2d(data_.qpos[qpos_x_], data_.qpos[qpos_y_]);
 }
 
+void Avatar::MoveTo(const Eigen::Vector2d& position_m) {
+  if (!position_m.allFinite()) throw wf::InputError("avatar MoveTo: the position must be finite");
+  state_.position_m = position_m;
+  state_.speed_mps = 0.0;
+  state_.heading_rate_rad_s = 0.0;
+  data_.qpos[qpos_x_] = position_m.x();
+  data_.qpos[qpos_y_] = position_m.y();
+  data_.qvel[dof_x_] = data_.qvel[dof_y_] = data_.qvel[dof_yaw_] = 0.0;
+  mj_forward(&model_, &data_);
+}
+
 void Avatar::Advance(std::chrono::nanoseconds duration) {
   const double end_s = data_.time + std::chrono::duration<double>(duration).count();
   while (data_.time + 0.5 * model_.opt.timestep < end_s) {

@@ -111,6 +111,9 @@ class Avatar {
   // Steps until `duration` of sim time has passed. Throws SimulationStalled when a step does not
   // advance sim time (instead of stepping forever).
   void Advance(std::chrono::nanoseconds duration);
+  // Puts the walker at `position_m`, heading kept, at rest (a kidnap: the stack is not told).
+  // Throws wf::InputError for a non-finite position.
+  void MoveTo(const Eigen::Vector2d& position_m);
 
   AvatarPose pose() const;
   std::chrono::nanoseconds time() const;

@@ -94,6 +94,10 @@ void PlanLocalizerOptions::Validate() const {
         sign_max_heading_sd_rad, "must be in (0, pi]");
   Check(global_modes >= 2 && global_modes <= 16, "global_modes", global_modes, "must be in [2, 16]");
   Check(hypothesis_sd_m > 0, "hypothesis_sd_m", hypothesis_sd_m, "must be positive");
+  Check(relocate_chi2 > 0, "relocate_chi2", relocate_chi2, "must be positive");
+  Check(relocate_sd_m > 0, "relocate_sd_m", relocate_sd_m, "must be positive");
+  Check(relocate_within_s > 0, "relocate_within_s", relocate_within_s, "must be positive");
+  Check(relocate_agree_m > 0, "relocate_agree_m", relocate_agree_m, "must be positive");
   Check(hypothesis_sd_rad > 0, "hypothesis_sd_rad", hypothesis_sd_rad, "must be positive");
   grid.Validate();
   matcher.Validate();
@@ -239,6 +243,8 @@ PoseEstimate PlanLocalizer::Update(const sensors::RgbdFrame& frame) {
   e.T_world_camera = Lift(C_) * T_vo_camera;
   e.position_m = e.T_world_camera.translation().head<2>();
   e.heading_rad = CameraHeadingRad(e.T_world_camera);
+  e.confidence = confidence();
+  e.covariance = covariance();
   return e;
 }
 
@@ -296,8 +302,12 @@ void PlanLocalizer::RunMatch(double t_s, const Eigen::Isometry2d& vo_body,
     // Ambiguous along one direction only: the runner-up is the best shifted (a corridor whose walls
     // look the same a metre on), at the same heading. Then the match still fixes the heading and
     // the position across that direction.
+    // Only while tracking (the pose known to a third of the window): with the pose metres off, the
+    // direction between the two best is no guide to which way the view is ambiguous, and the gain
+    // across it would move the pose along the corridor by what it does not know.
     Eigen::Vector2d along = Eigen::Vector2d::Zero();
     if (m.found && m.score >= options_.min_score && ratio > max_amb && !global && m.modes.size() >= 2 &&
+        MaxSd(P_) <= options_.window.linear_m / 3 &&
         AngleDiffRad(m.modes[1].pose.theta_rad, m.modes[0].pose.theta_rad) <= options_.partial_max_turn_rad) {
       along = T_world_planm_.linear() * Eigen::Vector2d(m.modes[1].pose.x_m - m.modes[0].pose.x_m,
                                                         m.modes[1].pose.y_m - m.modes[0].pose.y_m);
@@ -474,6 +484,28 @@ std::vector<SignFix> PlanLocalizer::ObserveSigns(const std::vector<SignSighting>
       if (!f.accepted && f.reason.rfind("disagrees", 0) == 0) {
         ++stats_.sign_disagreements;
         Widen(1.5);
+        if (f.chi2 > options_.relocate_chi2) {
+          // Far off: where does the sign put the walker with the position unknown?
+          Eigen::Matrix3d Pr = covariance();
+          Pr.topLeftCorner<2, 2>() = options_.relocate_sd_m * options_.relocate_sd_m * Eigen::Matrix2d::Identity();
+          SignFix r = FixFromSign(x, Pr, s, landmarks_, sign_options_);
+          if (r.accepted) {
+            const Eigen::Isometry2d C = Iso(r.pose(0), r.pose(1), r.pose(2)) * last_vo_body_.inverse();
+            const bool agrees =
+                relocate_C_ && t_s - relocate_s_ <= options_.relocate_within_s &&
+                (((*relocate_C_) * last_vo_body_).translation() - r.pose.head<2>()).norm() <= options_.relocate_agree_m;
+            if (agrees) {
+              f = r;
+              how = "; relocated (a second sign agrees)";
+              ++stats_.relocations;
+              relocate_C_.reset();
+            } else {
+              relocate_C_ = C;
+              relocate_s_ = t_s;
+              how = "; a relocation is pending";
+            }
+          }
+        }
       }
     }
     if (f.accepted) {

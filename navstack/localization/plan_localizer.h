@@ -26,9 +26,10 @@
 //    that the current VO pose maps to the new pose. A rejected match leaves the VO pose alone.
 //    Ambiguous along one direction only (the runner-up is the best shifted, by at least
 //    mode_separation_m, at nearly its heading: the walls of a corridor look the same a metre on),
-//    the match is applied "partly": its covariance is made huge along the shift, so the heading and
-//    the position across the corridor are corrected and the position along it stays the
-//    odometry's (reported as partial, not accepted).
+//    while the pose is known to a third of the window, the match is applied "partly": its
+//    covariance is made huge along the shift, so the heading and the position across the corridor
+//    are corrected and the position along it stays the odometry's (reported as partial, not
+//    accepted).
 //    A match farther than gate_sd from the pose in position or heading (the pose's and the match's
 //    covariance together) is not accepted ("disagrees") and doubles the pose's covariances; a
 //    tracking match that finds nothing scoring min_score multiplies them by 1.5: a lasting
@@ -59,6 +60,12 @@
 //    A sign read then is fitted from each hypothesis (its pose known to hypothesis_sd_m and
 //    hypothesis_sd_rad); when exactly one agrees, it is taken (the fix's pose, gain 1); the
 //    hypotheses are dropped at any accepted match or fix.
+//  - Kidnap: a sign that disagrees with the pose far beyond the gate (chi-square above
+//    relocate_chi2: it names a room metres from where the pose is) while the heading is known is
+//    fitted again from the pose with its position unknown (relocate_sd_m); two such sightings in
+//    a row (within relocate_within_s) whose placements agree to relocate_agree_m put the walker
+//    there (the fix's pose and covariance): one misread plate does not move the walker, a kidnap
+//    does.
 // Every threshold is an option in units of the sensor or the plan, none fitted to one plan.
 // Deterministic. Not thread-safe (one Update at a time, as every Localizer).
 #pragma once
@@ -122,6 +129,10 @@ struct PlanLocalizerOptions {
   double sign_lost_interval_s = 1.0;    // > 0
   double sign_max_heading_sd_rad = 0.5;  // (0, pi]: above it a sign alone fixes nothing
   int global_modes = 4;                  // [2, 16]: distinct poses a global match keeps (hypotheses)
+  double relocate_chi2 = 50.0;           // > 0
+  double relocate_sd_m = 20.0;           // > 0
+  double relocate_within_s = 5.0;        // > 0
+  double relocate_agree_m = 1.0;         // > 0
   double hypothesis_sd_m = 0.3;          // > 0: a global match's mode, as a prior for a sign
   double hypothesis_sd_rad = 0.1;        // > 0
   PlanGridOptions grid;
@@ -159,6 +170,7 @@ struct PlanLocalizerStats {
   long matches = 0, accepted = 0, partial = 0, global_matches = 0, global_accepted = 0;
   long head_frames = 0, sign_sightings = 0, sign_fixes = 0, sign_disagreements = 0;
   long hypotheses_resolved = 0;  // ambiguous global matches a sign settled
+  long relocations = 0;          // poses moved by two signs that disagreed with them (a kidnap)
   double match_ms_total = 0, global_ms_total = 0;
 };
 
@@ -232,6 +244,9 @@ class PlanLocalizer : public Localizer {
   std::vector<SignLandmark> landmarks_;
   SignLandmarkOptions sign_options_;
   std::vector<Eigen::Isometry2d> hypotheses_;  // corrections (world <- VO frame), best first
+  // The first of two strongly disagreeing sightings: the correction its placement gives, and when.
+  std::optional<Eigen::Isometry2d> relocate_C_;
+  double relocate_s_ = -1e18;
   double last_ask_s_ = -1e18;
   Eigen::Isometry2d last_ask_pose_ = Eigen::Isometry2d::Identity();
 };

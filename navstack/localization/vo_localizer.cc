@@ -33,6 +33,7 @@ PoseEstimate VoLocalizer::Update(const sensors::RgbdFrame& frame) {
   e.position_m = last_.T_world_camera.translation().head<2>();
   e.heading_rad = CameraHeadingRad(last_.T_world_camera);
   e.valid = last_.status == VoStatus::kOk;
+  e.confidence = e.valid ? 1.0 : 0.0;  // odometry has no measure of its own drift
   return e;
 }
 

@@ -53,6 +53,68 @@ bool Has(const GuidanceStep& s, Outcome o) {
   return false;
 }
 
+// The fail-safe: a pose the localizer is not sure of stops the walker (said once) after
+// uncertain_after_s, cues resume (said once) when it is sure again; never sure for
+// uncertain_give_up_s ends the route.
+TEST(Guidance, AnUnsurePoseStopsTheWalkerUntilItIsSureAgain) {
+  Guidance g(StraightRoute(), {});
+  const GuidanceOptions& o = g.options();
+  PoseEstimate p = At(1.0, 0.0);
+  GuidanceStep s = g.Update(p, {}, nanoseconds(0));
+  EXPECT_FALSE(s.request.stop);
+  p.confidence = 0.3;  // below min_confidence
+  s = g.Update(p, {}, milliseconds(100));
+  EXPECT_FALSE(s.uncertain) << "a moment's doubt does not stop the walker";
+  EXPECT_FALSE(s.request.stop);
+  s = g.Update(p, {}, milliseconds(100 + static_cast<int>(1000 * o.uncertain_after_s)));
+  EXPECT_TRUE(s.uncertain);
+  EXPECT_TRUE(s.request.stop);
+  ASSERT_TRUE(Has(s, Outcome::kPositionUncertain));
+  for (const GuidanceEvent& e : s.events) {
+    if (e.outcome == Outcome::kPositionUncertain) EXPECT_TRUE(e.stop_belt);
+  }
+  s = g.Update(p, {}, milliseconds(1500));
+  EXPECT_TRUE(s.request.stop);
+  EXPECT_FALSE(Has(s, Outcome::kPositionUncertain)) << "said once";
+  // Back above min_confidence but below resume_confidence: still held (hysteresis).
+  p.confidence = 0.5 * (o.min_confidence + o.resume_confidence);
+  EXPECT_TRUE(g.Update(p, {}, milliseconds(1600)).request.stop);
+  p.confidence = 0.9;
+  s = g.Update(p, {}, milliseconds(1700));
+  EXPECT_TRUE(Has(s, Outcome::kPositionFound));
+  EXPECT_FALSE(s.uncertain);
+  EXPECT_FALSE(s.request.stop);
+  // Invalid (the odometry lost) counts as not sure; for uncertain_give_up_s: cannot continue.
+  p.valid = false;
+  s = g.Update(p, {}, milliseconds(2000));
+  const auto give_up = milliseconds(2000 + static_cast<int>(1000 * o.uncertain_give_up_s));
+  s = g.Update(p, {}, give_up - milliseconds(100));
+  EXPECT_TRUE(s.uncertain);
+  EXPECT_FALSE(g.finished());
+  s = g.Update(p, {}, give_up);
+  EXPECT_TRUE(Has(s, Outcome::kCannotContinue));
+  EXPECT_TRUE(g.finished());
+}
+
+// With a covariance: a pose unsure only along a corridor leg still guides while the goal is well
+// beyond that doubt; unsure across the leg or in heading, or with the goal within the doubt, it stops.
+TEST(Guidance, APoseUnsureOnlyAlongTheLegGuidesWhileTheGoalIsFarBeyondTheDoubt) {
+  auto run = [](double sd_along, double sd_across, double sd_heading_deg, double x) {
+    Guidance g(StraightRoute(), {});
+    PoseEstimate p = At(x, 0.0);
+    p.confidence = 0.3;
+    p.covariance = Eigen::Vector3d(sd_along * sd_along, sd_across * sd_across,
+                                   std::pow(sd_heading_deg * kDeg, 2)).asDiagonal();
+    GuidanceStep s;
+    for (int k = 0; k <= 20; ++k) s = g.Update(p, {}, milliseconds(100 * k));
+    return s.uncertain;
+  };
+  EXPECT_FALSE(run(1.0, 0.1, 2.0, 1.0));  // 9 m to the goal, 3 sd = 3 m
+  EXPECT_TRUE(run(1.0, 0.5, 2.0, 1.0));   // across the corridor
+  EXPECT_TRUE(run(1.0, 0.1, 15.0, 1.0));  // heading
+  EXPECT_TRUE(run(2.0, 0.1, 2.0, 5.0));   // 5 m to the goal, 3 sd = 6 m
+}
+
 TEST(Guidance, PassesAnObjectBesideAWallOnTheSideWithMoreRoom) {
   // The object sits right of the line (y = -0.3); the right wall is close to it (0.15 m gap), the
   // left one far: the walker is sent left.

@@ -75,6 +75,44 @@ TEST(Scenario, OutOfRangeValueNamesTheField) {
   EXPECT_THROW(LoadScenario(Write("l.yaml", std::string(kSmall) + "localization: gps\n")), wf::InputError);
 }
 
+TEST(Scenario, FaultsAreReadAndCheckedByField) {
+  const Scenario s = LoadScenario(Write("f.yaml", std::string(kSmall) +
+                                                      "faults:\n  - {kind: blackout, at_s: 5, duration_s: 3}\n"
+                                                      "  - {kind: kidnap, at_s: 9, to: {x: 50.5, y: 8.95}}\n"));
+  ASSERT_EQ(s.faults.size(), 2u);
+  EXPECT_EQ(s.faults[0].kind, "blackout");
+  EXPECT_DOUBLE_EQ(s.faults[0].duration_s, 3.0);
+  EXPECT_EQ(s.faults[1].kind, "kidnap");
+  EXPECT_DOUBLE_EQ(s.faults[1].at_s, 9.0);
+  EXPECT_DOUBLE_EQ(s.faults[1].to_m.x(), 50.5);
+  auto error = [&](const std::string& faults) {
+    try {
+      LoadScenario(Write("e.yaml", std::string(kSmall) + "faults:\n" + faults));
+    } catch (const wf::InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(error("  - {kind: flood, at_s: 1}\n").find("faults[0].kind: must be kidnap or blackout"), std::string::npos);
+  EXPECT_NE(error("  - {kind: blackout, at_s: 1}\n").find("faults[0].duration_s: missing"), std::string::npos);
+  EXPECT_NE(error("  - {kind: kidnap, at_s: 1}\n").find("faults[0].to: missing"), std::string::npos);
+  EXPECT_NE(error("  - {kind: kidnap, at_s: 1, to: {x: 1}}\n").find("faults[0].to: give both x and y"), std::string::npos);
+  EXPECT_NE(error("  - {kind: blackout, at_s: 4, duration_s: 1}\n  - {kind: blackout, at_s: 2, duration_s: 1}\n")
+                .find("faults[1].at_s: faults must be listed by time"),
+            std::string::npos);
+  EXPECT_NE(error("  - {kind: blackout, duration_s: 1}\n").find("faults[0].at_s: missing"), std::string::npos);
+}
+
+TEST(RunCli, AKidnapIntoAWallExitsTwo) {
+  const auto out = wftest::FreshTempDir("kidnap_wall");
+  const auto r = wftest::RunWayfinder(
+      {"run", Write("k.yaml", std::string(kSmall) + "faults:\n  - {kind: kidnap, at_s: 1, to: {x: -50, y: -50}}\n").string(),
+       "--out", out.string(), "--no-voice", "--cache", (out / "cache").string()});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("faults[0].to"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out / "metrics.json"));
+}
+
 TEST(RunCli, BadInputExitsTwoWithOneLine) {
   const auto invalid = Write("bad.yaml", "world: [unclosed\n");
   auto r = wftest::RunWayfinder({"run", invalid.string(), "--no-voice"});

@@ -1,0 +1,13 @@
+description: kidnap - on long_route's floor, 18 s in, the walker is carried 10 m back along the corridor (heading kept) and the stack is not told; it must notice and find the walker again
+world:
+  generate: {seed: 2, layout: loop, rooms: 20}
+# At the EXIT door (see default.yaml).
+start: {x: 26.35, y: 4.2, heading_deg: 90}
+goal: "606"
+sensors: {width: 320, height: 240, rate_hz: 30, model: kinect_v1}
+time_limit_s: 120
+seed: 7
+# Walking west along the y = 9 corridor at about (14.5, 8.5): put back at (24.5, 9.0).
+faults:
+  - {kind: kidnap, at_s: 18, to: {x: 24.5, y: 9.0}}
+pass: {goal_radius_m: 1.0, max_collisions: 6}
