@@ -1,9 +1,9 @@
 // Visual odometry side by side: per log and method ATE RMSE, RPE over 1 s, ms per frame (ours split by
 // stage), frames lost; then a long run of ours (the log's frames played back and forth at 30 Hz) with
 // ms per frame near its start and end and the process's RSS. A table printer, not a pass/fail test.
-//   vo_bench [LOG_DIR ...] [--long N] [--json FILE]
-// (default: ../shared/data/tum_fr1_xyz, N = 3000; N = 0 skips the long run; FILE gets the same
-// figures as JSON).
+//   vo_bench [LOG_DIR ...] [--long N] [--json FILE] [--long-out FILE]
+// (default: ../shared/data/tum_fr1_xyz, N = 3000; N = 0 skips the long run; --json's FILE gets the
+// same figures as JSON, --long-out's the long run's poses in TUM format, to compare two builds).
 // For the one-core figure: taskset -c 0 build/bench/vo_bench
 #include <cstdio>
 #include <cstring>
@@ -17,6 +17,7 @@
 #include "navstack/localization/feature_vo.h"
 #include "navstack/localization/vo_run.h"
 #include "scenarios/trajectory_eval.h"
+#include "sensors/trajectory.h"
 #include "sensors/tum_log.h"
 
 namespace {
@@ -69,7 +70,7 @@ class PingPong : public sensors::RgbdSource {
 int main(int argc, char** argv) {
   std::vector<std::string> logs;
   long long_frames = 3000;
-  std::string json_path;
+  std::string json_path, long_out;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--long") && i + 1 < argc) {
       char* end = nullptr;
@@ -82,8 +83,10 @@ int main(int argc, char** argv) {
       }
     } else if (!std::strcmp(argv[i], "--json") && i + 1 < argc) {
       json_path = argv[++i];
+    } else if (!std::strcmp(argv[i], "--long-out") && i + 1 < argc) {
+      long_out = argv[++i];
     } else if (argv[i][0] == '-') {
-      std::fprintf(stderr, "vo_bench: unknown option %s (usage: vo_bench [LOG_DIR ...] [--long N] [--json FILE])\n",
+      std::fprintf(stderr, "vo_bench: unknown option %s (usage: vo_bench [LOG_DIR ...] [--long N] [--json FILE] [--long-out FILE])\n",
                    argv[i]);
       return 2;
     } else {
@@ -144,27 +147,50 @@ int main(int argc, char** argv) {
   navstack::FeatureVo vo;
   const long rss_before = RssKb();
   const navstack::VoRun run = navstack::RunVisualOdometry(source, vo);
-  auto window_ms = [&](long from) {
-    double sum = 0;
+  if (!long_out.empty()) sensors::WriteTumTrajectory(long_out, run.estimate, "vo_bench long run");
+  // Mean stage times over the hundred frames from `from`.
+  auto window = [&](long from) {
+    navstack::VoStageTimes sum;
     long n = 0;
     for (long i = from; i < from + 100 && i < static_cast<long>(run.results.size()); ++i, ++n) {
-      sum += run.results[i].ms.total_ms;
+      const navstack::VoStageTimes& t = run.results[i].ms;
+      sum.features_ms += t.features_ms;
+      sum.index_ms += t.index_ms;
+      sum.track_ms += t.track_ms;
+      sum.icp_ms += t.icp_ms;
+      sum.update_ms += t.update_ms;
+      sum.total_ms += t.total_ms;
     }
-    return n ? sum / n : 0.0;
+    if (n == 0) return sum;
+    for (double* v : {&sum.features_ms, &sum.index_ms, &sum.track_ms, &sum.icp_ms, &sum.update_ms,
+                      &sum.total_ms}) {
+      *v /= n;
+    }
+    return sum;
+  };
+  auto window_ms = [&](long from) { return window(from).total_ms; };
+  auto print_stages = [&](const char* what, long from) {
+    const navstack::VoStageTimes t = window(from);
+    std::printf("  %-14s %.2f / %.2f / %.2f / %.2f / %.2f ms (features/index/track/icp/update)\n", what,
+                t.features_ms, t.index_ms, t.track_ms, t.icp_ms, t.update_ms);
   };
   const long last = static_cast<long>(run.results.size()) - 100;
   const navstack::VoSummary s = navstack::Summarize(run.results);
-  std::printf("\nlong run (ours, %ld frames of %s back and forth at 30 Hz): %ld lost, model %d features\n",
-              s.frames, logs.front().c_str(), s.lost, run.results.back().model_size);
+  std::printf("\nlong run (ours, %ld frames of %s back and forth at 30 Hz): %ld lost, model %d features, "
+              "%ld kd-tree builds\n",
+              s.frames, logs.front().c_str(), s.lost, run.results.back().model_size, vo.index_rebuilds());
   std::printf("  ms per frame: frames 100-199 %.2f, frames %ld-%ld %.2f, mean %.2f (%.0f fps)\n",
               window_ms(100), last, last + 99, window_ms(last), s.mean_ms.total_ms,
               1000.0 / s.mean_ms.total_ms);
+  print_stages("frames 100-199", 100);
+  print_stages("last 100", last);
   const long rss_after = RssKb();
   std::printf("  RSS: program start %ld kB, before the long run %ld kB, after %ld kB\n", rss_start,
               rss_before, rss_after);
   json["long_run"] = {{"frames", s.frames},
                       {"lost", s.lost},
                       {"model_features", run.results.back().model_size},
+                      {"kd_tree_builds", vo.index_rebuilds()},
                       {"ms_frames_100_199", window_ms(100)},
                       {"ms_last_100", window_ms(last)},
                       {"ms_mean", s.mean_ms.total_ms},

@@ -30,6 +30,68 @@ void FeatureVo::KdTreeDeleter::operator()(KdTree* tree) const { delete tree; }
 
 namespace {
 
+// The index's rebuild policy (see the header). A Kalman update moving a feature further than
+// kMaxDriftM from where the tree holds it takes it out of the tree (the tree's search bound widens by
+// the largest move of those left in it); the tree is rebuilt when more than kMaxUnindexed features
+// are out of it (each query checks them one by one) or kMaxDroppedFraction of its slots are
+// tombstones. On the long ping-pong run with the model at its bound (vo_bench --long 18000) about 6
+// features a frame move out and the tree is rebuilt every ~5 frames; 16 or 32 here cost the same.
+constexpr size_t kMaxUnindexed = 32;
+constexpr double kMaxDroppedFraction = 0.25;
+constexpr double kMaxDriftM = 0.005;
+
+// FLANN's result set for the nearest model feature by its current position: a tree reports what is
+// within the bound by the positions it was built with (slot -> model feature by `slot_model`, -1 a
+// dropped one); the bound is the best current distance so far widened by the drift since the build
+// (and a little for single-precision rounding), so nothing now nearer is pruned.
+class NearestNow : public cvflann::ResultSet<float> {
+ public:
+  NearestNow(const float* query, const std::vector<float>& current, float max_d2)
+      : q_(query), current_(current), best_d2_(max_d2) {}
+  void Search(cvflann::KDTreeSingleIndex<cvflann::L2_Simple<float>>& index,
+              const cvflann::SearchParams& params, const std::vector<int>& slot_model, double drift_m) {
+    slot_model_ = &slot_model;
+    drift_m_ = drift_m;
+    Bound();
+    index.findNeighbors(*this, q_, params);
+  }
+  // The model features not in the tree (model indices), one by one.
+  void Scan(const std::vector<int>& models) {
+    for (int m : models) Consider(m);
+  }
+  int best() const { return best_; }
+
+  bool full() const override { return true; }
+  void addPoint(float /*d2 at the build*/, int slot) override {
+    const int m = (*slot_model_)[slot];
+    if (m >= 0) Consider(m);
+  }
+  float worstDist() const override { return worst_d2_; }
+
+ private:
+  void Consider(int m) {
+    // The distance FLANN computes, from the feature's current point.
+    const float d2 = cvflann::L2_Simple<float>()(q_, &current_[3 * static_cast<size_t>(m)], 3);
+    // Within the gate; the nearest, ties to the lower model index (runs are deterministic).
+    if (best_ < 0 ? d2 <= best_d2_ : d2 < best_d2_ || (d2 == best_d2_ && m < best_)) {
+      best_ = m;
+      best_d2_ = d2;
+      Bound();
+    }
+  }
+  void Bound() {
+    const double r = std::sqrt(static_cast<double>(best_d2_)) + drift_m_;
+    worst_d2_ = static_cast<float>(r * r * (1 + 1e-4) + 1e-12);
+  }
+  const float* q_;
+  const std::vector<float>& current_;
+  const std::vector<int>* slot_model_ = nullptr;
+  double drift_m_ = 0;
+  int best_ = -1;
+  float best_d2_;
+  float worst_d2_ = 0;
+};
+
 using Clock = std::chrono::steady_clock;
 
 // A pair slot for a feature near a model feature but outside the association gate: neither an
@@ -149,7 +211,7 @@ long FeatureVo::ModelFeaturesBornBefore(long frame) const {
 
 void FeatureVo::DoReset() {
   model_.clear();
-  tree_.reset();
+  ClearIndex();
   frame_index_ = 0;
   have_pose_ = false;
   have_velocity_ = false;
@@ -195,7 +257,7 @@ void FeatureVo::Restart(const std::vector<Feature>& features, double now_s, VoRe
 void FeatureVo::StartModel(const std::vector<Feature>& features, const Eigen::Isometry3d& T,
                            double now_s, VoResult* res) {
   model_.clear();
-  tree_.reset();
+  ClearIndex();
   UpdateModel(features, T, std::vector<int>(features.size(), -1), now_s);
   KeepForTracking(features, T);
   matched_births_.clear();
@@ -309,37 +371,70 @@ std::vector<FeatureVo::Feature> FeatureVo::ExtractFeatures(const sensors::RgbdFr
   return out;
 }
 
-void FeatureVo::BuildIndex() {
-  index_points_.create(static_cast<int>(model_.size()), 3, CV_32F);
+void FeatureVo::ClearIndex() {
+  tree_.reset();
+  slot_model_.clear();
+  unindexed_.clear();
+  slots_alive_ = 0;
+  drift_m_ = 0;
+  for (ModelFeature& m : model_) m.slot = -1;
+}
+
+void FeatureVo::RebuildTree() {
+  ClearIndex();
+  ++index_rebuilds_;
+  if (model_.empty()) return;
+  tree_points_.create(static_cast<int>(model_.size()), 3, CV_32F);
+  slot_model_.resize(model_.size());
   for (size_t i = 0; i < model_.size(); ++i) {
-    float* r = index_points_.ptr<float>(static_cast<int>(i));
+    float* r = tree_points_.ptr<float>(static_cast<int>(i));
     r[0] = static_cast<float>(model_[i].p_world.x());
     r[1] = static_cast<float>(model_[i].p_world.y());
     r[2] = static_cast<float>(model_[i].p_world.z());
+    model_[i].slot = static_cast<int>(i);
+    slot_model_[i] = static_cast<int>(i);
   }
-  tree_.reset();
-  if (model_.empty()) return;
-  tree_.reset(new KdTree(cvflann::Matrix<float>(index_points_.ptr<float>(), model_.size(), 3)));
+  slots_alive_ = model_.size();
+  tree_.reset(new KdTree(cvflann::Matrix<float>(tree_points_.ptr<float>(), model_.size(), 3)));
+}
+
+void FeatureVo::BuildIndex() {
+  size_t out = 0;  // inserted since the build or moved out of the tree
+  for (const ModelFeature& m : model_) out += m.slot < 0;
+  const size_t dropped = slot_model_.size() - slots_alive_;
+  if (!tree_ || out > kMaxUnindexed ||
+      static_cast<double>(dropped) > kMaxDroppedFraction * slot_model_.size()) {
+    RebuildTree();
+  }
+  current_.resize(3 * model_.size());
+  unindexed_.clear();
+  for (size_t i = 0; i < model_.size(); ++i) {
+    for (int k = 0; k < 3; ++k) current_[3 * i + k] = static_cast<float>(model_[i].p_world(k));
+    if (model_[i].slot < 0) unindexed_.push_back(static_cast<int>(i));
+  }
 }
 
 void FeatureVo::NearestModel(const std::vector<Eigen::Vector3d>& points_world, double max_dist_m,
                              std::vector<int>* index) {
   index->assign(points_world.size(), -1);
-  if (!tree_) return;
   const float max_d2 = static_cast<float>(max_dist_m * max_dist_m);
   for (size_t i = 0; i < points_world.size(); ++i) {
     const float q[3] = {static_cast<float>(points_world[i].x()),
                         static_cast<float>(points_world[i].y()),
                         static_cast<float>(points_world[i].z())};
-    int idx = -1;
-    float d2 = 0;
-    cvflann::KNNSimpleResultSet<float> rs(1);
-    rs.init(&idx, &d2);
-    tree_->index.findNeighbors(rs, q, tree_->search);
-    if (idx >= 0 && d2 <= max_d2) {
-      (*index)[i] = idx;
-    }
+    NearestNow nearest(q, current_, max_d2);
+    nearest.Scan(unindexed_);  // first: a bound from them narrows the tree's search
+    if (tree_) nearest.Search(tree_->index, tree_->search, slot_model_, drift_m_);
+    (*index)[i] = nearest.best();
   }
+}
+
+std::vector<int> FeatureVo::NearestModelFeatures(const std::vector<Eigen::Vector3d>& points_world,
+                                                 double max_dist_m) {
+  BuildIndex();
+  std::vector<int> index;
+  NearestModel(points_world, max_dist_m, &index);
+  return index;
 }
 
 // Two phases share the iteration budget. Coarse: nearest neighbours within max_correspondence_m, which
@@ -477,6 +572,22 @@ void FeatureVo::UpdateModel(const std::vector<Feature>& features, const Eigen::I
       m.p_world += gain * (z - m.p_world);
       m.cov_world = (Eigen::Matrix3d::Identity() - gain) * p;
       m.cov_world = 0.5 * (m.cov_world + m.cov_world.transpose());
+      if (m.slot >= 0) {
+        // How far it now is from where the big tree holds it (in the tree's floats).
+        const float* at = tree_points_.ptr<float>(m.slot);
+        const double moved_m = (m.p_world.cast<float>() - Eigen::Vector3f(at[0], at[1], at[2]))
+                                   .cast<double>()
+                                   .norm();
+        if (moved_m > kMaxDriftM) {
+          // Further than the tree's bound allows: it leaves the tree for the features checked
+          // one by one.
+          slot_model_[m.slot] = -1;
+          --slots_alive_;
+          m.slot = -1;
+        } else {
+          drift_m_ = std::max(drift_m_, moved_m);
+        }
+      }
       ++m.sightings;
       m.last_seen_s = now_s;
       matched_births_.push_back(m.birth_frame);
@@ -512,9 +623,18 @@ void FeatureVo::Evict(double now_s) {
   for (size_t k = 0; k < drop; ++k) gone[score[k].second] = 1;
   size_t out = 0;
   for (size_t i = 0; i < model_.size(); ++i) {
-    if (!gone[i]) model_[out++] = model_[i];
+    if (!gone[i]) {
+      model_[out++] = model_[i];
+    } else if (model_[i].slot >= 0) {
+      --slots_alive_;  // a tombstone in the big tree until its rebuild
+    }
   }
   model_.resize(out);
+  // The survivors moved down: the tree's slots map to their new places.
+  std::fill(slot_model_.begin(), slot_model_.end(), -1);
+  for (size_t i = 0; i < model_.size(); ++i) {
+    if (model_[i].slot >= 0) slot_model_[model_[i].slot] = static_cast<int>(i);
+  }
 }
 
 void FeatureVo::KeepForTracking(const std::vector<Feature>& features, const Eigen::Isometry3d& T) {

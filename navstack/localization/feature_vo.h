@@ -10,8 +10,8 @@
 //     frame's depth was measured at another time than its RGB image (depth_timestamp: a TUM log
 //     pairs them up to 20 ms apart), each point is moved to the RGB time by the constant-velocity
 //     motion over the offset (depth read where the point was at depth time).
-//  2. ICP against the model (3-D points in the world frame, searched with FLANN's single kd-tree,
-//     rebuilt each frame): start from a constant-velocity prediction (after a lost frame the mean
+//  2. ICP against the model (3-D points in the world frame, searched with FLANN's single kd-tree;
+//     see "The index" below): start from a constant-velocity prediction (after a lost frame the mean
 //     recent velocity over the gap, after a stationary frame zero motion, and again from zero motion
 //     when the first try fails), nearest neighbours within max_correspondence_m, weighted closed-form rigid
 //     fit (Eigen SVD) per iteration, then iterations gated by the Mahalanobis distance of each pair.
@@ -43,6 +43,18 @@
 // "restarted after N lost frames" and a covariance inflated by what a walker can move and turn in
 // the gap (MotionLimits' bound as one sigma); every later frame keeps that inflation, since the new
 // model is anchored no better than that.
+// The index: FLANN's single kd-tree over the model is not rebuilt each frame (at the model's bound of
+// 4000 features the rebuild alone grew a frame's cost by about 10 % over a long run). It holds the
+// model as it was at its last build, in single precision, each slot mapped to the model feature it
+// now is (-1: dropped since, a tombstone). A Kalman update moves a feature: while it stays within
+// 5 mm of where the tree holds it, the search bound widens by the largest such move (whatever is now
+// within d of a query was within d plus that at the build); a feature moved further leaves the tree.
+// Those that left and those inserted since the build are checked one by one. A query takes, of what
+// the tree reports within the widened bound and of those checked one by one, the nearest by current
+// positions: the model feature a kd-tree freshly built over the current model gives (vo_test checks
+// it over a long run with insertions and drops; a tie, two features at the same single-precision
+// distance, goes to the lower model index). The tree is rebuilt when more than 32 features are checked
+// one by one or a quarter of its slots are tombstones: with the model at its bound, every few frames.
 #pragma once
 
 #include <cstdint>
@@ -121,6 +133,14 @@ class FeatureVo : public VisualOdometry {
   // Model features inserted before frame `frame` (0-based, since Reset) that are still held.
   long ModelFeaturesBornBefore(long frame) const;
   const FeatureVoOptions& options() const { return options_; }
+  // The model feature nearest each point (world frame) that is within max_dist_m, -1 where none, by
+  // the index as it stands (brought up to date first, as before each frame's alignment); distances
+  // are in single precision, as the index holds them. With model_position, for tests.
+  std::vector<int> NearestModelFeatures(const std::vector<Eigen::Vector3d>& points_world,
+                                        double max_dist_m);
+  const Eigen::Vector3d& model_position(size_t i) const { return model_[i].p_world; }
+  // Full kd-tree builds since construction (the first frame's included).
+  long index_rebuilds() const { return index_rebuilds_; }
 
  private:
   struct Feature {
@@ -134,6 +154,7 @@ class FeatureVo : public VisualOdometry {
     int sightings = 1;
     long birth_frame = 0;
     double last_seen_s = 0;
+    int slot = -1;  // its slot in the kd-tree; -1 when inserted since the build or moved out of it
   };
 
   void DoReset() override;
@@ -141,8 +162,13 @@ class FeatureVo : public VisualOdometry {
 
   std::vector<Feature> ExtractFeatures(const sensors::RgbdFrame& frame,
                                        const Eigen::Isometry3d& depth_to_rgb);
+  // Brings the index up to date with the model (see "The index"), rebuilding the kd-tree when it
+  // has gone stale.
   void BuildIndex();
-  // Nearest model feature of each point (world frame); -1 when none within `max_dist_m`.
+  void RebuildTree();
+  void ClearIndex();
+  // Nearest model feature of each point (world frame); -1 when none within `max_dist_m`. Needs
+  // BuildIndex since the model last changed its size.
   void NearestModel(const std::vector<Eigen::Vector3d>& points_world, double max_dist_m,
                     std::vector<int>* index);
   // ICP from `T_guess`; false with a reason when it fails. Fills the final pairs (-1 = none).
@@ -161,12 +187,20 @@ class FeatureVo : public VisualOdometry {
 
   FeatureVoOptions options_;
   std::vector<ModelFeature> model_;
-  cv::Mat index_points_;  // model_.size() x 3 CV_32F, what the kd-tree indexes
   struct KdTree;
   struct KdTreeDeleter {
     void operator()(KdTree* tree) const;
   };
+  // The kd-tree: the model at its last build (tree_points_, slots x 3 CV_32F), slot_model_[slot] the
+  // model feature it now is (-1: dropped or moved out), drift_m_ the most one still in it has moved.
+  cv::Mat tree_points_;
   std::unique_ptr<KdTree, KdTreeDeleter> tree_;
+  std::vector<int> slot_model_;
+  size_t slots_alive_ = 0;
+  double drift_m_ = 0;
+  std::vector<int> unindexed_;  // model features not in the tree (model indices), as of BuildIndex
+  std::vector<float> current_;  // every model feature's point, 3 floats each, as of BuildIndex
+  long index_rebuilds_ = 0;
   // A fresh model of this frame's features at pose T (the first frame, a restart); fills res's
   // status, pose, covariance (anchor_cov_) and model counts.
   void StartModel(const std::vector<Feature>& features, const Eigen::Isometry3d& T, double now_s,

@@ -249,6 +249,79 @@ TEST(FeatureVo, ImageNoiseAloneGivesNoCornersButTheGateCanBeOpened) {
   EXPECT_GT(ungated.Track(PlaneFrame(0, false, true)).features, 100);  // goodFeaturesToTrack alone
 }
 
+// The model's index is rebuilt only now and then (see feature_vo.h): over a long run that inserts,
+// updates and drops features, every nearest-neighbour answer is still the one a search over the
+// whole model at its current points gives (single precision, as FLANN computes it). The subset is
+// played back and forth for 400 frames with the model capped at 300 features, so that it drops
+// features every frame. Measured: 52038 inserted, 68 kd-tree builds, 95 % of the queries find one.
+TEST(FeatureVo, TheLazyIndexAnswersAsASearchOfTheWholeCurrentModel) {
+  WF_REQUIRE_SHARED_DATA("tum_fr1_xyz");
+  std::vector<sensors::RgbdFrame> frames;
+  sensors::TumSource source(wftest::SharedDataDir() / "tum_fr1_xyz");
+  while (auto f = source.Next()) frames.push_back(std::move(*f));
+  ASSERT_EQ(frames.size(), 32u);
+  FeatureVoOptions o;
+  o.max_model_features = 300;
+  FeatureVo vo(o);
+  vo.Reset(Eigen::Isometry3d::Identity());
+  constexpr double kGate = 0.15;
+  const float gate2 = static_cast<float>(kGate * kGate);
+  auto brute_nearest = [&](const Eigen::Vector3d& p) {
+    const Eigen::Vector3f q = p.cast<float>();
+    int best = -1;
+    float best_d2 = gate2;
+    for (size_t i = 0; i < vo.model_size(); ++i) {
+      const Eigen::Vector3f m = vo.model_position(i).cast<float>();
+      float d2 = 0;
+      for (int k = 0; k < 3; ++k) d2 += (q(k) - m(k)) * (q(k) - m(k));
+      if (best < 0 ? d2 <= best_d2 : d2 < best_d2) {
+        best = static_cast<int>(i);
+        best_d2 = d2;
+      }
+    }
+    return best;
+  };
+  std::mt19937 rng(12);
+  std::uniform_real_distribution<double> jitter(-0.1, 0.1);
+  long queries = 0, found = 0, not_the_source = 0, inserted = 0, ok = 0;
+  constexpr long kFrames = 400;
+  for (long i = 0; i < kFrames; ++i) {
+    const long k = i % 62, j = k < 32 ? k : 62 - k;
+    sensors::RgbdFrame f = frames[j];
+    const sensors::Timestamp t(1'000'000'000LL + i * 33'333'333LL);
+    if (f.depth_timestamp) {
+      const sensors::Timestamp offset = *f.depth_timestamp - f.timestamp;
+      f.depth_timestamp = k < 32 ? t + offset : t - offset;
+    }
+    f.timestamp = t;
+    const VoResult r = vo.Track(f);
+    ok += r.status == VoStatus::kOk;
+    inserted += r.inserted;
+    // Points near every model feature (most find one, not always their own) and some far off.
+    std::vector<Eigen::Vector3d> q;
+    for (size_t m = 0; m < vo.model_size(); ++m) {
+      q.push_back(vo.model_position(m) + Eigen::Vector3d(jitter(rng), jitter(rng), jitter(rng)));
+    }
+    for (int n = 0; n < 20; ++n) q.push_back(Eigen::Vector3d(jitter(rng), jitter(rng), 2 + 10 * jitter(rng)));
+    const std::vector<int> nn = vo.NearestModelFeatures(q, kGate);
+    ASSERT_EQ(nn.size(), q.size());
+    for (size_t n = 0; n < q.size(); ++n) {
+      ASSERT_EQ(nn[n], brute_nearest(q[n])) << "frame " << i << ", query " << n;
+      ++queries;
+      found += nn[n] >= 0;
+      not_the_source += n < vo.model_size() && nn[n] != static_cast<int>(n);
+    }
+  }
+  EXPECT_EQ(ok, kFrames);
+  EXPECT_EQ(vo.model_size(), 300u);
+  // Far more features came and went than the model holds, and the tree was rebuilt only now and then.
+  EXPECT_GT(inserted, 20000);
+  EXPECT_GT(vo.index_rebuilds(), 5);
+  EXPECT_LT(vo.index_rebuilds(), kFrames / 3);
+  EXPECT_GT(found, queries / 2);
+  EXPECT_GT(not_the_source, queries / 20);
+}
+
 TEST(VisualOdometry, MalformedFramesAreInputErrors) {
   for (VoMethod m : kAll) {
     auto vo = CreateVisualOdometry(m);
