@@ -82,6 +82,8 @@ void GuidanceOptions::Validate() const {
   if (!(uncertain_give_up_s > 0 && uncertain_give_up_s <= 600)) {
     fail("uncertain_give_up_s", uncertain_give_up_s, "in (0, 600]");
   }
+  if (!(jump_m > 0 && jump_m <= 100)) fail("jump_m", jump_m, "in (0, 100]");
+  if (!(max_walk_speed_mps > 0 && max_walk_speed_mps <= 20)) fail("max_walk_speed_mps", max_walk_speed_mps, "in (0, 20]");
   model.Validate();
   prediction.Validate();
 }
@@ -181,8 +183,23 @@ GuidanceStep Guidance::Update(const PoseEstimate& pose, const std::vector<Percei
   GuidanceStep step;
   const Eigen::Vector2d p = pose.position_m;
   double speed_mps = 0.0;
+  bool jumped = false;
   if (last_pose_ && now > last_pose_->time) {
-    speed_mps = (p - last_pose_->position_m).norm() / duration<double>(now - last_pose_->time).count();
+    const double dt = duration<double>(now - last_pose_->time).count();
+    const double moved = (p - last_pose_->position_m).norm();
+    speed_mps = moved / dt;
+    // The estimate jumped (the localizer found the walker elsewhere: a kidnap, a relocation): the
+    // leg, progress and passing state belong to where the walker was believed to be.
+    jumped = moved > options_.jump_m + options_.max_walk_speed_mps * dt;
+  }
+  if (jumped && started_) {
+    started_ = false;
+    halting_ = turning_ = false;
+    best_goal_distance_m_ = 1e18;
+    cue_filter_rad_.reset();
+    pass_object_m_.reset();
+    pass_lane_.reset();
+    recover_until_.reset();
   }
   last_pose_ = pose;
   last_pose_->time = now;

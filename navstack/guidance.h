@@ -138,6 +138,10 @@ struct GuidanceOptions {
   double max_cross_sd_m = 0.3;     // (0, 5]
   double along_sd_factor = 3.0;    // [0, 20]
   double uncertain_give_up_s = 40.0;  // (0, 600]
+  // An estimate that moves farther than jump_m + max_walk_speed_mps x the step between two updates
+  // (the localizer found the walker elsewhere) starts guidance afresh from the leg nearest it.
+  double jump_m = 1.0;             // (0, 100]
+  double max_walk_speed_mps = 2.5; // (0, 20]
   FajenWarrenOptions model;       // the walker as the stack predicts them
   PredictionOptions prediction;
   void Validate() const;          // throws wf::InputError naming the field (guidance.*)

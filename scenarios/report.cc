@@ -151,7 +151,12 @@ void WriteReportHtml(const std::filesystem::path& path, const ReportInput& in, c
   h << "<p>Outcome: <b>" << Escape(m.outcome) << "</b>" << (m.completed ? "" : " (run incomplete)")
     << ". Localisation: <b>" << Escape(m.localization_mode) << "</b> ("
     << (m.localization_mode == "oracle" ? "the stack read the walker's true pose"
-                                        : "visual odometry from the true start pose; the magenta path is what the stack believed")
+        : m.localization_mode == "full"
+            ? "visual odometry from the true start pose, corrected by plan matches and door signs; the magenta path is what "
+              "the stack believed"
+        : m.localization_mode == "vo+plan"
+            ? "visual odometry from the true start pose, corrected by plan matches; the magenta path is what the stack believed"
+            : "visual odometry from the true start pose; the magenta path is what the stack believed")
     << "; " << Escape(m.registration) << ").</p>\n";
   for (const std::string& f : m.failed_criteria) h << "<p class=\"fail\">failed: " << Escape(f) << "</p>\n";
   h << "<h2>Metrics</h2><table>\n";
@@ -167,6 +172,21 @@ void WriteReportHtml(const std::filesystem::path& path, const ReportInput& in, c
   row("min clearance (m)", f(m.min_clearance_m));
   row("distance from route mean / max (m)", f(m.route_distance_mean_m) + " / " + f(m.route_distance_max_m));
   row("localisation error mean / std / max (m)", f(m.loc_error_mean_m, "%.3f") + " / " + f(m.loc_error_std_m, "%.3f") + " / " + f(m.loc_error_max_m, "%.3f"));
+  if (m.localization_mode == "vo+plan" || m.localization_mode == "full") {
+    row("plan matches accepted", std::to_string(m.plan_matches_accepted) + " of " + std::to_string(m.plan_matches) +
+                                     " tracking, " + std::to_string(m.global_matches_accepted) + " of " +
+                                     std::to_string(m.global_matches) + " global");
+    if (m.localization_mode == "full") {
+      row("door-sign fixes", std::to_string(m.sign_fixes) + " of " + std::to_string(m.sign_sightings) + " plates read (" +
+                                 std::to_string(m.sign_disagreements) + " disagreed with the pose)");
+    }
+    row("walker held, pose not sure (s)", f(m.uncertain_s, "%.1f"));
+    row("confident wrong guidance (s)", f(m.confident_wrong_guidance_s, "%.1f"));
+    for (const Recovery& r : m.recoveries) {
+      row(r.kind + " at " + f(r.at_s, "%.1f") + " s",
+          r.recovered ? "recovered " + f(r.seconds, "%.1f") + " s and " + f(r.metres, "%.1f") + " m after it" : "not recovered");
+    }
+  }
   row("belt cue changes", std::to_string(m.belt_cue_changes));
   row("voice messages", std::to_string(m.voice_messages));
   row("instant goals", std::to_string(m.instant_goals));
@@ -206,6 +226,26 @@ void WriteReportHtml(const std::filesystem::path& path, const ReportInput& in, c
     poly(0, 0, dmax, [](const ReportSample& s) { return s.route_distance_m; }, "#1565c0", "distance from route (m)");
     poly(H + 20, -180, 180, [](const ReportSample& s) { return s.cue_error_deg; }, "#e65100", "cue heading minus body heading (deg)");
     h << "</svg>\n";
+    if (m.localization_mode != "oracle") {
+      // The paper's Fig. 7: localisation error over time, with the localizer's confidence; shaded where
+      // guidance held the walker because the pose was not sure.
+      double emax = 1.0;
+      for (const ReportSample& s : in.samples) emax = std::max(emax, s.loc_error_m);
+      h << "<h2>Localisation over time</h2><svg width=\"" << W << "\" height=\"" << 2 * H + 40
+        << "\" style=\"border:1px solid #ccc\">\n";
+      for (size_t i = 0; i < in.samples.size(); ++i) {
+        if (!in.samples[i].uncertain) continue;
+        size_t j = i;
+        while (j + 1 < in.samples.size() && in.samples[j + 1].uncertain) ++j;
+        const double x0 = in.samples[i].t_s / T * (W - 20) + 10, x1 = in.samples[j].t_s / T * (W - 20) + 10;
+        h << "<rect x=\"" << f(x0, "%.1f") << "\" y=\"0\" width=\"" << f(std::max(1.0, x1 - x0), "%.1f") << "\" height=\""
+          << 2 * H + 40 << "\" fill=\"#ffcdd2\"><title>held: position not sure</title></rect>\n";
+        i = j;
+      }
+      poly(0, 0, emax, [](const ReportSample& s) { return s.loc_error_m; }, "#6a1b9a", "position error (m)");
+      poly(H + 20, 0, 1, [](const ReportSample& s) { return s.confidence; }, "#2e7d32", "confidence (red: walker held)");
+      h << "</svg>\n";
+    }
   }
   h << "<h2>Voice messages</h2><table><tr><th>time (s)</th><th>message</th><th>audio</th></tr>\n";
   for (const SpokenMessage& s : in.messages) {

@@ -33,6 +33,9 @@ struct ReportSample {
   double cue_error_deg = 0;  // cue heading minus body heading
   Eigen::Vector2d estimate_m = Eigen::Vector2d::Zero();  // where the stack believed the walker was
   bool estimate_valid = false;
+  double loc_error_m = 0;   // |estimate - truth|
+  double confidence = 1;    // the localizer's (PoseEstimate::confidence)
+  bool uncertain = false;   // guidance held the walker: the pose was not sure
 };
 
 struct ReportInput {

@@ -1115,7 +1115,8 @@ Metrics RunPrepared(const Scenario& sc, const RunOptions& ro, const Prepared& p,
         walked.push_back(truth.position_m);
         const double t_s = Seconds(now);
         samples.push_back({t_s, truth.position_m, rd, navstack::WrapAngle(step->guidance.cue_heading_rad - truth.heading_rad) / kDeg,
-                           step->estimate.position_m, step->estimate.valid});
+                           step->estimate.position_m, step->estimate.valid, le, step->estimate.confidence,
+                           step->guidance.uncertain});
         char line[512];
         std::snprintf(line, sizeof(line), "%.4f,%.4f,%.4f,%.2f,%.4f,%.4f,%.2f,%s,%.2f,%.2f,%d,%d,%d,%.3f,%.3f\n", t_s,
                       truth.position_m.x(), truth.position_m.y(), truth.heading_rad / kDeg, step->estimate.position_m.x(),

@@ -277,6 +277,21 @@ void PlanLocalizer::RunMatch(double t_s, const Eigen::Isometry2d& vo_body,
       w.angular_rad = std::clamp(3 * std::sqrt(var_rad_), w.angular_rad, std::max(w.angular_rad, kPi / 2));
       m = matcher_.Match(scan, prior, w, options_.min_score, 2);
     }
+    // The direction (world, unit) along which a match that is ambiguous along one direction is so:
+    // the long axis of its spread when that is clearly elongated (the poses that score nearly as
+    // well line up along the corridor), else the shift from the best to the runner-up; zero when
+    // neither is known well enough (the runner-up's shift alone, with the pose metres off, is no
+    // guide: a gain across it would move the pose along the corridor by what it does not know).
+    auto AmbiguousDirection = [&](const PlanMatch& mm) -> Eigen::Vector2d {
+      const Eigen::Matrix2d Rw = T_world_planm_.linear();
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(Rw * mm.spread.topLeftCorner<2, 2>() * Rw.transpose());
+      const Eigen::Vector2d ev = es.eigenvalues();
+      if (ev(1) > 0 && ev(1) >= 4 * std::max(ev(0), 0.0)) return es.eigenvectors().col(1).normalized();
+      if (MaxSd(P_) > options_.window.linear_m / 3 || mm.modes.size() < 2) return Eigen::Vector2d::Zero();
+      const Eigen::Vector2d d = Rw * Eigen::Vector2d(mm.modes[1].pose.x_m - mm.modes[0].pose.x_m,
+                                                     mm.modes[1].pose.y_m - mm.modes[0].pose.y_m);
+      return d.norm() > 0 ? Eigen::Vector2d(d.normalized()) : Eigen::Vector2d::Zero();
+    };
     // The match against the pose: Mahalanobis distance of the position over P + R (R floored).
     auto Consistent = [&](const PlanMatch& mm) {
       const Eigen::Isometry2d z = T_world_planm_ * Iso(mm.pose.x_m, mm.pose.y_m, mm.pose.theta_rad);
@@ -285,8 +300,7 @@ void PlanLocalizer::RunMatch(double t_s, const Eigen::Isometry2d& vo_body,
       Eigen::Matrix2d S = P_ + Rw * mm.spread.topLeftCorner<2, 2>() * Rw.transpose() +
                           options_.match_floor_sd_m * options_.match_floor_sd_m * Eigen::Matrix2d::Identity();
       if (r.partial) {  // only across the ambiguity
-        const Eigen::Vector2d u = (T_world_planm_.linear() * Eigen::Vector2d(mm.modes[1].pose.x_m - mm.modes[0].pose.x_m,
-                                                                              mm.modes[1].pose.y_m - mm.modes[0].pose.y_m)).normalized();
+        const Eigen::Vector2d u = AmbiguousDirection(mm);
         S += 1e4 * u * u.transpose();
       }
       const double dth = Wrap(mm.pose.theta_rad + AngleOf(T_world_planm_) - AngleOf(prior_world));
@@ -301,16 +315,11 @@ void PlanLocalizer::RunMatch(double t_s, const Eigen::Isometry2d& vo_body,
     const double max_amb = global ? options_.global_max_ambiguity : options_.max_ambiguity;
     // Ambiguous along one direction only: the runner-up is the best shifted (a corridor whose walls
     // look the same a metre on), at the same heading. Then the match still fixes the heading and
-    // the position across that direction.
-    // Only while tracking (the pose known to a third of the window): with the pose metres off, the
-    // direction between the two best is no guide to which way the view is ambiguous, and the gain
-    // across it would move the pose along the corridor by what it does not know.
+    // the position across that direction (AmbiguousDirection).
     Eigen::Vector2d along = Eigen::Vector2d::Zero();
     if (m.found && m.score >= options_.min_score && ratio > max_amb && !global && m.modes.size() >= 2 &&
-        MaxSd(P_) <= options_.window.linear_m / 3 &&
         AngleDiffRad(m.modes[1].pose.theta_rad, m.modes[0].pose.theta_rad) <= options_.partial_max_turn_rad) {
-      along = T_world_planm_.linear() * Eigen::Vector2d(m.modes[1].pose.x_m - m.modes[0].pose.x_m,
-                                                        m.modes[1].pose.y_m - m.modes[0].pose.y_m);
+      along = AmbiguousDirection(m);
       r.partial = along.norm() > 0;
     }
     if (!m.found || m.score < options_.min_score) {

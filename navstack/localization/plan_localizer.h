@@ -26,10 +26,11 @@
 //    that the current VO pose maps to the new pose. A rejected match leaves the VO pose alone.
 //    Ambiguous along one direction only (the runner-up is the best shifted, by at least
 //    mode_separation_m, at nearly its heading: the walls of a corridor look the same a metre on),
-//    while the pose is known to a third of the window, the match is applied "partly": its
-//    covariance is made huge along the shift, so the heading and the position across the corridor
-//    are corrected and the position along it stays the odometry's (reported as partial, not
-//    accepted).
+//    the match is applied "partly": its covariance is made huge along the direction of the
+//    ambiguity (the long axis of the match's spread when that is clearly elongated, else, while the
+//    pose is known to a third of the window, the shift to the runner-up), so the heading and the
+//    position across the corridor are corrected and the position along it stays the odometry's
+//    (reported as partial, not accepted).
 //    A match farther than gate_sd from the pose in position or heading (the pose's and the match's
 //    covariance together) is not accepted ("disagrees") and doubles the pose's covariances; a
 //    tracking match that finds nothing scoring min_score multiplies them by 1.5: a lasting

@@ -115,6 +115,25 @@ TEST(Guidance, APoseUnsureOnlyAlongTheLegGuidesWhileTheGoalIsFarBeyondTheDoubt) 
   EXPECT_TRUE(run(2.0, 0.1, 2.0, 5.0));   // 5 m to the goal, 3 sd = 6 m
 }
 
+// The estimate jumps back along the route (the localizer found the kidnapped walker): guidance
+// starts again from the leg nearest the new place instead of steering from the old leg's state.
+TEST(Guidance, AnEstimateThatJumpsStartsGuidanceAfreshFromTheNearestLeg) {
+  const std::vector<GuidanceGoal> route = {{{-1.0, 0.0}, "start", 0.0},
+                                           {{6.0, 0.0}, "turn left", 7.0},
+                                           {{6.0, 6.0}, "arrive at 605", 13.0}};
+  Guidance g(route, {});
+  GuidanceStep s;
+  for (int k = 0; k <= 60; ++k) s = g.Update(At(0.1 * k, 0.0, 0.0), {}, milliseconds(100 * k));
+  // Past the turn and up the second leg.
+  for (int k = 1; k <= 20; ++k) s = g.Update(At(6.0, 0.1 * k, M_PI / 2), {}, milliseconds(6000 + 100 * k));
+  EXPECT_EQ(s.goal_index, 2);
+  // Found 5 m back on the first leg, facing along it: the goal is the turn again, cued ahead.
+  s = g.Update(At(1.0, 0.0, 0.0), {}, milliseconds(8100));
+  s = g.Update(At(1.1, 0.0, 0.0), {}, milliseconds(8200));
+  EXPECT_EQ(s.goal_index, 1);
+  EXPECT_LT(std::abs(s.cue_heading_rad), 15 * kDeg);
+}
+
 TEST(Guidance, PassesAnObjectBesideAWallOnTheSideWithMoreRoom) {
   // The object sits right of the line (y = -0.3); the right wall is close to it (0.15 m gap), the
   // left one far: the walker is sent left.
@@ -169,7 +188,7 @@ TEST(Guidance, NoProgressEndsWithCannotContinue) {
 TEST(Guidance, AWalkerStandingStillIsSteeredBackBeforeGivingUp) {
   // Pinned 0.6 m off the leg: after stuck_recover_s the cue points back toward the leg (right).
   Guidance g(StraightRoute(), {});
-  GuidanceStep s = g.Update(At(0.0, 0.0), {}, nanoseconds(0));  // set off on the leg
+  GuidanceStep s = g.Update(At(1.5, 0.0), {}, nanoseconds(0));  // set off on the leg (no jump from there)
   for (int i = 1; i <= 120; ++i) {  // 4 s
     s = g.Update(At(2.0, 0.6), {}, std::chrono::duration_cast<nanoseconds>(milliseconds(i * 1000 / 30)));
   }

@@ -22,18 +22,15 @@ file(GLOB scenario_files CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/scenarios/*.ya
 #    604 at 25 s with 2 contacts; sensed, the pose at the door is 0.1-0.2 m off, and a walker who
 #    already overshoots every cue scrapes the door's jambs: 7 contacts > 6 and 44 s. The cause is how
 #    guidance leads a poor perceiver through a door on an uncertain pose (issue #16), not the budget.
-#  - kidnap: carried 10 m back along the corridor 18 s in, the stack notices (its plan matches stop
-#    fitting, two door signs name rooms 13 m from where it believes the walker is) and is back within
-#    0.5 m 4.8 s and 3.6 m of walking later (0.03 s of confident wrong guidance). Later the walker
-#    bumps a wall, the depth goes blind, the pose is 0.6 m unsure, the fail-safe holds the walker, and a
-#    walker standing before a blank wall gives no view that could make it sure again: after 40 s the
-#    stack says it cannot continue. A held walker must be asked to look around (and the matcher should
-#    weigh free space, which would also fix positions along corridors): issue #13.
 #  - blackout: both cameras dark for 3 s while walking a corridor: the fail-safe stops the walker at
-#    once and the pose is back within 0.5 m as soon as the cameras are, but its uncertainty along the
-#    corridor stays metres (the odometry's restart assumes the walker walked on; the view along a
-#    corridor fixes nothing along it), so the walker is held until the stack gives up (same causes).
-set(known_failing default_vo long_route_vo_plan high_perception_error_full kidnap blackout)
+#    once, and the pose is back within 0.5 m as soon as the cameras are; but the view along the
+#    corridor fixes nothing along it, so the stack is sure again only 18 s later (walked on, it reads
+#    610 and 608 right); then the walker brushes a wall at a turn, the depth goes blind, and a walker
+#    held before a blank wall gives no view that could make the stack sure again: after 40 s it says it
+#    cannot continue. A held walker must be helped to look around (a turn on the spot tried here lost
+#    the odometry's heading by 70 degrees beside the wall) and the matcher should weigh free space
+#    (doorways would then fix positions along corridors): issue #13.
+set(known_failing default_vo long_route_vo_plan high_perception_error_full blackout)
 foreach(file ${scenario_files})
   get_filename_component(name "${file}" NAME_WE)
   add_test(NAME scenario_${name}
