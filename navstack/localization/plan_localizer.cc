@@ -97,7 +97,6 @@ void PlanLocalizerOptions::Validate() const {
   Check(relocate_chi2 > 0, "relocate_chi2", relocate_chi2, "must be positive");
   Check(relocate_sd_m > 0, "relocate_sd_m", relocate_sd_m, "must be positive");
   Check(relocate_within_s > 0, "relocate_within_s", relocate_within_s, "must be positive");
-  Check(relocate_agree_m > 0, "relocate_agree_m", relocate_agree_m, "must be positive");
   Check(hypothesis_sd_rad > 0, "hypothesis_sd_rad", hypothesis_sd_rad, "must be positive");
   grid.Validate();
   matcher.Validate();
@@ -499,17 +498,30 @@ std::vector<SignFix> PlanLocalizer::ObserveSigns(const std::vector<SignSighting>
           Pr.topLeftCorner<2, 2>() = options_.relocate_sd_m * options_.relocate_sd_m * Eigen::Matrix2d::Identity();
           SignFix r = FixFromSign(x, Pr, s, landmarks_, sign_options_);
           if (r.accepted) {
-            const Eigen::Isometry2d C = Iso(r.pose(0), r.pose(1), r.pose(2)) * last_vo_body_.inverse();
-            const bool agrees =
-                relocate_C_ && t_s - relocate_s_ <= options_.relocate_within_s &&
-                (((*relocate_C_) * last_vo_body_).translation() - r.pose.head<2>()).norm() <= options_.relocate_agree_m;
-            if (agrees) {
-              f = r;
+            // The first placement, carried along by the odometry since: does this one agree with it
+            // (their positions within the gate of both covariances)? Then this sighting updates it.
+            std::optional<SignFix> fused;
+            if (relocate_C_ && t_s - relocate_s_ <= options_.relocate_within_s) {
+              const Eigen::Vector3d first = vec((*relocate_C_) * last_vo_body_);
+              const Eigen::Vector2d d = r.pose.head<2>() - first.head<2>();
+              const Eigen::Matrix2d S = r.covariance.topLeftCorner<2, 2>() + relocate_P_.topLeftCorner<2, 2>();
+              if (d.dot(S.ldlt().solve(d)) <= sign_options_.gate_chi2) {
+                SignFix g = FixFromSign(first, relocate_P_, s, landmarks_, sign_options_);
+                if (g.accepted) fused = g;
+              }
+            }
+            if (fused) {
+              f = *fused;
+              // No surer than which side of its door each sign hangs on (the fit may have taken the
+              // wrong one): later matches and signs narrow it.
+              const double floor = sign_options_.side_offset_m * sign_options_.side_offset_m;
+              f.covariance.topLeftCorner<2, 2>() += floor * Eigen::Matrix2d::Identity();
               how = "; relocated (a second sign agrees)";
               ++stats_.relocations;
               relocate_C_.reset();
             } else {
-              relocate_C_ = C;
+              relocate_C_ = Iso(r.pose(0), r.pose(1), r.pose(2)) * last_vo_body_.inverse();
+              relocate_P_ = r.covariance;
               relocate_s_ = t_s;
               how = "; a relocation is pending";
             }

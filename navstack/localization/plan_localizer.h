@@ -64,9 +64,9 @@
 //  - Kidnap: a sign that disagrees with the pose far beyond the gate (chi-square above
 //    relocate_chi2: it names a room metres from where the pose is) while the heading is known is
 //    fitted again from the pose with its position unknown (relocate_sd_m); two such sightings in
-//    a row (within relocate_within_s) whose placements agree to relocate_agree_m put the walker
-//    there (the fix's pose and covariance): one misread plate does not move the walker, a kidnap
-//    does.
+//    a row (within relocate_within_s) whose placements agree (within the gate of both their
+//    covariances: a sign's side of its door is often open) put the walker there (the second fitted
+//    from the first): one misread plate does not move the walker, a kidnap does.
 // Every threshold is an option in units of the sensor or the plan, none fitted to one plan.
 // Deterministic. Not thread-safe (one Update at a time, as every Localizer).
 #pragma once
@@ -133,7 +133,6 @@ struct PlanLocalizerOptions {
   double relocate_chi2 = 50.0;           // > 0
   double relocate_sd_m = 20.0;           // > 0
   double relocate_within_s = 5.0;        // > 0
-  double relocate_agree_m = 1.0;         // > 0
   double hypothesis_sd_m = 0.3;          // > 0: a global match's mode, as a prior for a sign
   double hypothesis_sd_rad = 0.1;        // > 0
   PlanGridOptions grid;
@@ -247,6 +246,7 @@ class PlanLocalizer : public Localizer {
   std::vector<Eigen::Isometry2d> hypotheses_;  // corrections (world <- VO frame), best first
   // The first of two strongly disagreeing sightings: the correction its placement gives, and when.
   std::optional<Eigen::Isometry2d> relocate_C_;
+  Eigen::Matrix3d relocate_P_ = Eigen::Matrix3d::Identity();  // ... and its covariance
   double relocate_s_ = -1e18;
   double last_ask_s_ = -1e18;
   Eigen::Isometry2d last_ask_pose_ = Eigen::Isometry2d::Identity();
