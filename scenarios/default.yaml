@@ -14,7 +14,7 @@ obstacles:
 walker: {speed_mps: 1.2, perception_sigma_deg: 10, latency_s: 0.4}
 belt: {policy: nearest}
 sensors: {width: 320, height: 240, rate_hz: 30}
-localization: oracle
+# Localisation: the default, full (odometry, plan matches, door signs; nothing from the sim's truth).
 time_limit_s: 90
 seed: 1
 # Collisions count every new contact of the body capsule (mostly scrapes at door jambs and corners):
