@@ -79,8 +79,8 @@ void GuidanceOptions::Validate() const {
   if (!(max_heading_sd_deg > 0 && max_heading_sd_deg <= 90)) fail("max_heading_sd_deg", max_heading_sd_deg, "in (0, 90]");
   if (!(max_cross_sd_m > 0 && max_cross_sd_m <= 5)) fail("max_cross_sd_m", max_cross_sd_m, "in (0, 5]");
   if (!(along_sd_factor >= 0 && along_sd_factor <= 20)) fail("along_sd_factor", along_sd_factor, "in [0, 20]");
-  if (!(uncertain_give_up_s > 0 && uncertain_give_up_s <= 600)) {
-    fail("uncertain_give_up_s", uncertain_give_up_s, "in (0, 600]");
+  if (!(uncertain_give_up_s >= uncertain_after_s && uncertain_give_up_s <= 600)) {
+    fail("uncertain_give_up_s", uncertain_give_up_s, "in [uncertain_after_s, 600]");
   }
   if (!(jump_m > 0 && jump_m <= 100)) fail("jump_m", jump_m, "in (0, 100]");
   if (!(max_walk_speed_mps > 0 && max_walk_speed_mps <= 20)) fail("max_walk_speed_mps", max_walk_speed_mps, "in (0, 20]");
@@ -194,7 +194,9 @@ GuidanceStep Guidance::Update(const PoseEstimate& pose, const std::vector<Percei
   }
   if (jumped && started_) {
     started_ = false;
-    halting_ = turning_ = false;
+    halting_ = turning_ = settling_ = false;
+    door_closed_frames_ = 0;
+    halt_since_ = now;
     best_goal_distance_m_ = 1e18;
     cue_filter_rad_.reset();
     pass_object_m_.reset();
@@ -225,8 +227,10 @@ GuidanceStep Guidance::Update(const PoseEstimate& pose, const std::vector<Percei
         const double sd_along = std::sqrt(std::max(0.0, along.dot(P * along)));
         const double sd_across = std::sqrt(std::max(0.0, across.dot(P * across)));
         const double sd_heading = std::sqrt(std::max(0.0, (*pose.covariance)(2, 2)));
-        sure = sd_heading <= options_.max_heading_sd_deg * M_PI / 180.0 && sd_across <= options_.max_cross_sd_m &&
-               options_.along_sd_factor * sd_along + options_.reach_m < (goal_m - p).norm();
+        // Resuming asks for a fifth more margin than holding on (no stop / carry on chatter at the limit).
+        const double k = uncertain_ ? 0.8 : 1.0;
+        sure = sd_heading <= k * options_.max_heading_sd_deg * M_PI / 180.0 && sd_across <= k * options_.max_cross_sd_m &&
+               options_.along_sd_factor * sd_along / k + options_.reach_m < (goal_m - p).norm();
       }
     }
     if (!sure) {
@@ -242,6 +246,8 @@ GuidanceStep Guidance::Update(const PoseEstimate& pose, const std::vector<Percei
         step.events.push_back(Announce(Outcome::kCannotContinue, "I do not know where you are"));
         step.request.stop = true;
         step.uncertain = true;
+        step.goal_index = static_cast<int>(goal_);
+        step.goal_m = goals_[goal_].position_m;
         return step;
       }
     } else {

@@ -137,7 +137,7 @@ struct GuidanceOptions {
   double max_heading_sd_deg = 8.0; // (0, 90]
   double max_cross_sd_m = 0.3;     // (0, 5]
   double along_sd_factor = 3.0;    // [0, 20]
-  double uncertain_give_up_s = 40.0;  // (0, 600]
+  double uncertain_give_up_s = 40.0;  // [uncertain_after_s, 600]
   // An estimate that moves farther than jump_m + max_walk_speed_mps x the step between two updates
   // (the localizer found the walker elsewhere) starts guidance afresh from the leg nearest it.
   double jump_m = 1.0;             // (0, 100]

@@ -23,7 +23,8 @@ struct PoseEstimate {
   bool valid = false;
   // How sure the localizer is of the pose, [0, 1]: 1 for the oracle and for odometry that tracks
   // (it has no measure of its drift), 0 while it is lost; plan matching and signs: exp(-position
-  // sd / 1 m). Guidance stops the walker below GuidanceOptions::min_confidence.
+  // sd / 1 m), lost or not (`valid` says whether this frame was tracked). Guidance stops the walker
+  // below GuidanceOptions::min_confidence, and whenever the pose is not valid.
   double confidence = 1.0;
   // (x, y, heading) covariance, world axes, when the localizer has one (plan matching and signs).
   std::optional<Eigen::Matrix3d> covariance;

@@ -10,4 +10,5 @@ seed: 7
 # Walking west along the y = 9 corridor at about (14.5, 8.5): put back at (24.5, 9.0).
 faults:
   - {kind: kidnap, at_s: 18, to: {x: 24.5, y: 9.0}}
-pass: {goal_radius_m: 1.0, max_collisions: 6}
+# Issue #13's targets: found again within 10 m of walking, no confident wrong guidance.
+pass: {goal_radius_m: 1.0, max_collisions: 6, max_recovery_m: 10, max_confident_wrong_s: 0}

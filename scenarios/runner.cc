@@ -928,6 +928,7 @@ Metrics RunPrepared(const Scenario& sc, const RunOptions& ro, const Prepared& p,
   std::vector<Eigen::Vector2d> walked;
   std::vector<double> loc_err, loc_head_err, route_dist;
   double loc_err_outside = 0;  // the largest position error outside every fault's recovery
+  std::vector<size_t> walk_breaks;  // indices into walked whose segment in was a kidnap's carry
   std::vector<Eigen::Vector2d> route_m, route_line;
   std::vector<std::string> goal_names;
   double min_clear = 1e9;
@@ -976,12 +977,14 @@ Metrics RunPrepared(const Scenario& sc, const RunOptions& ro, const Prepared& p,
       int last_progress_s = -1;
       size_t next_fault = 0;
       double walked_m = 0;
+      bool kidnapped_now = false;  // a kidnap moved the walker before this frame
       while (true) {
         const nanoseconds now = avatar.time();
         if (Interrupted(ro)) { interrupted = true; break; }
         if (now >= limit) { time_limit = true; break; }
         if (stop_at.count() >= 0 && now >= stop_at) break;
         // Faults, unknown to the stack, before the frame is taken.
+        kidnapped_now = false;
         for (; next_fault < sc.faults.size() && Seconds(now) >= sc.faults[next_fault].at_s - 1e-9; ++next_fault) {
           const ScenarioFault& f = sc.faults[next_fault];
           Recovery r;
@@ -991,6 +994,7 @@ Metrics RunPrepared(const Scenario& sc, const RunOptions& ro, const Prepared& p,
           if (f.kind == "kidnap") {
             const Eigen::Vector2d from = avatar.pose().position_m;
             avatar.MoveTo(f.to_m);
+            kidnapped_now = true;
             log(Seconds(now), "fault", "kidnap: the walker is moved from " + Point(from) + " to " + Point(f.to_m) +
                                            " (the stack is not told)");
           } else {
@@ -1067,7 +1071,8 @@ Metrics RunPrepared(const Scenario& sc, const RunOptions& ro, const Prepared& p,
         // Per-frame truth-side measures.
         const double le = (step->estimate.position_m - truth.position_m).norm();
         loc_err.push_back(le);
-        if (!walked.empty()) walked_m += (truth.position_m - walked.back()).norm();
+        if (!walked.empty() && !kidnapped_now) walked_m += (truth.position_m - walked.back()).norm();
+        if (kidnapped_now) walk_breaks.push_back(walked.size());  // the segment into this sample is no walk
         // Recovery from each fault: the pose back within kRecoveredM of the truth, and held there 1 s.
         bool in_recovery = false;
         for (Recovery& r : m.recoveries) {
@@ -1091,12 +1096,12 @@ Metrics RunPrepared(const Scenario& sc, const RunOptions& ro, const Prepared& p,
           }
         }
         if (!in_recovery) loc_err_outside = std::max(loc_err_outside, le);
-        // Confident wrong guidance: a cue sent while the stack is sure of the pose that points the walker more
+        // Confident wrong guidance: a cue sent as from a sure pose (guidance cues only then) that points the walker more
         // than 45 degrees off where the same guidance would point them from their true pose (the cue's own
         // offset from the line to its goal kept: a wide turn cue is not wrong).
         if (step->guidance.uncertain || step->guidance.request.stop) {
           if (step->guidance.uncertain) m.uncertain_s += 1.0 / sc.rate_hz;
-        } else if (step->estimate.confidence >= nopts.guidance.min_confidence) {
+        } else {  // guidance cued: it took the pose as sure (by confidence or by its covariance)
           const Eigen::Vector2d g = step->guidance.goal_m;
           const Eigen::Vector2d to_est = g - step->estimate.position_m, to_true = g - truth.position_m;
           if (to_est.norm() > 1.0 && to_true.norm() > 1.0) {
@@ -1192,6 +1197,9 @@ Metrics RunPrepared(const Scenario& sc, const RunOptions& ro, const Prepared& p,
   // Metrics.
   m.sim_time_s = Seconds(avatar.time());
   m.path_length_m = PolylineLength(walked);
+  for (size_t i : walk_breaks) {  // a kidnap's carry is not walked
+    if (i > 0 && i < walked.size()) m.path_length_m -= (walked[i] - walked[i - 1]).norm();
+  }
   double optimal = 0;
   if (p.grid->Path(p.start_m, p.goal_m, kBodyRadiusM, 0.0, &optimal)) m.optimal_length_m = optimal;
   const Eigen::Vector2d final_xy = walked.empty() ? p.start_m : walked.back();
@@ -1233,6 +1241,27 @@ Metrics RunPrepared(const Scenario& sc, const RunOptions& ro, const Prepared& p,
     }
     if (!walked.empty() && sc.min_clearance_m && m.min_clearance_m < *sc.min_clearance_m) {
       m.failed_criteria.push_back("clearance below min_clearance_m");
+    }
+    for (const Recovery& r : m.recoveries) {
+      if (!sc.max_recovery_s && !sc.max_recovery_m) break;
+      char b[200];
+      if (!r.recovered) {
+        std::snprintf(b, sizeof(b), "%s at %.1f s: the pose never came back within %.1f m", r.kind.c_str(), r.at_s,
+                      kRecoveredM);
+        m.failed_criteria.push_back(b);
+      } else if ((sc.max_recovery_s && r.seconds > *sc.max_recovery_s) || (sc.max_recovery_m && r.metres > *sc.max_recovery_m)) {
+        std::snprintf(b, sizeof(b), "%s at %.1f s: recovered %.1f s and %.1f m after it (max_recovery_s %s, max_recovery_m %s)",
+                      r.kind.c_str(), r.at_s, r.seconds, r.metres,
+                      sc.max_recovery_s ? std::to_string(*sc.max_recovery_s).c_str() : "-",
+                      sc.max_recovery_m ? std::to_string(*sc.max_recovery_m).c_str() : "-");
+        m.failed_criteria.push_back(b);
+      }
+    }
+    if (sc.max_confident_wrong_s && m.confident_wrong_guidance_s > *sc.max_confident_wrong_s) {
+      char b[120];
+      std::snprintf(b, sizeof(b), "%.1f s of confident wrong guidance > max_confident_wrong_s %.1f",
+                    m.confident_wrong_guidance_s, *sc.max_confident_wrong_s);
+      m.failed_criteria.push_back(b);
     }
   }
   m.passed = m.failed_criteria.empty();

@@ -113,6 +113,9 @@ struct Scenario {
   int max_collisions = 0;
   std::optional<double> max_time_s;       // none: time_limit_s
   std::optional<double> min_clearance_m;  // none: not checked
+  // Faults: every fault recovered from within this long / this far walked after it (none: not
+  // checked); at most this much confident wrong guidance (none: not checked).
+  std::optional<double> max_recovery_s, max_recovery_m, max_confident_wrong_s;
   bool needs_shared_data = false;  // the world names ${shared}
 };
 

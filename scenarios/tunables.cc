@@ -131,6 +131,13 @@ std::vector<Tunable> MakeTunables() {
                        &S::max_time_s));
   t.push_back(Optional("pass.min_clearance_m", "m", -1, 5, false,
                        "least clearance between the body and any solid (none: not checked)", &S::min_clearance_m));
+  t.push_back(Optional("pass.max_recovery_s", "s", 0, 3600, false,
+                       "every fault recovered from (pose within 0.5 m) within this long after it (none: not checked)",
+                       &S::max_recovery_s));
+  t.push_back(Optional("pass.max_recovery_m", "m", 0, 10000, false,
+                       "... and within this far walked after it (none: not checked)", &S::max_recovery_m));
+  t.push_back(Optional("pass.max_confident_wrong_s", "s", 0, 3600, false,
+                       "most seconds of confident wrong guidance (none: not checked)", &S::max_confident_wrong_s));
   return t;
 }
 

@@ -98,6 +98,7 @@ void PlanLocalizerOptions::Validate() const {
   Check(relocate_sd_m > 0, "relocate_sd_m", relocate_sd_m, "must be positive");
   Check(relocate_within_s > 0, "relocate_within_s", relocate_within_s, "must be positive");
   Check(hypothesis_sd_rad > 0, "hypothesis_sd_rad", hypothesis_sd_rad, "must be positive");
+  Check(hypothesis_max_m > 0, "hypothesis_max_m", hypothesis_max_m, "must be positive");
   grid.Validate();
   matcher.Validate();
 }
@@ -208,6 +209,8 @@ PoseEstimate PlanLocalizer::Update(const sensors::RgbdFrame& frame) {
     const double dt = std::max(t_s - last_t_s_, 1e-3);
     if (dist > options_.max_speed_mps * dt || turn > options_.max_turn_rate_rad_s * dt) history_.clear();
     double grow = options_.odometry_drift_per_m * dist;
+    hypotheses_odometry_m_ += dist;
+    if (hypotheses_odometry_m_ > options_.hypothesis_max_m) hypotheses_.clear();
     if (!e.valid) grow += options_.lost_growth_mps * std::max(0.0, t_s - last_t_s_);
     const double sd = std::sqrt(std::max(0.0, 0.5 * P_.trace()));
     P_ += ((sd + grow) * (sd + grow) - sd * sd) * Eigen::Matrix2d::Identity();
@@ -330,6 +333,7 @@ void PlanLocalizer::RunMatch(double t_s, const Eigen::Isometry2d& vo_body,
       if (global) {
         // Its modes are hypotheses a sign can choose between.
         hypotheses_.clear();
+        hypotheses_odometry_m_ = 0;
         for (const PlanMode& mode : m.modes) {
           if (mode.score < options_.min_score) continue;
           hypotheses_.push_back(T_world_planm_ * Iso(mode.pose.x_m, mode.pose.y_m, mode.pose.theta_rad) *
@@ -342,7 +346,10 @@ void PlanLocalizer::RunMatch(double t_s, const Eigen::Isometry2d& vo_body,
       r.partial = false;
     } else {
       r.accepted = !r.partial;
-      if (r.accepted) hypotheses_.clear();
+      if (r.accepted) {
+        hypotheses_.clear();
+        relocate_C_.reset();
+      }
       if (r.partial) r.reason = "ambiguous along the walls: heading and cross position only";
       const Eigen::Isometry2d meas = T_world_planm_ * Iso(m.pose.x_m, m.pose.y_m, m.pose.theta_rad);
       const Eigen::Matrix2d Rw = T_world_planm_.linear();
@@ -501,7 +508,7 @@ std::vector<SignFix> PlanLocalizer::ObserveSigns(const std::vector<SignSighting>
             // The first placement, carried along by the odometry since: does this one agree with it
             // (their positions within the gate of both covariances)? Then this sighting updates it.
             std::optional<SignFix> fused;
-            if (relocate_C_ && t_s - relocate_s_ <= options_.relocate_within_s) {
+            if (relocate_C_ && t_s - relocate_s_ <= options_.relocate_within_s && r.landmark != relocate_landmark_) {
               const Eigen::Vector3d first = vec((*relocate_C_) * last_vo_body_);
               const Eigen::Vector2d d = r.pose.head<2>() - first.head<2>();
               const Eigen::Matrix2d S = r.covariance.topLeftCorner<2, 2>() + relocate_P_.topLeftCorner<2, 2>();
@@ -523,6 +530,7 @@ std::vector<SignFix> PlanLocalizer::ObserveSigns(const std::vector<SignSighting>
               relocate_C_ = Iso(r.pose(0), r.pose(1), r.pose(2)) * last_vo_body_.inverse();
               relocate_P_ = r.covariance;
               relocate_s_ = t_s;
+              relocate_landmark_ = r.landmark;
               how = "; a relocation is pending";
             }
           }
@@ -530,6 +538,7 @@ std::vector<SignFix> PlanLocalizer::ObserveSigns(const std::vector<SignSighting>
       }
     }
     if (f.accepted) {
+      relocate_C_.reset();
       ++stats_.sign_fixes;
       P_ = f.covariance.topLeftCorner<2, 2>();
       var_rad_ = std::clamp(f.covariance(2, 2), 1e-8, kPi * kPi);

@@ -60,13 +60,15 @@
 //    that repeat) keeps its modes as hypotheses (each a correction C_i, moving with the odometry).
 //    A sign read then is fitted from each hypothesis (its pose known to hypothesis_sd_m and
 //    hypothesis_sd_rad); when exactly one agrees, it is taken (the fix's pose, gain 1); the
-//    hypotheses are dropped at any accepted match or fix.
+//    hypotheses are dropped at any accepted match or fix, and after hypothesis_max_m of odometry
+//    (their poses are then no better known than the pose itself).
 //  - Kidnap: a sign that disagrees with the pose far beyond the gate (chi-square above
 //    relocate_chi2: it names a room metres from where the pose is) while the heading is known is
 //    fitted again from the pose with its position unknown (relocate_sd_m); two such sightings in
-//    a row (within relocate_within_s) whose placements agree (within the gate of both their
-//    covariances: a sign's side of its door is often open) put the walker there (the second fitted
-//    from the first): one misread plate does not move the walker, a kidnap does.
+//    a row (within relocate_within_s, of two different signs, no fix or match accepted between)
+//    whose placements agree (within the gate of both their covariances: a sign's side of its door
+//    is often open) put the walker there (the second fitted from the first): one misread plate,
+//    however often read, does not move the walker; a kidnap does.
 // Every threshold is an option in units of the sensor or the plan, none fitted to one plan.
 // Deterministic. Not thread-safe (one Update at a time, as every Localizer).
 #pragma once
@@ -135,6 +137,7 @@ struct PlanLocalizerOptions {
   double relocate_within_s = 5.0;        // > 0
   double hypothesis_sd_m = 0.3;          // > 0: a global match's mode, as a prior for a sign
   double hypothesis_sd_rad = 0.1;        // > 0
+  double hypothesis_max_m = 5.0;         // > 0: hypotheses are dropped after this much odometry
   PlanGridOptions grid;
   // The spread neighbourhood is widened (the matcher's default of 3 cells saturates at 0.1 m sd): a
   // view of one wall face is then weighted as the loose fix it is.
@@ -244,9 +247,11 @@ class PlanLocalizer : public Localizer {
   std::vector<SignLandmark> landmarks_;
   SignLandmarkOptions sign_options_;
   std::vector<Eigen::Isometry2d> hypotheses_;  // corrections (world <- VO frame), best first
+  double hypotheses_odometry_m_ = 0;            // odometry walked since they were made
   // The first of two strongly disagreeing sightings: the correction its placement gives, and when.
   std::optional<Eigen::Isometry2d> relocate_C_;
   Eigen::Matrix3d relocate_P_ = Eigen::Matrix3d::Identity();  // ... and its covariance
+  int relocate_landmark_ = -1;  // ... and the sign it came from (the second must be another)
   double relocate_s_ = -1e18;
   double last_ask_s_ = -1e18;
   Eigen::Isometry2d last_ask_pose_ = Eigen::Isometry2d::Identity();
