@@ -177,6 +177,15 @@ double Guidance::KeepOffWalls(const Eigen::Vector2d& p, double heading_rad, cons
   return WrapAngle(heading_rad + std::atan2(net, 1.0));
 }
 
+void Guidance::NewLeg() {
+  best_goal_distance_m_ = 1e18;
+  cue_filter_rad_.reset();
+  pass_object_m_.reset();
+  pass_lane_.reset();
+  recover_until_.reset();
+  door_closed_frames_ = 0;
+}
+
 GuidanceStep Guidance::Update(const PoseEstimate& pose, const std::vector<PerceivedObstacle>& obstacles,
                               std::chrono::nanoseconds now) {
   using std::chrono::duration;
@@ -195,13 +204,8 @@ GuidanceStep Guidance::Update(const PoseEstimate& pose, const std::vector<Percei
   if (jumped && started_) {
     started_ = false;
     halting_ = turning_ = settling_ = false;
-    door_closed_frames_ = 0;
     halt_since_ = now;
-    best_goal_distance_m_ = 1e18;
-    cue_filter_rad_.reset();
-    pass_object_m_.reset();
-    pass_lane_.reset();
-    recover_until_.reset();
+    NewLeg();
   }
   last_pose_ = pose;
   last_pose_->time = now;
@@ -306,12 +310,7 @@ GuidanceStep Guidance::Update(const PoseEstimate& pose, const std::vector<Percei
       halting_ = true;
       halt_since_ = now;
     }
-    best_goal_distance_m_ = 1e18;
-    cue_filter_rad_.reset();
-    pass_object_m_.reset();
-    pass_lane_.reset();
-    recover_until_.reset();
-    door_closed_frames_ = 0;
+    NewLeg();
   }
   const GuidanceGoal& goal = goals_[goal_];
   const double d_goal = (goal.position_m - p).norm();
