@@ -135,7 +135,7 @@ std::vector<Tunable> MakeTunables() {
                        "every fault recovered from (pose within 0.5 m) within this long after it (none: not checked)",
                        &S::max_recovery_s));
   t.push_back(Optional("pass.max_recovery_m", "m", 0, 10000, false,
-                       "... and within this far walked after it (none: not checked)", &S::max_recovery_m));
+                       "every fault recovered from within this far walked after it (none: not checked)", &S::max_recovery_m));
   t.push_back(Optional("pass.max_confident_wrong_s", "s", 0, 3600, false,
                        "most seconds of confident wrong guidance (none: not checked)", &S::max_confident_wrong_s));
   return t;
@@ -158,10 +158,21 @@ std::string Tunable::RangeText() const {
     case TunableType::kBool: return "on | off";
     case TunableType::kChoice: {
       std::string s;
-      for (const std::string& c : choices) s += (s.empty() ? "" : " | ") + c;
+      for (const std::string& c : choices) {
+        if (!s.empty()) s += " | ";
+        s += c;
+      }
       return s;
     }
-    default: return (min_open ? "(" : "[") + NumberText(min) + ", " + NumberText(max) + "]";
+    default: {
+      // Appended piece by piece: "(" + std::string trips GCC 12's -Wrestrict false positive.
+      std::string s = min_open ? "(" : "[";
+      s += NumberText(min);
+      s += ", ";
+      s += NumberText(max);
+      s += "]";
+      return s;
+    }
   }
 }
 

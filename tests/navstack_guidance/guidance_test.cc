@@ -71,7 +71,9 @@ TEST(Guidance, AnUnsurePoseStopsTheWalkerUntilItIsSureAgain) {
   EXPECT_TRUE(s.request.stop);
   ASSERT_TRUE(Has(s, Outcome::kPositionUncertain));
   for (const GuidanceEvent& e : s.events) {
-    if (e.outcome == Outcome::kPositionUncertain) EXPECT_TRUE(e.stop_belt);
+    if (e.outcome == Outcome::kPositionUncertain) {
+      EXPECT_TRUE(e.stop_belt);
+    }
   }
   s = g.Update(p, {}, milliseconds(1500));
   EXPECT_TRUE(s.request.stop);
