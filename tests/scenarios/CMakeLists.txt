@@ -17,20 +17,15 @@ file(GLOB scenario_files CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/scenarios/*.ya
 #    the turns where the walker meets walls, its heading jumps 20+ degrees, and the walker ends short
 #    of 606 (0.41-1.28 m mean error, 7 contacts > 6): the lost stretches are where only a global match
 #    could help, and one frame's depth is too ambiguous for it.
-#  - high_perception_error_full: the walker who perceives the belt 25 degrees off, localised by mode
-#    full (0.11 m mean error, 1.1 m at worst). With the true pose (high_perception_error) it enters
-#    604 at 25 s with 2 contacts; sensed, the pose at the door is 0.1-0.2 m off, and a walker who
-#    already overshoots every cue scrapes the door's jambs: 7 contacts > 6 and 44 s. The cause is how
-#    guidance leads a poor perceiver through a door on an uncertain pose (issue #16), not the budget.
 #  - blackout: both cameras dark for 3 s while walking a corridor: the fail-safe stops the walker at
 #    once, and the pose is back within 0.5 m as soon as the cameras are; but the view along the
-#    corridor fixes nothing along it, so the stack is sure again only 18 s later (walked on, it reads
+#    corridor fixes nothing along it, so the stack is sure again only 21 s later (walked on, it reads
 #    610 and 608 right); then the walker brushes a wall at a turn, the depth goes blind, and a walker
 #    held before a blank wall gives no view that could make the stack sure again: after 40 s it says it
 #    cannot continue. A held walker must be helped to look around (a turn on the spot tried here lost
 #    the odometry's heading by 70 degrees beside the wall) and the matcher should weigh free space
 #    (doorways would then fix positions along corridors): issue #13.
-set(known_failing default_vo long_route_vo_plan high_perception_error_full blackout)
+set(known_failing default_vo long_route_vo_plan blackout)
 foreach(file ${scenario_files})
   get_filename_component(name "${file}" NAME_WE)
   add_test(NAME scenario_${name}
