@@ -9,14 +9,18 @@ file(GLOB scenario_files CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/scenarios/*.ya
 #    part of it, but the first alignment after the gap settles 5-7 degrees off, and the walker,
 #    guided on that heading, scrapes the corridor wall (contacts blind the camera again) and ends
 #    pinned. Offline on the oracle walk with the Kinect model: 6.3 % drift (OpenCV's best 15 %).
-#    Floor-plan matching (issue #13) and fewer contacts (issue #16) are what correct this.
+#    Floor-plan matching (issue #13) and fewer contacts (issue #16) are what correct this. Since the
+#    fail-safe: 9 contacts, then the odometry is lost against a wall at 30 s, the walker is held
+#    there, and after 40 s the stack says it cannot continue.
 #  - long_route_vo_plan: visual odometry corrected by plan matching (issue #13). It passed (0.14 m
 #    mean error) on the odometry of commit 1430a52; on 3229ffc's the walk differs (the closed loop
 #    amplifies any change: offline, on one recorded oracle walk of this route, 3229ffc's odometry
 #    drifts 4.4 % against 5.5 % without its corner tracking), the odometry is lost for seconds near
 #    the turns where the walker meets walls, its heading jumps 20+ degrees, and the walker ends short
 #    of 606 (0.41-1.28 m mean error, 7 contacts > 6): the lost stretches are where only a global match
-#    could help, and one frame's depth is too ambiguous for it.
+#    could help, and one frame's depth is too ambiguous for it. Since the fail-safe: after 6 contacts
+#    the odometry is lost against a wall near 606 at 30 s, the walker is held there, and after 40 s
+#    the stack says it cannot continue (mode full, with the door signs, passes this route).
 #  - blackout: both cameras dark for 3 s while walking a corridor: the fail-safe stops the walker at
 #    once, and the pose is back within 0.5 m as soon as the cameras are; but the view along the
 #    corridor fixes nothing along it, so the stack is sure again only 21 s later (walked on, it reads
