@@ -10,6 +10,7 @@
 
 #include "belt_model/belt_geometry.h"
 #include "common/error.h"
+#include "common/text.h"
 #include "navstack/localization/sign_landmarks.h"
 #include "navstack/quad_corners.h"
 
@@ -26,11 +27,6 @@ void RequireRange(T v, T lo, T hi, const std::string& field) {
     throw wf::InputError(field + " = " + std::to_string(v) + ": must be in [" + std::to_string(lo) + ", " +
                          std::to_string(hi) + "]");
   }
-}
-
-std::string Upper(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
-  return s;
 }
 
 double Dist(const cv::Point2f& a, const cv::Point2f& b) { return std::hypot(a.x - b.x, a.y - b.y); }
@@ -560,7 +556,7 @@ std::optional<SignEvent> DoorSignCheck::Consume(const std::vector<SignReading>& 
       continue;
     }
     ++signs_read_;
-    if (Upper(r.text) == Upper(door.room)) {
+    if (wf::SameTextIgnoringCase(r.text, door.room)) {
       matched = true;
       matched_text = r.text;
     } else {

@@ -177,6 +177,29 @@ double Guidance::KeepOffWalls(const Eigen::Vector2d& p, double heading_rad, cons
   return WrapAngle(heading_rad + std::atan2(net, 1.0));
 }
 
+bool Guidance::PoseIsSure(const PoseEstimate& pose) const {
+  if (!pose.valid) return false;
+  if (pose.confidence >= (uncertain_ ? options_.resume_confidence : options_.min_confidence)) return true;
+  if (!pose.covariance) return false;
+  // Sure where it matters on this leg: the heading, across the leg, and along it short of the goal.
+  const Eigen::Vector2d p = pose.position_m;
+  const Eigen::Vector2d goal_m = goals_[goal_].position_m;
+  const Eigen::Vector2d from = goal_ > 0 ? goals_[goal_ - 1].position_m : (started_ ? leg_start_m_ : p);
+  Eigen::Vector2d along = goal_m - from;
+  if (along.norm() < 1e-6) along = goal_m - p;
+  if (along.norm() < 1e-6) return false;
+  along.normalize();
+  const Eigen::Matrix2d P = pose.covariance->topLeftCorner<2, 2>();
+  const Eigen::Vector2d across = LeftOf(along);
+  const double sd_along = std::sqrt(std::max(0.0, along.dot(P * along)));
+  const double sd_across = std::sqrt(std::max(0.0, across.dot(P * across)));
+  const double sd_heading = std::sqrt(std::max(0.0, (*pose.covariance)(2, 2)));
+  // Resuming asks for a fifth more margin than holding on (no stop / carry on chatter at the limit).
+  const double k = uncertain_ ? 0.8 : 1.0;
+  return sd_heading <= k * options_.max_heading_sd_deg * M_PI / 180.0 && sd_across <= k * options_.max_cross_sd_m &&
+         options_.along_sd_factor * sd_along / k + options_.reach_m < (goal_m - p).norm();
+}
+
 void Guidance::NewLeg() {
   best_goal_distance_m_ = 1e18;
   cue_filter_rad_.reset();
@@ -217,42 +240,17 @@ GuidanceStep Guidance::Update(const PoseEstimate& pose, const std::vector<Percei
   }
   // Fail-safe: no cue from a pose the localizer is not sure of.
   {
-    bool sure = pose.valid && pose.confidence >= (uncertain_ ? options_.resume_confidence : options_.min_confidence);
-    if (!sure && pose.valid && pose.covariance) {
-      // Sure where it matters on this leg: the heading, across the leg, and along it short of the goal.
-      const Eigen::Vector2d goal_m = goals_[goal_].position_m;
-      const Eigen::Vector2d from = goal_ > 0 ? goals_[goal_ - 1].position_m : (started_ ? leg_start_m_ : p);
-      Eigen::Vector2d along = goal_m - from;
-      if (along.norm() < 1e-6) along = goal_m - p;
-      if (along.norm() > 1e-6) {
-        along.normalize();
-        const Eigen::Matrix2d P = pose.covariance->topLeftCorner<2, 2>();
-        const Eigen::Vector2d across = LeftOf(along);
-        const double sd_along = std::sqrt(std::max(0.0, along.dot(P * along)));
-        const double sd_across = std::sqrt(std::max(0.0, across.dot(P * across)));
-        const double sd_heading = std::sqrt(std::max(0.0, (*pose.covariance)(2, 2)));
-        // Resuming asks for a fifth more margin than holding on (no stop / carry on chatter at the limit).
-        const double k = uncertain_ ? 0.8 : 1.0;
-        sure = sd_heading <= k * options_.max_heading_sd_deg * M_PI / 180.0 && sd_across <= k * options_.max_cross_sd_m &&
-               options_.along_sd_factor * sd_along / k + options_.reach_m < (goal_m - p).norm();
-      }
-    }
-    if (!sure) {
+    if (!PoseIsSure(pose)) {
       if (!unsure_since_) unsure_since_ = now;
       const double unsure_s = duration<double>(now - *unsure_since_).count();
       if (!uncertain_ && unsure_s >= options_.uncertain_after_s) {
         uncertain_ = true;
         step.events.push_back(Announce(Outcome::kPositionUncertain, ""));
       }
-      if (unsure_s >= options_.uncertain_give_up_s) {
+      if (unsure_s >= options_.uncertain_give_up_s) {  // uncertain_ too: give_up_s >= after_s
         failed_ = true;
         outcome_ = Outcome::kCannotContinue;
         step.events.push_back(Announce(Outcome::kCannotContinue, "I do not know where you are"));
-        step.request.stop = true;
-        step.uncertain = true;
-        step.goal_index = static_cast<int>(goal_);
-        step.goal_m = goals_[goal_].position_m;
-        return step;
       }
     } else {
       unsure_since_.reset();

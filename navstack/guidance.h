@@ -181,6 +181,8 @@ class Guidance {
   void Remember(const std::vector<PerceivedObstacle>& obstacles, std::chrono::nanoseconds now);
   // Progress, smoothing, passing and door-check state of a leg, reset when a new one begins.
   void NewLeg();
+  // The fail-safe's test (GuidanceOptions::min_confidence and after): may guidance cue from `pose`?
+  bool PoseIsSure(const PoseEstimate& pose) const;
   // `heading_rad` turned away from remembered walls and objects the body would pass too close.
   // Walls are looked for `look_m` ahead along the cued line; with `walls_along` they run along it
   // (their pieces count with their depth only, LateralRadius).

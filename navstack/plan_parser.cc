@@ -15,6 +15,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "common/error.h"
+#include "common/text.h"
 #include "navstack/plan_skeleton.h"
 #include "navstack/quad_corners.h"
 
@@ -152,10 +153,7 @@ std::optional<std::array<cv::Point2f, 4>> FindSheet(const cv::Mat& gray) {
   return q;
 }
 
-std::string Upper(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
-  return s;
-}
+using wf::Upper;
 
 /* Hairline glyphs break apart under Canny where a stroke thins (the waist of an 8, the joint of a
  * 2's diagonal, a 1's flag): pieces stacked on each other whose boxes touch or overlap, with the

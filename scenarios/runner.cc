@@ -928,7 +928,7 @@ Metrics RunPrepared(const Scenario& sc, const RunOptions& ro, const Prepared& p,
   std::vector<Eigen::Vector2d> walked;
   std::vector<double> loc_err, loc_head_err, route_dist;
   double loc_err_outside = 0;  // the largest position error outside every fault's recovery
-  std::vector<size_t> walk_breaks;  // indices into walked whose segment in was a kidnap's carry
+  double walked_m = 0;         // the path walked (a kidnap's carry is not walked)
   std::vector<Eigen::Vector2d> route_m, route_line;
   std::vector<std::string> goal_names;
   double min_clear = 1e9;
@@ -976,7 +976,6 @@ Metrics RunPrepared(const Scenario& sc, const RunOptions& ro, const Prepared& p,
       size_t seen_collisions = 0;
       int last_progress_s = -1;
       size_t next_fault = 0;
-      double walked_m = 0;
       bool kidnapped_now = false;  // a kidnap moved the walker before this frame
       while (true) {
         const nanoseconds now = avatar.time();
@@ -1050,9 +1049,7 @@ Metrics RunPrepared(const Scenario& sc, const RunOptions& ro, const Prepared& p,
                   sightings.push_back(*sg);
                 }
               }
-              for (const navstack::SignFix& f : plan_localizer->ObserveSigns(sightings, Seconds(now))) {
-                if (f.accepted) ++m.sign_fixes;
-              }
+              plan_localizer->ObserveSigns(sightings, Seconds(now));
             }
             if (sc.save_frames == "png") {
               char name[40];
@@ -1072,7 +1069,6 @@ Metrics RunPrepared(const Scenario& sc, const RunOptions& ro, const Prepared& p,
         const double le = (step->estimate.position_m - truth.position_m).norm();
         loc_err.push_back(le);
         if (!walked.empty() && !kidnapped_now) walked_m += (truth.position_m - walked.back()).norm();
-        if (kidnapped_now) walk_breaks.push_back(walked.size());  // the segment into this sample is no walk
         // Recovery from each fault: the pose back within kRecoveredM of the truth, and held there 1 s.
         bool in_recovery = false;
         for (Recovery& r : m.recoveries) {
@@ -1185,6 +1181,7 @@ Metrics RunPrepared(const Scenario& sc, const RunOptions& ro, const Prepared& p,
     m.global_matches = st.global_matches;
     m.global_matches_accepted = st.global_accepted;
     m.sign_sightings = st.sign_sightings;
+    m.sign_fixes = st.sign_fixes;
     m.sign_disagreements = st.sign_disagreements;
   }
   if (signs) {
@@ -1196,10 +1193,7 @@ Metrics RunPrepared(const Scenario& sc, const RunOptions& ro, const Prepared& p,
 
   // Metrics.
   m.sim_time_s = Seconds(avatar.time());
-  m.path_length_m = PolylineLength(walked);
-  for (size_t i : walk_breaks) {  // a kidnap's carry is not walked
-    if (i > 0 && i < walked.size()) m.path_length_m -= (walked[i] - walked[i - 1]).norm();
-  }
+  m.path_length_m = walked_m;
   double optimal = 0;
   if (p.grid->Path(p.start_m, p.goal_m, kBodyRadiusM, 0.0, &optimal)) m.optimal_length_m = optimal;
   const Eigen::Vector2d final_xy = walked.empty() ? p.start_m : walked.back();
@@ -1249,11 +1243,13 @@ Metrics RunPrepared(const Scenario& sc, const RunOptions& ro, const Prepared& p,
         std::snprintf(b, sizeof(b), "%s at %.1f s: the pose never came back within %.1f m", r.kind.c_str(), r.at_s,
                       kRecoveredM);
         m.failed_criteria.push_back(b);
-      } else if ((sc.max_recovery_s && r.seconds > *sc.max_recovery_s) || (sc.max_recovery_m && r.metres > *sc.max_recovery_m)) {
-        std::snprintf(b, sizeof(b), "%s at %.1f s: recovered %.1f s and %.1f m after it (max_recovery_s %s, max_recovery_m %s)",
-                      r.kind.c_str(), r.at_s, r.seconds, r.metres,
-                      sc.max_recovery_s ? std::to_string(*sc.max_recovery_s).c_str() : "-",
-                      sc.max_recovery_m ? std::to_string(*sc.max_recovery_m).c_str() : "-");
+      } else if (sc.max_recovery_s && r.seconds > *sc.max_recovery_s) {
+        std::snprintf(b, sizeof(b), "%s at %.1f s: recovered %.1f s after it > max_recovery_s %.1f", r.kind.c_str(),
+                      r.at_s, r.seconds, *sc.max_recovery_s);
+        m.failed_criteria.push_back(b);
+      } else if (sc.max_recovery_m && r.metres > *sc.max_recovery_m) {
+        std::snprintf(b, sizeof(b), "%s at %.1f s: recovered %.1f m walked after it > max_recovery_m %.1f",
+                      r.kind.c_str(), r.at_s, r.metres, *sc.max_recovery_m);
         m.failed_criteria.push_back(b);
       }
     }

@@ -402,9 +402,6 @@ void PlanLocalizer::RunMatch(double t_s, const Eigen::Isometry2d& vo_body,
   last_match_ = r;
 }
 
-}  // namespace navstack
-
-namespace navstack {
 
 void PlanLocalizer::Widen(double factor) {
   P_ *= factor;
@@ -443,6 +440,42 @@ bool PlanLocalizer::WantsHeadFrame(double t_s) {
     ++stats_.head_frames;
   }
   return want;
+}
+
+std::optional<SignFix> PlanLocalizer::Relocate(const SignSighting& s, const Eigen::Vector3d& x, double t_s,
+                                               std::string* how) {
+  // Where does the sign put the walker with the position unknown?
+  Eigen::Matrix3d Pr = covariance();
+  Pr.topLeftCorner<2, 2>() = options_.relocate_sd_m * options_.relocate_sd_m * Eigen::Matrix2d::Identity();
+  const SignFix r = FixFromSign(x, Pr, s, landmarks_, sign_options_);
+  if (!r.accepted) return std::nullopt;
+  // The first placement, carried along by the odometry since: does this one, of another sign, agree
+  // with it (their positions within the gate of both covariances)? Then this sighting updates it.
+  if (relocate_C_ && t_s - relocate_s_ <= options_.relocate_within_s && r.landmark != relocate_landmark_) {
+    const Eigen::Isometry2d first_pose = (*relocate_C_) * last_vo_body_;
+    const Eigen::Vector3d first(first_pose.translation().x(), first_pose.translation().y(), AngleOf(first_pose));
+    const Eigen::Vector2d d = r.pose.head<2>() - first.head<2>();
+    const Eigen::Matrix2d S = r.covariance.topLeftCorner<2, 2>() + relocate_P_.topLeftCorner<2, 2>();
+    if (d.dot(S.ldlt().solve(d)) <= sign_options_.gate_chi2) {
+      SignFix g = FixFromSign(first, relocate_P_, s, landmarks_, sign_options_);
+      if (g.accepted) {
+        // No surer than which side of its door each sign hangs on (the fit may have taken the wrong
+        // one): later matches and signs narrow it.
+        const double floor = sign_options_.side_offset_m * sign_options_.side_offset_m;
+        g.covariance.topLeftCorner<2, 2>() += floor * Eigen::Matrix2d::Identity();
+        *how = "; relocated (a second sign agrees)";
+        ++stats_.relocations;
+        relocate_C_.reset();
+        return g;
+      }
+    }
+  }
+  relocate_C_ = Iso(r.pose(0), r.pose(1), r.pose(2)) * last_vo_body_.inverse();
+  relocate_P_ = r.covariance;
+  relocate_s_ = t_s;
+  relocate_landmark_ = r.landmark;
+  *how = "; a relocation is pending";
+  return std::nullopt;
 }
 
 std::vector<Eigen::Isometry2d> PlanLocalizer::hypotheses() const {
@@ -500,40 +533,7 @@ std::vector<SignFix> PlanLocalizer::ObserveSigns(const std::vector<SignSighting>
         ++stats_.sign_disagreements;
         Widen(1.5);
         if (f.chi2 > options_.relocate_chi2) {
-          // Far off: where does the sign put the walker with the position unknown?
-          Eigen::Matrix3d Pr = covariance();
-          Pr.topLeftCorner<2, 2>() = options_.relocate_sd_m * options_.relocate_sd_m * Eigen::Matrix2d::Identity();
-          SignFix r = FixFromSign(x, Pr, s, landmarks_, sign_options_);
-          if (r.accepted) {
-            // The first placement, carried along by the odometry since: does this one agree with it
-            // (their positions within the gate of both covariances)? Then this sighting updates it.
-            std::optional<SignFix> fused;
-            if (relocate_C_ && t_s - relocate_s_ <= options_.relocate_within_s && r.landmark != relocate_landmark_) {
-              const Eigen::Vector3d first = vec((*relocate_C_) * last_vo_body_);
-              const Eigen::Vector2d d = r.pose.head<2>() - first.head<2>();
-              const Eigen::Matrix2d S = r.covariance.topLeftCorner<2, 2>() + relocate_P_.topLeftCorner<2, 2>();
-              if (d.dot(S.ldlt().solve(d)) <= sign_options_.gate_chi2) {
-                SignFix g = FixFromSign(first, relocate_P_, s, landmarks_, sign_options_);
-                if (g.accepted) fused = g;
-              }
-            }
-            if (fused) {
-              f = *fused;
-              // No surer than which side of its door each sign hangs on (the fit may have taken the
-              // wrong one): later matches and signs narrow it.
-              const double floor = sign_options_.side_offset_m * sign_options_.side_offset_m;
-              f.covariance.topLeftCorner<2, 2>() += floor * Eigen::Matrix2d::Identity();
-              how = "; relocated (a second sign agrees)";
-              ++stats_.relocations;
-              relocate_C_.reset();
-            } else {
-              relocate_C_ = Iso(r.pose(0), r.pose(1), r.pose(2)) * last_vo_body_.inverse();
-              relocate_P_ = r.covariance;
-              relocate_s_ = t_s;
-              relocate_landmark_ = r.landmark;
-              how = "; a relocation is pending";
-            }
-          }
+          if (std::optional<SignFix> r = Relocate(s, x, t_s, &how)) f = *r;
         }
       }
     }

@@ -75,6 +75,7 @@
 
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -226,6 +227,10 @@ class PlanLocalizer : public Localizer {
                 bool global);
   // Widens the pose's covariances by `factor` (a match or sign that disagrees, a window with no fit).
   void Widen(double factor);
+  // The kidnap rule (see above) for a sighting `s` that disagrees far with the pose `x`: the fix that
+  // relocates the walker when it is the second of two agreeing signs, else nullopt (the first is
+  // kept pending). `how` says which, for the log.
+  std::optional<SignFix> Relocate(const SignSighting& s, const Eigen::Vector3d& x, double t_s, std::string* how);
 
   std::unique_ptr<Localizer> vo_;
   Eigen::Isometry3d T_body_camera_;

@@ -1,25 +1,19 @@
 #include "navstack/localization/sign_landmarks.h"
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 
 #include <Eigen/Dense>
 
 #include "belt_model/belt_geometry.h"
 #include "common/check_option.h"
+#include "common/text.h"
 
 namespace navstack {
 namespace {
 
 void Check(bool ok, const std::string& field, double value, const std::string& expectation) {
   wf::CheckOption(ok, "sign_landmarks." + field, value, expectation);
-}
-
-bool SameText(const std::string& a, const std::string& b) {
-  return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](char x, char y) {
-           return std::toupper(static_cast<unsigned char>(x)) == std::toupper(static_cast<unsigned char>(y));
-         });
 }
 
 // One candidate place of a landmark and the fit of the sighting to it.
@@ -35,7 +29,7 @@ struct Fit {
 Fit FitPlace(const Eigen::Vector3d& prior, const Eigen::Matrix3d& P, const SignSighting& s,
              const Eigen::Vector2d& place, const Eigen::Matrix2d& place_cov, const SignLandmarkOptions& o) {
   const Eigen::Vector2d z(s.range_m, s.bearing_rad);
-  Eigen::Matrix2d R = Eigen::Vector2d(s.range_sd_m * s.range_sd_m, s.bearing_sd_rad * s.bearing_sd_rad).asDiagonal();
+  const Eigen::Matrix2d R = Eigen::Vector2d(s.range_sd_m * s.range_sd_m, s.bearing_sd_rad * s.bearing_sd_rad).asDiagonal();
   Eigen::Vector3d x = prior;
   Fit f;
   for (int it = 0; it < o.iterations; ++it) {
@@ -160,7 +154,7 @@ SignFix FixFromSign(const Eigen::Vector3d& prior, const Eigen::Matrix3d& P, cons
   std::vector<Fit> fits;
   for (size_t i = 0; i < landmarks.size(); ++i) {
     const SignLandmark& l = landmarks[i];
-    if (!SameText(l.text, sighting.text)) continue;
+    if (!wf::SameTextIgnoringCase(l.text, sighting.text)) continue;
     if (l.along.squaredNorm() == 0) {
       // The wall's direction unknown: the door's centre, the offset as spread all round.
       Fit f = FitPlace(prior, P, sighting, l.door_m,
