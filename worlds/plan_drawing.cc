@@ -263,7 +263,7 @@ cv::Mat DrawPlan(const Layout& layout, bool double_walls, int floor, std::mt1993
   for (size_t i = 0; i < truth.rooms.size(); ++i) room_index[truth.rooms[i].label] = i;
 
   for (const Space& s : layout.spaces) {
-    if (s.kind == SpaceKind::kVestibule) continue;
+    if (s.kind == SpaceKind::kVestibule || s.kind == SpaceKind::kBlank) continue;  // no label, no door
     const DoorSpec& d = layout.doors[s.door];
     const SpaceFrame f = FrameOf(s.box, d);
     const double inset = 0.5 * layout.interior_px + 2.0;

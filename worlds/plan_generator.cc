@@ -32,6 +32,23 @@ void PlanGeneratorOptions::Validate() const {
   if (floor < 1 || floor > 99) {
     throw wf::InputError("plan.floor = " + std::to_string(floor) + ": must be in [1, 99]");
   }
+  if (symmetric && layout != "double") {
+    throw wf::InputError("plan.symmetric = on: only with plan.layout = \"double\" (got " + Quoted(layout) + ")");
+  }
+  if (symmetric && rooms % 2 != 0) {
+    throw wf::InputError("plan.symmetric = on: needs an even plan.rooms, half on each side (got " +
+                         std::to_string(rooms) + ")");
+  }
+  if (!(blank_corridor_m >= 0.0 && blank_corridor_m <= 60.0)) {
+    throw wf::InputError("plan.blank_corridor_m = " + Num(blank_corridor_m) + ": must be in [0, 60]");
+  }
+  if (blank_corridor_m > 0.0 && layout != "double") {
+    throw wf::InputError("plan.blank_corridor_m = " + Num(blank_corridor_m) + ": only with plan.layout = \"double\" (got " +
+                         Quoted(layout) + ")");
+  }
+  if (blank_corridor_m > 0.0 && symmetric) {
+    throw wf::InputError("plan.blank_corridor_m = " + Num(blank_corridor_m) + ": not with plan.symmetric = on (give one or the other)");
+  }
 }
 
 // One generator drives the whole plan, in a fixed order: layout, drawing, snapshot.

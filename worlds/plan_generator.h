@@ -1,7 +1,7 @@
 // Synthetic floor plans of institutional buildings with exact truth.
 //
 // A plan is a corridor layout (double-loaded, L, T, or a loop around a core) with numbered rooms on its
-// sides and the landmark spaces STAIRS, ELEVATOR, MEN, WOMEN and one or two EXIT doors, drawn the way
+// sides (a double-loaded one may be made half-turn symmetric, or given a doorless stretch) and the landmark spaces STAIRS, ELEVATOR, MEN, WOMEN and one or two EXIT doors, drawn the way
 // posted plans are drawn: walls as thick dark lines or as double thin lines with hatching, doors as the
 // D-shape (gap, leaf, quarter arc), room numbers in a TrueType font inside the rooms near their doors.
 // The snapshot mode turns the clean plan into what a phone photo of the posted plan looks like.
@@ -27,6 +27,14 @@ struct PlanGeneratorOptions {
   bool snapshot = false;             // phone-photo look
   double scale_m_per_px = 0.05;      // metres per pixel of the clean plan, [0.02, 0.1]
   int floor = 6;                     // [1, 99]; labels are floor * 100 + 1..99 (601.., or 1201.. for 12)
+  // Layout double only. symmetric: the two sides mirror each other under a half turn about the plan's
+  // centre (room sizes, door positions and leaves, the restrooms opposite the stairs and elevator, an
+  // EXIT at both ends), so that walls and doors alone cannot tell the two walking directions apart;
+  // only the room numbers can. Needs an even number of rooms (half on each side).
+  bool symmetric = false;
+  // Layout double only: a stretch of corridor this long, somewhere in its middle third or so, with no
+  // door on either side (blank walls of two doorless spaces); 0 for none. [0, 60] m.
+  double blank_corridor_m = 0.0;
   // Throws wf::InputError naming the field, e.g. "plan.rooms = 5: must be in [10, 60]".
   void Validate() const;
 };

@@ -36,6 +36,9 @@ struct Strip {
   int segment = -1;           // the centre-line segment of its corridor
   bool reverse_numbering = false;
   std::vector<SpaceKind> reserved;  // landmark spaces or a vestibule, kept together as one block
+  // Rooms are numbered in walking order within a group of strips (one side of a corridor split by a
+  // blank stretch); -1: the strip is its own group. A group's index is that of its first strip.
+  int numbering = -1;
 };
 
 struct SlotBounds {
@@ -67,6 +70,7 @@ class Builder {
       int segment;
     };
     std::vector<EndExit> end_exits;
+    std::vector<Box> blanks;  // doorless spaces (kBlank)
   };
 
   Plan MakePlan(double free_m) const;
@@ -74,6 +78,7 @@ class Builder {
   bool Feasible(const Strip& s, int rooms) const;
   std::vector<int> Partition(int total, const std::vector<SlotBounds>& bounds);
   DoorSpec RoomDoor(const Strip& s, int a, int b, SpaceKind kind);
+  DoorOpening OpeningOf(SpaceKind kind) const;
 
   const PlanGeneratorOptions& o_;
   std::mt19937& rng_;
@@ -102,7 +107,20 @@ Builder::Plan Builder::MakePlan(double f) const {
     const int groups = (group_strip_[0] == i) + (group_strip_[1] == i);
     return Px(std::max(4.0, 6.5 * groups + 0.5));
   };
-  if (o_.layout == "double") {
+  if (o_.layout == "double" && o_.blank_corridor_m > 0) {
+    // Rooms along [0, A] and [A + B, L + B]; along the stretch [A, A + B] a doorless space on each side.
+    const int L = std::max(Px(f), Px(6.0)), B = Px(o_.blank_corridor_m);
+    const int A = std::clamp(static_cast<int>(std::lround(xm_frac_ * L)), Px(3.0), L - Px(3.0)), E = L + B;
+    p.legs.push_back({0, 0, E, w});
+    p.segments.push_back({node(hw, hw, "hallway"), node(E - hw, hw, "hallway")});
+    p.strips.push_back({true, 0, A, 0, A, 0, -D(0), 0, false, {}, 0});
+    p.strips.push_back({true, 0, A, 0, A, w, w + D(1), 0, true, {}, 1});
+    p.strips.push_back({true, A + B, E, A + B, E, 0, -D(0), 0, false, {}, 0});
+    p.strips.push_back({true, A + B, E, A + B, E, w, w + D(1), 0, true, {}, 1});
+    p.blanks = {{A, -D(0), A + B, 0}, {A, w, A + B, w + D(1)}};
+    p.end_exits.push_back({{0, w / 2}, {-1, 0}, w, 0});
+    if (second_exit_) p.end_exits.push_back({{E, w / 2}, {1, 0}, w, 0});
+  } else if (o_.layout == "double") {
     const int L = std::max(Px(f), Px(6.0));
     p.legs.push_back({0, 0, L, w});
     p.segments.push_back({node(hw, hw, "hallway"), node(L - hw, hw, "hallway")});
@@ -283,12 +301,16 @@ DoorSpec Builder::RoomDoor(const Strip& s, int a, int b, SpaceKind kind) {
     d.latch = {s.d_wall, latch};
     d.into = {sign, 0};
   }
-  d.opening = kind == SpaceKind::kElevator ? DoorOpening::kSliding
-              : (kind == SpaceKind::kMen || kind == SpaceKind::kWomen) ? DoorOpening::kIntoRoom
-                                                                        : opening_;
+  d.opening = OpeningOf(kind);
   d.segment = s.segment;
   d.thickness_px = interior_px_;
   return d;
+}
+
+DoorOpening Builder::OpeningOf(SpaceKind kind) const {
+  return kind == SpaceKind::kElevator                              ? DoorOpening::kSliding
+         : (kind == SpaceKind::kMen || kind == SpaceKind::kWomen) ? DoorOpening::kIntoRoom
+                                                                   : opening_;
 }
 
 Box StripSlotBox(const Strip& s, int a, int b) {
@@ -310,11 +332,16 @@ Layout Builder::Build() {
     depth_m_[4] = Uniform(rng_, 4.0, 6.0);
     depth_m_[5] = Uniform(rng_, 4.0, 6.0);
   }
+  if (o_.symmetric) depth_m_[1] = depth_m_[0];  // the far side as deep as the near one
   const int n_strips = o_.layout == "double" ? 2 : o_.layout == "L" ? 4 : o_.layout == "T" ? 5 : 6;
   for (int& g : group_strip_) g = o_.layout == "loop" ? UniformInt(rng_, 4, 5) : UniformInt(rng_, 0, n_strips - 1);
   if (o_.layout == "loop" && group_strip_[0] == group_strip_[1]) group_strip_[1] = 9 - group_strip_[0];
   second_exit_ = Chance(rng_, 0.55);
   third_exit_ = Chance(rng_, 0.3);
+  if (o_.symmetric) {  // restrooms on one side, stairs and elevator opposite; an EXIT at both ends
+    group_strip_[0] = 0, group_strip_[1] = 1;
+    second_exit_ = true;
+  }
   opening_ = Chance(rng_, 0.65) ? DoorOpening::kIntoRoom : DoorOpening::kIntoCorridor;
   const bool odd_even = o_.layout == "double" && Chance(rng_, 0.5);
   const int start_number = Chance(rng_, 0.7) ? 1 : UniformInt(rng_, 1, std::max(1, std::min(20, 100 - o_.rooms * (odd_even ? 2 : 1) - 2)));
@@ -364,6 +391,21 @@ Layout Builder::Build() {
       f /= 1.04;
       continue;
     }
+    if (o_.symmetric) {  // half the rooms on each side (the two strips are alike)
+      const int half = N / 2;
+      if (half > kmax[0] || half > kmax[1]) {
+        f *= 1.04;
+        continue;
+      }
+      if (half < kmin[0] || half < kmin[1]) {
+        f /= 1.04;
+        continue;
+      }
+      counts = {half, half};
+      if (Feasible(plan.strips[0], half) && Feasible(plan.strips[1], half)) break;
+      f *= 1.02;
+      continue;
+    }
     // Proportional start, then add or remove rooms where the average width is largest or smallest.
     counts.assign(plan.strips.size(), 0);
     int sum = 0;
@@ -411,16 +453,34 @@ Layout Builder::Build() {
     int strip;
     int along;  // slot start, for numbering order
   };
-  std::vector<std::vector<Placed>> rooms_by_strip(plan.strips.size());
+  std::vector<std::vector<Placed>> rooms_by_strip(plan.strips.size());  // by numbering group
+  // Symmetric: strip 1 is strip 0 turned half round about the corridor's centre (slot widths in reverse
+  // order, the reserved block opposite, each door the turned copy of the one opposite).
+  int sym_pos = 0;
+  std::vector<int> sym_widths;
+  std::vector<DoorSpec> sym_doors;
+  const Box hall = plan.legs.front();
+  const auto half_turn = [&](const Eigen::Vector2i& p) {
+    return Eigen::Vector2i(hall.x0 + hall.x1 - p.x(), hall.y0 + hall.y1 - p.y());
+  };
+  const auto turned = [&](const DoorSpec& d) {
+    DoorSpec t = d;
+    t.hinge = half_turn(d.hinge);
+    t.latch = half_turn(d.latch);
+    t.into = -d.into;
+    return t;
+  };
   for (size_t si = 0; si < plan.strips.size(); ++si) {
     const Strip& s = plan.strips[si];
     const int k = counts[si];
+    const bool mirrored = o_.symmetric && si == 1;
     std::vector<SlotBounds> bounds = Bounds(s, k);
     // Reorder: reserved block inserted at a random room position, never at an overhanging end.
     const int r = static_cast<int>(s.reserved.size());
     const bool over_lo = s.f0 > s.s0, over_hi = s.s1 > s.f1;
     const int lo_pos = over_lo ? 1 : 0, hi_pos = over_hi ? k - 1 : k;
-    const int pos = r > 0 ? UniformInt(rng_, lo_pos, std::max(lo_pos, hi_pos)) : 0;
+    const int pos = mirrored ? k - sym_pos : r > 0 ? UniformInt(rng_, lo_pos, std::max(lo_pos, hi_pos)) : 0;
+    if (o_.symmetric && si == 0) sym_pos = pos;
     std::vector<SpaceKind> kinds;
     std::vector<SlotBounds> ordered;
     // Room bounds: the corner slots are the first (low end) and next (high end) after the reserved ones.
@@ -442,7 +502,9 @@ Layout Builder::Build() {
         ordered.push_back(rooms_ordered[i]);
       }
     }
-    const std::vector<int> widths = Partition(s.s1 - s.s0, ordered);
+    const std::vector<int> widths =
+        mirrored ? std::vector<int>(sym_widths.rbegin(), sym_widths.rend()) : Partition(s.s1 - s.s0, ordered);
+    if (o_.symmetric && si == 0) sym_widths = widths;
     int a = s.s0;
     for (size_t i = 0; i < kinds.size(); ++i) {
       const int b = a + widths[i];
@@ -471,17 +533,26 @@ Layout Builder::Build() {
         out.doors.push_back(d);
         out.corridors.push_back(space.box);
       } else {
-        DoorSpec d = RoomDoor(s, a, b, kinds[i]);
+        DoorSpec d = mirrored ? turned(sym_doors[kinds.size() - 1 - i]) : RoomDoor(s, a, b, kinds[i]);
+        if (mirrored) d.opening = OpeningOf(kinds[i]);  // a room opposite a room, a landmark opposite one
+        if (o_.symmetric && si == 0) sym_doors.push_back(d);
         d.space = space_index;
         space.door = static_cast<int>(out.doors.size());
         out.doors.push_back(d);
-        if (kinds[i] == SpaceKind::kRoom) rooms_by_strip[si].push_back({space_index, static_cast<int>(si), a});
+        const int group = s.numbering < 0 ? static_cast<int>(si) : s.numbering;
+        if (kinds[i] == SpaceKind::kRoom) rooms_by_strip[group].push_back({space_index, static_cast<int>(si), a});
       }
       out.spaces.push_back(space);
       a = b;
     }
   }
+  for (const Box& b : plan.blanks) out.spaces.push_back({SpaceKind::kBlank, b, "", -1});
+  const size_t first_exit = out.doors.size();
   for (const Plan::EndExit& e : plan.end_exits) {
+    if (o_.symmetric && out.doors.size() > first_exit) {  // the far end's exit: the near one turned
+      out.doors.push_back(turned(out.doors[first_exit]));
+      continue;
+    }
     DoorSpec d;
     const int span = e.span - interior_px_ - Px(0.3);
     int width;

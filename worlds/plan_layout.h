@@ -27,7 +27,8 @@ struct Box {  // x0 < x1, y0 < y1; edges are wall centre lines
   Eigen::Vector2d Centre() const { return {0.5 * (x0 + x1), 0.5 * (y0 + y1)}; }
 };
 
-enum class SpaceKind { kRoom, kStairs, kElevator, kMen, kWomen, kVestibule };
+// kBlank: a closed space with no door (the two sides of a blank corridor stretch).
+enum class SpaceKind { kRoom, kStairs, kElevator, kMen, kWomen, kVestibule, kBlank };
 
 const char* LandmarkName(SpaceKind kind);  // "STAIRS", ...; nullptr for rooms and vestibules
 
@@ -35,7 +36,7 @@ struct Space {
   SpaceKind kind = SpaceKind::kRoom;
   Box box;
   std::string label;  // room number; empty otherwise
-  int door = -1;      // index into Layout::doors (for a vestibule: its exit door)
+  int door = -1;      // index into Layout::doors (for a vestibule: its exit door); -1 for kBlank
 };
 
 struct DoorSpec {

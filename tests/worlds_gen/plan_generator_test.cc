@@ -1,6 +1,6 @@
 // The floor-plan generator: determinism, room counts and labels, geometric consistency of the truth
 // (door gaps in walls, anchors in corridors, a connected graph in free space), strict JSON round trips,
-// the snapshot homography, and option validation.
+// the snapshot homography, the symmetric and blank-stretch corridors, defaults kept, option validation.
 #include <algorithm>
 #include <filesystem>
 #include <queue>
@@ -276,6 +276,169 @@ TEST(PlanGenerator, SnapshotHomographyMapsLabelsOntoText) {
   }
 }
 
+// The geometry (walls, doors, room outlines) as text, hashed (FNV-1a 64): a fingerprint of a plan.
+uint64_t GeometryDigest(const PlanTruth& t) {
+  std::string text;
+  char b[160];
+  for (const WallSegment& w : t.walls) {
+    std::snprintf(b, sizeof(b), "w %.1f %.1f %.1f %.1f %.1f\n", w.p0_px.x(), w.p0_px.y(), w.p1_px.x(), w.p1_px.y(),
+                  w.thickness_px);
+    text += b;
+  }
+  for (const Door& d : t.doors) {
+    std::snprintf(b, sizeof(b), "d %.1f %.1f %.1f %.1f %d %d %s\n", d.hinge_px.x(), d.hinge_px.y(), d.latch_px.x(),
+                  d.latch_px.y(), d.double_leaf ? 1 : 0, static_cast<int>(d.opening), d.room.c_str());
+    text += b;
+  }
+  for (const Room& r : t.rooms) {
+    for (const Eigen::Vector2d& p : r.polygon_px) {
+      std::snprintf(b, sizeof(b), "r %s %.1f %.1f\n", r.label.c_str(), p.x(), p.y());
+      text += b;
+    }
+  }
+  uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : text) h = (h ^ c) * 1099511628211ull;
+  return h;
+}
+
+// The options added later (symmetric, blank_corridor_m) leave every existing plan as it was: the
+// shipped scenarios' worlds (seed 2 in every layout) and a few others have the geometry they had
+// before those options existed (digests taken from the generator of commit 63df5fe).
+TEST(PlanGenerator, DefaultPlansAreUnchangedByLaterOptions) {
+  struct Case {
+    unsigned seed;
+    const char* layout;
+    int rooms;
+    const char* style;
+    uint64_t digest;
+  };
+  const Case cases[] = {
+      {2, "double", 20, "solid", 10522814681562882884ull}, {2, "loop", 20, "solid", 11425684160192212356ull},
+      {2, "L", 20, "solid", 15615861193062714313ull},      {11, "T", 24, "double", 16829385342348227079ull},
+      {5, "double", 33, "double", 12465410629967176984ull}, {3, "double", 10, "solid", 2408298527027579484ull},
+  };
+  for (const Case& c : cases) {
+    const GeneratedPlan p = GeneratePlan(Options(c.seed, c.layout, c.rooms, c.style));
+    EXPECT_EQ(GeometryDigest(p.truth), c.digest) << c.seed << " " << c.layout << " " << c.rooms << " " << c.style;
+  }
+}
+
+// How many walls, doors and room outlines of `t` have no counterpart under the half turn about the
+// plan's centre (end points within `tol_px`, same thickness or leaf count).
+int UnmatchedUnderHalfTurn(const PlanTruth& t, double tol_px = 2.0) {
+  const Eigen::Vector2d c(0.5 * (t.image_width - 1), 0.5 * (t.image_height - 1));
+  const auto turn = [&](const Eigen::Vector2d& p) -> Eigen::Vector2d { return 2 * c - p; };
+  const auto same_pair = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& x,
+                             const Eigen::Vector2d& y) {
+    return ((a - x).norm() <= tol_px && (b - y).norm() <= tol_px) || ((a - y).norm() <= tol_px && (b - x).norm() <= tol_px);
+  };
+  int unmatched = 0;
+  for (const WallSegment& w : t.walls) {
+    bool found = false;
+    for (const WallSegment& v : t.walls) {
+      found = found || (v.thickness_px == w.thickness_px && same_pair(turn(w.p0_px), turn(w.p1_px), v.p0_px, v.p1_px));
+    }
+    unmatched += !found;
+  }
+  for (const Door& d : t.doors) {
+    bool found = false;
+    for (const Door& e : t.doors) {
+      found = found || (e.double_leaf == d.double_leaf && same_pair(turn(d.hinge_px), turn(d.latch_px), e.hinge_px, e.latch_px));
+    }
+    unmatched += !found;
+  }
+  for (const Room& r : t.rooms) {  // rectangles: opposite corners
+    bool found = false;
+    for (const Room& q : t.rooms) found = found || same_pair(turn(r.polygon_px[0]), turn(r.polygon_px[2]), q.polygon_px[2], q.polygon_px[0]);
+    unmatched += !found;
+  }
+  return unmatched;
+}
+
+// A symmetric corridor is its own half turn: the walls and doors alone cannot tell its two walking
+// directions apart (only the numbers can: every label is different). Without the option it is not.
+TEST(PlanGenerator, SymmetricCorridorIsItsOwnHalfTurn) {
+  for (unsigned seed : {2u, 5u, 13u}) {
+    for (const std::string style : {"solid", "double"}) {
+      for (int rooms : {10, 20, 36}) {
+        PlanGeneratorOptions o = Options(seed, "double", rooms, style);
+        o.symmetric = true;
+        const GeneratedPlan p = GeneratePlan(o);
+        CheckTruth(p, o);
+        SCOPED_TRACE("seed " + std::to_string(seed) + " " + style + " " + std::to_string(rooms));
+        EXPECT_EQ(UnmatchedUnderHalfTurn(p.truth), 0);
+        EXPECT_GT(p.truth.walls.size(), 20u);
+        int exits = 0;
+        for (const Landmark& l : p.truth.landmarks) exits += l.kind == "EXIT";
+        EXPECT_EQ(exits, 2);
+        o.symmetric = false;
+        EXPECT_GT(UnmatchedUnderHalfTurn(GeneratePlan(o).truth), 5);
+      }
+    }
+  }
+}
+
+// The corridor's axis (0: x, 1: y) and the along-axis extent [lo, hi] of each door that opens onto it.
+int CorridorAxis(const PlanTruth& t) {
+  const auto& c = t.corridors.front();
+  const Eigen::Vector2d size = (c[2] - c[0]).cwiseAbs();
+  return size.x() > size.y() ? 0 : 1;
+}
+
+// The longest stretch of the corridor between two consecutive doors (on either side), in pixels along
+// the corridor's axis, and where it lies.
+double LongestDoorlessStretch(const PlanTruth& t, double* from, double* to) {
+  const int axis = CorridorAxis(t);
+  std::vector<std::pair<double, double>> spans;
+  for (const Door& d : t.doors) {
+    spans.push_back({std::min(d.hinge_px[axis], d.latch_px[axis]), std::max(d.hinge_px[axis], d.latch_px[axis])});
+  }
+  std::sort(spans.begin(), spans.end());
+  double best = 0, reach = spans.front().second;
+  for (size_t i = 1; i < spans.size(); ++i) {
+    if (spans[i].first - reach > best) best = spans[i].first - reach, *from = reach, *to = spans[i].first;
+    reach = std::max(reach, spans[i].second);
+  }
+  return best;
+}
+
+// A blank corridor: along a stretch at least as long as asked no door opens on either side, and both
+// corridor walls run unbroken along it. The same floor without the option has no such stretch.
+TEST(PlanGenerator, BlankCorridorStretchHasNoDoors) {
+  for (unsigned seed : {2u, 7u, 21u}) {
+    for (double blank_m : {12.0, 20.0}) {
+      PlanGeneratorOptions o = Options(seed, "double", 20, seed == 7 ? "double" : "solid");
+      o.blank_corridor_m = blank_m;
+      const GeneratedPlan p = GeneratePlan(o);
+      CheckTruth(p, o);
+      const PlanTruth& t = p.truth;
+      SCOPED_TRACE("seed " + std::to_string(seed) + " blank " + std::to_string(blank_m));
+      double from = 0, to = 0;
+      const double stretch_m = LongestDoorlessStretch(t, &from, &to) * t.scale_m_per_px;
+      EXPECT_GE(stretch_m, blank_m);
+      EXPECT_LT(stretch_m, blank_m + 8.0);  // the stretch, plus at most part of a room at each end
+      const int axis = CorridorAxis(t);
+      const auto& c = t.corridors.front();
+      const double side0 = std::min(c[0][1 - axis], c[2][1 - axis]), side1 = std::max(c[0][1 - axis], c[2][1 - axis]);
+      int open = 0, samples = 0;
+      for (double u = from + 2; u <= to - 2; u += 1.0) {
+        for (double v : {side0, side1}) {
+          Eigen::Vector2d q;
+          q[axis] = u;
+          q[1 - axis] = v;
+          open += !InAnyWall(t, q);
+          ++samples;
+        }
+      }
+      EXPECT_GT(samples, 2 * blank_m / t.scale_m_per_px - 10);
+      EXPECT_EQ(open, 0);
+      o.blank_corridor_m = 0;
+      double f2, t2;
+      EXPECT_LT(LongestDoorlessStretch(GeneratePlan(o).truth, &f2, &t2) * t.scale_m_per_px, 12.0);
+    }
+  }
+}
+
 TEST(PlanGeneratorOptions, ValidationNamesTheField) {
   auto message = [](PlanGeneratorOptions o) {
     try {
@@ -304,6 +467,25 @@ TEST(PlanGeneratorOptions, ValidationNamesTheField) {
   o = {};
   o.floor = 0;
   EXPECT_EQ(message(o), "plan.floor = 0: must be in [1, 99]");
+  o = {};
+  o.symmetric = true;
+  o.layout = "L";
+  EXPECT_EQ(message(o), "plan.symmetric = on: only with plan.layout = \"double\" (got \"L\")");
+  o = {};
+  o.symmetric = true;
+  o.rooms = 21;
+  EXPECT_EQ(message(o), "plan.symmetric = on: needs an even plan.rooms, half on each side (got 21)");
+  o = {};
+  o.blank_corridor_m = -1;
+  EXPECT_EQ(message(o), "plan.blank_corridor_m = -1: must be in [0, 60]");
+  o = {};
+  o.blank_corridor_m = 20;
+  o.layout = "loop";
+  EXPECT_EQ(message(o), "plan.blank_corridor_m = 20: only with plan.layout = \"double\" (got \"loop\")");
+  o = {};
+  o.blank_corridor_m = 20;
+  o.symmetric = true;
+  EXPECT_EQ(message(o), "plan.blank_corridor_m = 20: not with plan.symmetric = on (give one or the other)");
   o = {};
   o.rooms = 9;
   EXPECT_THROW(GeneratePlan(o), wf::InputError);
