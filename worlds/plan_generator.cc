@@ -1,6 +1,10 @@
 #include "worlds/plan_generator.h"
 
+#include <algorithm>
+#include <cmath>
 #include <random>
+
+#include <opencv2/imgproc.hpp>
 
 #include "common/error.h"
 #include "common/num.h"
@@ -71,6 +75,34 @@ GeneratedPlan GeneratePlan(const PlanGeneratorOptions& options) {
   }
   out.truth.Validate("generated plan");
   return out;
+}
+
+double DoorWallThickness(const PlanTruth& truth, const Door& door) {
+  double t = 0;
+  for (const WallSegment& w : truth.walls) {
+    for (const Eigen::Vector2d& e : {w.p0_px, w.p1_px}) {
+      if ((e - door.hinge_px).norm() < 0.5 || (e - door.latch_px).norm() < 0.5) t = std::max(t, w.thickness_px);
+    }
+  }
+  if (t > 0) return t;
+  return truth.walls.empty() ? 3.0 : truth.walls.front().thickness_px;
+}
+
+void DrawWallOverDoor(const PlanTruth& truth, const Door& door, cv::Mat& image) {
+  const auto pt = [](const Eigen::Vector2d& v) { return cv::Point2d(v.x(), v.y()); };
+  const auto ink_px = [](double thickness) { return std::max(1, static_cast<int>(std::lround(thickness))); };
+  const cv::Scalar ink(25, 25, 25);
+  const double thickness = DoorWallThickness(truth, door);
+  cv::circle(image, pt(door.hinge_px), static_cast<int>(std::ceil(door.width_px + 3)), cv::Scalar(255, 255, 255), -1);
+  const double reach = door.width_px + 3 + thickness;
+  for (const WallSegment& w : truth.walls) {
+    const Eigen::Vector2d d = w.p1_px - w.p0_px;
+    const double u = std::clamp((door.hinge_px - w.p0_px).dot(d) / std::max(1e-9, d.squaredNorm()), 0.0, 1.0);
+    if ((w.p0_px + u * d - door.hinge_px).norm() <= reach) {
+      cv::line(image, pt(w.p0_px), pt(w.p1_px), ink, ink_px(w.thickness_px));
+    }
+  }
+  cv::line(image, pt(door.hinge_px), pt(door.latch_px), ink, ink_px(thickness));
 }
 
 }  // namespace worlds

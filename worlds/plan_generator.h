@@ -49,4 +49,13 @@ struct GeneratedPlan {
 // (/usr/share/fonts/truetype/dejavu/, Debian's fonts-dejavu-core) are missing.
 GeneratedPlan GeneratePlan(const PlanGeneratorOptions& options);
 
+// Draws a wall across `door`'s gap on `image` (the clean plan of `truth`, BGR, drawn in place): its
+// swing arc painted out, the walls the arc crossed drawn again, the gap closed by a wall as thick as
+// the one the door sits in (DoorWallThickness). `truth` is left as it is: a plan that is wrong (a wall
+// drawn where the building has a door) is this alone; sealing the door in the building too is the
+// caller's (drop the door from the truth and add the wall).
+void DrawWallOverDoor(const PlanTruth& truth, const Door& door, cv::Mat& image);
+// The thickness (px) of the wall `door` sits in: of the walls that end at its gap.
+double DoorWallThickness(const PlanTruth& truth, const Door& door);
+
 }  // namespace worlds

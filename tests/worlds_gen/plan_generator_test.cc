@@ -439,6 +439,55 @@ TEST(PlanGenerator, BlankCorridorStretchHasNoDoors) {
   }
 }
 
+// A wall drawn over a door: the gap is closed with ink no thicker than the wall it sits in, the swing
+// arc is painted out, and the truth (the building) keeps the door.
+TEST(PlanGenerator, WallOverDoorClosesTheGapOnThePlanOnly) {
+  const GeneratedPlan p = GeneratePlan(Options(2, "double", 20, "solid"));
+  const std::string before_truth = PlanTruthToJson(p.truth);
+  cv::Mat img = p.clean.clone();
+  const Room* room = p.truth.FindRoom("603");
+  ASSERT_NE(room, nullptr);
+  const Door* door = p.truth.FindDoor(room->door_id);
+  ASSERT_NE(door, nullptr);
+  const double t = DoorWallThickness(p.truth, *door);
+  EXPECT_LT(t, p.truth.walls.front().thickness_px);  // an interior wall, thinner than the outline
+  DrawWallOverDoor(p.truth, *door, img);
+  EXPECT_EQ(PlanTruthToJson(p.truth), before_truth);
+  cv::Mat g0, g1;
+  cv::cvtColor(p.clean, g0, cv::COLOR_BGR2GRAY);
+  cv::cvtColor(img, g1, cv::COLOR_BGR2GRAY);
+  const Eigen::Vector2d along = (door->latch_px - door->hinge_px).normalized(), across(-along.y(), along.x());
+  const auto at = [](const cv::Mat& g, const Eigen::Vector2d& q) {
+    return g.at<uchar>(int(std::lround(q.y())), int(std::lround(q.x())));
+  };
+  int closed = 0, open_before = 0, thin = 0, n = 0;
+  for (double f = 0.1; f <= 0.9; f += 0.1, ++n) {
+    const Eigen::Vector2d q = door->hinge_px + f * (door->latch_px - door->hinge_px);
+    open_before += at(g0, q) > 200;
+    closed += at(g1, q) < 60;
+    for (double side : {-1.0, 1.0}) thin += at(g1, q + side * (0.5 * t + 2) * across) > 200;
+  }
+  EXPECT_EQ(open_before, n);
+  EXPECT_EQ(closed, n);
+  EXPECT_EQ(thin, 2 * n);
+  // The leaf and arc (ink within the door's reach on either side of the wall line, between the jambs)
+  // are gone.
+  int arc_ink_before = 0, arc_ink_after = 0;
+  const int reach = static_cast<int>(door->width_px);
+  for (int y = -reach; y <= reach; ++y) {
+    for (int x = -reach; x <= reach; ++x) {
+      const Eigen::Vector2d q = door->hinge_px + Eigen::Vector2d(x, y);
+      const double u = (q - door->hinge_px).dot(along), v = std::abs((q - door->hinge_px).dot(across));
+      if (v < 0.5 * t + 2 || (q - door->hinge_px).norm() > door->width_px + 2) continue;
+      if (u < -1 || u > door->width_px + 1) continue;  // between the jambs: no side wall there
+      arc_ink_before += at(g0, q) < 128;
+      arc_ink_after += at(g1, q) < 128;
+    }
+  }
+  EXPECT_GT(arc_ink_before, 10);
+  EXPECT_EQ(arc_ink_after, 0);
+}
+
 TEST(PlanGeneratorOptions, ValidationNamesTheField) {
   auto message = [](PlanGeneratorOptions o) {
     try {
