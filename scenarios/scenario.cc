@@ -226,9 +226,36 @@ Scenario ParseScenario(const std::string& text, const std::filesystem::path& fil
       r.Fail("world", "give either generate or plan + annotations + scale_m_per_px, not both");
     }
     const YAML::Node g = w["generate"];
-    r.Keys(g, "world.generate", {"seal_doors"});
+    r.Keys(g, "world.generate", {"seal_doors", "plan_walls_over_doors"});
     r.ReadTunables(g, "world.generate", s);
+    if (s.symmetric && s.layout != "double") {
+      r.Fail("world.generate.symmetric", "only with layout: double (a double-loaded corridor), not " + s.layout);
+    }
+    if (s.symmetric && s.rooms % 2 != 0) {
+      r.Fail("world.generate.symmetric",
+             "needs an even number of rooms, half on each side (rooms: " + std::to_string(s.rooms) + ")");
+    }
+    if (s.blank_corridor_m > 0 && s.layout != "double") {
+      r.Fail("world.generate.blank_corridor_m", "only with layout: double (a double-loaded corridor), not " + s.layout);
+    }
+    if (s.blank_corridor_m > 0 && s.symmetric) {
+      r.Fail("world.generate.blank_corridor_m", "not with symmetric: on (give one or the other)");
+    }
+    for (const char* key : {"seal_doors", "plan_walls_over_doors"}) {
+      const YAML::Node v = g[key];
+      if (v && !v.IsSequence()) {
+        r.Fail(std::string("world.generate.") + key,
+               "must be a list of room labels, e.g. [\"612\"] (" + Reader::Line(v) + ")");
+      }
+    }
     r.Get(g, "world.generate", "seal_doors", s.seal_doors);
+    r.Get(g, "world.generate", "plan_walls_over_doors", s.plan_walls_over_doors);
+    for (const std::string& label : s.plan_walls_over_doors) {
+      if (std::find(s.seal_doors.begin(), s.seal_doors.end(), label) != s.seal_doors.end()) {
+        r.Fail("world.generate.plan_walls_over_doors",
+               "\"" + label + "\" is in seal_doors too (a sealed door is walled up on the plan already)");
+      }
+    }
   } else {
     s.generate = false;
     std::string plan, ann;

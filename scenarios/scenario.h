@@ -2,7 +2,10 @@
 // unknown keys, wrong types and out-of-range values are wf::InputError naming the file and the key.
 // Immutable after load.
 //
-// world:        generate: {seed, layout, rooms, style, snapshot, scale_m_per_px, seal_doors: [label]}
+// world:        generate: {seed, layout, rooms, style, snapshot, scale_m_per_px, symmetric,
+//               blank_corridor_m, seal_doors: [label], plan_walls_over_doors: [label]}
+//               (seal_doors: the door is walled up on the plan and in the world; plan_walls_over_doors:
+//               on the plan the stack parses only, the world keeps the door: a wrong plan)
 //               or plan: PNG, annotations: JSON, scale_m_per_px (paths relative to the YAML file;
 //               "${shared}" expands to the repository's ../shared)
 // start:        label: EXIT | room label   or   x, y (metres), heading_deg
@@ -72,7 +75,10 @@ struct Scenario {
   std::string style = "solid";
   bool snapshot = false;
   double scale_m_per_px = 0.05;
-  std::vector<std::string> seal_doors;
+  bool symmetric = false;         // double layout: the two sides mirror each other under a half turn
+  double blank_corridor_m = 0.0;  // double layout: a doorless corridor stretch this long (0: none)
+  std::vector<std::string> seal_doors;             // walled up on the plan and in the world
+  std::vector<std::string> plan_walls_over_doors;  // walled up on the plan only (a wrong plan)
   std::filesystem::path plan_image, annotations;
   // Route.
   std::string start_label;                 // empty with start_xy

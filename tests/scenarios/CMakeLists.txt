@@ -29,7 +29,17 @@ file(GLOB scenario_files CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/scenarios/*.ya
 #    cannot continue. A held walker must be helped to look around (a turn on the spot tried here lost
 #    the odometry's heading by 70 degrees beside the wall) and the matcher should weigh free space
 #    (doorways would then fix positions along corridors): issue #13.
-set(known_failing default_vo long_route_vo_plan blackout)
+#  - symmetric_corridor: started mid-corridor (the stack told only the nearest label, 616, with no
+#    heading) on a floor that is its own half turn, the walker turns round and reads "606" at 2 m
+#    again and again (37 times), but each reading agrees with none of the stack's 4 hypotheses, so
+#    it never gets sure, holds the walker and after 40 s says it cannot continue. The same start on the floor without symmetry also ends so (one sign read,
+#    "hypotheses not told apart"): mid-corridor starts with no heading are issue #13's to fix.
+#  - wrong_plan: the walls drawn over 603 and 618 are handled (the "618" sign read is "no such room
+#    on the plan", no confident wrong guidance), but in 616's doorway the stack loses itself after
+#    two wall contacts, holds the walker 2.2 m from the goal and gives up after 40 s. The same route
+#    on the right plan passes with this seed and ends the same way with seed 2 (the wrong plan
+#    passes seeds 1, 2 and 4): a doorway failure of the fail-safe, not of the wrong plan.
+set(known_failing default_vo long_route_vo_plan blackout symmetric_corridor wrong_plan)
 foreach(file ${scenario_files})
   get_filename_component(name "${file}" NAME_WE)
   add_test(NAME scenario_${name}
