@@ -389,34 +389,24 @@ Prepared Prepare(const Scenario& sc, const std::filesystem::path& cache_dir) {
     g.wall_style = sc.style;
     g.snapshot = false;  // the registration below is that of the clean plan
     g.scale_m_per_px = sc.scale_m_per_px;
+    g.symmetric = sc.symmetric;
+    g.blank_corridor_m = sc.blank_corridor_m;
     g.Validate();
     worlds::GeneratedPlan plan = worlds::GeneratePlan(g);
     p.plan_image = plan.image;
     worlds::PlanTruth& t = plan.truth;
-    double thickness = 6;
-    if (!t.walls.empty()) thickness = t.walls.front().thickness_px;
-    for (const std::string& label : sc.seal_doors) {
+    const auto door_of = [&](const std::string& key, const std::string& label) {
       const worlds::Room* room = t.FindRoom(label);
-      if (!room) throw wf::InputError(sc.file.string() + ": world.generate.seal_doors: room \"" + label + "\" is not on the plan");
-      const worlds::Door* door = t.FindDoor(room->door_id);
+      if (!room) throw wf::InputError(sc.file.string() + ": world.generate." + key + ": room \"" + label + "\" is not on the plan");
+      return t.FindDoor(room->door_id);
+    };
+    // A sealed door: the plan shows a wall where the door was, and the door leaves the truth, so the
+    // built world has no opening there either.
+    for (const std::string& label : sc.seal_doors) {
+      const worlds::Door* door = door_of("seal_doors", label);
       if (!door) continue;
-      // The plan shows a wall where the door was: its swing arc is painted out (the walls it
-      // crossed drawn again), the gap closed. The door leaves the truth, so the built world has no
-      // opening there either.
-      const auto pt = [](const Eigen::Vector2d& v) { return cv::Point2d(v.x(), v.y()); };
-      const int ink_px = std::max(1, static_cast<int>(std::lround(thickness)));
-      cv::circle(p.plan_image, pt(door->hinge_px), static_cast<int>(std::ceil(door->width_px + 3)),
-                 cv::Scalar(255, 255, 255), -1);
-      t.walls.push_back({door->hinge_px, door->latch_px, thickness});
-      const Eigen::Vector2d hinge = door->hinge_px;
-      const double reach = door->width_px + 3 + thickness;
-      for (const worlds::WallSegment& w : t.walls) {
-        const Eigen::Vector2d d = w.p1_px - w.p0_px;
-        const double u = std::clamp((hinge - w.p0_px).dot(d) / std::max(1e-9, d.squaredNorm()), 0.0, 1.0);
-        if ((w.p0_px + u * d - hinge).norm() <= reach) {
-          cv::line(p.plan_image, pt(w.p0_px), pt(w.p1_px), cv::Scalar(25, 25, 25), ink_px);
-        }
-      }
+      worlds::DrawWallOverDoor(t, *door, p.plan_image);
+      t.walls.push_back({door->hinge_px, door->latch_px, worlds::DoorWallThickness(t, *door)});
       const int sealed_id = door->id;
       t.doors.erase(std::remove_if(t.doors.begin(), t.doors.end(),
                                    [&](const worlds::Door& x) { return x.id == sealed_id; }),
@@ -428,6 +418,11 @@ Prepared Prepare(const Scenario& sc, const std::filesystem::path& cache_dir) {
         if (l.door_id == sealed_id) l.door_id = -1;
       }
     }
+    // A wrong plan: the wall is drawn on the plan the stack parses only; the truth and the built world
+    // keep the door (so the world's cache key does not change).
+    for (const std::string& label : sc.plan_walls_over_doors) {
+      if (const worlds::Door* door = door_of("plan_walls_over_doors", label)) worlds::DrawWallOverDoor(t, *door, p.plan_image);
+    }
     p.scale_m_per_px = t.scale_m_per_px;
     p.image_height = t.image_height;
     for (const worlds::Room& r : t.rooms) p.known_labels.push_back(r.label);
@@ -437,8 +432,18 @@ Prepared Prepare(const Scenario& sc, const std::filesystem::path& cache_dir) {
     key += "gen|" + std::to_string(sc.world_seed) + "|" + sc.layout + "|" + std::to_string(sc.rooms) + "|" + sc.style +
            "|" + std::to_string(sc.scale_m_per_px);
     for (const std::string& s : sc.seal_doors) key += "|seal:" + s;
+    if (sc.symmetric) key += "|symmetric";
+    if (sc.blank_corridor_m > 0) key += "|blank:" + std::to_string(sc.blank_corridor_m);
     p.world_source = "generated plan (seed " + std::to_string(sc.world_seed) + ", " + sc.layout + ", " +
-                     std::to_string(sc.rooms) + " rooms)";
+                     std::to_string(sc.rooms) + " rooms";
+    if (sc.symmetric) p.world_source += ", symmetric";
+    if (sc.blank_corridor_m > 0) {
+      char b[64];
+      std::snprintf(b, sizeof(b), ", %g m blank corridor", sc.blank_corridor_m);
+      p.world_source += b;
+    }
+    for (const std::string& s : sc.plan_walls_over_doors) p.world_source += ", plan walls over " + s;
+    p.world_source += ")";
   } else {
     p.plan_image = cv::imread(sc.plan_image.string(), cv::IMREAD_COLOR);
     if (p.plan_image.empty()) throw wf::InputError(sc.plan_image.string() + ": not an image OpenCV can read");

@@ -77,6 +77,12 @@ std::vector<Tunable> MakeTunables() {
   t.push_back(Choice("world.generate.style", {"solid", "double"}, "how walls are drawn", &S::style));
   t.push_back(Flag("world.generate.snapshot", "draw the plan as a phone photo of the posted sheet", &S::snapshot));
   t.push_back(Real("world.generate.scale_m_per_px", "m/px", 0.02, 0.1, false, "plan scale", &S::scale_m_per_px));
+  t.push_back(Flag("world.generate.symmetric",
+                   "layout double: the two sides mirror each other under a half turn (only the room numbers tell "
+                   "the directions apart)", &S::symmetric));
+  t.push_back(Real("world.generate.blank_corridor_m", "m", 0, 60, false,
+                   "layout double: a corridor stretch this long with no door on either side (0: none)",
+                   &S::blank_corridor_m));
   // Walker (belt_model::UserProfile).
   t.push_back(Real("walker.speed_mps", "m/s", 0, 3, true, "preferred walking speed", &S::speed_mps));
   t.push_back(Real("walker.perception_sigma_deg", "deg", 0, 60, false,
