@@ -20,6 +20,7 @@ const char* OutcomeName(Outcome o) {
     case Outcome::kCannotContinue: return "cannot_continue";
     case Outcome::kPositionUncertain: return "position_uncertain";
     case Outcome::kPositionFound: return "position_found";
+    case Outcome::kLookAround: return "look_around";
   }
   return "?";
 }
@@ -36,10 +37,11 @@ GuidanceEvent Announce(Outcome outcome, const std::string& detail) {
     case Outcome::kNoRoute: e.message = "No route. " + detail; e.stop_belt = true; break;
     case Outcome::kCannotContinue: e.message = "I cannot continue. " + detail; e.stop_belt = true; break;
     case Outcome::kPositionUncertain:
-      e.message = "Please stop. I am not sure where you are.";
+      e.message = detail == "start" ? "Please wait. I am finding where you are." : "Please stop. I am not sure where you are.";
       e.stop_belt = true;
       break;
     case Outcome::kPositionFound: e.message = "Position found, carry on."; break;
+    case Outcome::kLookAround: e.message = "Please turn around slowly, so that I can see where you are."; break;
   }
   return e;
 }
@@ -79,6 +81,10 @@ void GuidanceOptions::Validate() const {
   if (!(max_heading_sd_deg > 0 && max_heading_sd_deg <= 90)) fail("max_heading_sd_deg", max_heading_sd_deg, "in (0, 90]");
   if (!(max_cross_sd_m > 0 && max_cross_sd_m <= 5)) fail("max_cross_sd_m", max_cross_sd_m, "in (0, 5]");
   if (!(along_sd_factor >= 0 && along_sd_factor <= 20)) fail("along_sd_factor", along_sd_factor, "in [0, 20]");
+  if (!(look_around_after_s >= 0 && look_around_after_s <= 60)) fail("look_around_after_s", look_around_after_s, "in [0, 60]");
+  if (!(look_arounds >= 0 && look_arounds <= 4)) fail("look_arounds", look_arounds, "in [0, 4]");
+  if (!(resume_cue_deg > 0 && resume_cue_deg <= 90)) fail("resume_cue_deg", resume_cue_deg, "in (0, 90]");
+  if (!(resume_moved_m > 0 && resume_moved_m <= 3)) fail("resume_moved_m", resume_moved_m, "in (0, 3]");
   if (!(uncertain_give_up_s >= uncertain_after_s && uncertain_give_up_s <= 600)) {
     fail("uncertain_give_up_s", uncertain_give_up_s, "in [uncertain_after_s, 600]");
   }
@@ -179,6 +185,11 @@ double Guidance::KeepOffWalls(const Eigen::Vector2d& p, double heading_rad, cons
 
 bool Guidance::PoseIsSure(const PoseEstimate& pose) const {
   if (!pose.valid) return false;
+  // Resuming asks for a fifth more margin than holding on (no stop / carry on chatter at the limit).
+  const double k = uncertain_ ? 0.8 : 1.0;
+  // A heading known no better than max_heading_sd_deg is not sure, however well the position is.
+  const double sd_heading = pose.covariance ? std::sqrt(std::max(0.0, (*pose.covariance)(2, 2))) : 0.0;
+  if (sd_heading > k * options_.max_heading_sd_deg * M_PI / 180.0) return false;
   if (pose.confidence >= (uncertain_ ? options_.resume_confidence : options_.min_confidence)) return true;
   if (!pose.covariance) return false;
   // Sure where it matters on this leg: the heading, across the leg, and along it short of the goal.
@@ -193,10 +204,7 @@ bool Guidance::PoseIsSure(const PoseEstimate& pose) const {
   const Eigen::Vector2d across = LeftOf(along);
   const double sd_along = std::sqrt(std::max(0.0, along.dot(P * along)));
   const double sd_across = std::sqrt(std::max(0.0, across.dot(P * across)));
-  const double sd_heading = std::sqrt(std::max(0.0, (*pose.covariance)(2, 2)));
-  // Resuming asks for a fifth more margin than holding on (no stop / carry on chatter at the limit).
-  const double k = uncertain_ ? 0.8 : 1.0;
-  return sd_heading <= k * options_.max_heading_sd_deg * M_PI / 180.0 && sd_across <= k * options_.max_cross_sd_m &&
+  return sd_across <= k * options_.max_cross_sd_m &&
          options_.along_sd_factor * sd_along / k + options_.reach_m < (goal_m - p).norm();
 }
 
@@ -238,41 +246,9 @@ GuidanceStep Guidance::Update(const PoseEstimate& pose, const std::vector<Percei
     step.goal_m = goals_[goal_].position_m;
     return step;
   }
-  // Fail-safe: no cue from a pose the localizer is not sure of.
-  {
-    if (!PoseIsSure(pose)) {
-      if (!unsure_since_) unsure_since_ = now;
-      const double unsure_s = duration<double>(now - *unsure_since_).count();
-      if (!uncertain_ && unsure_s >= options_.uncertain_after_s) {
-        uncertain_ = true;
-        step.events.push_back(Announce(Outcome::kPositionUncertain, ""));
-      }
-      if (unsure_s >= options_.uncertain_give_up_s) {  // uncertain_ too: give_up_s >= after_s
-        failed_ = true;
-        outcome_ = Outcome::kCannotContinue;
-        step.events.push_back(Announce(Outcome::kCannotContinue, "I do not know where you are"));
-      }
-    } else {
-      unsure_since_.reset();
-      if (uncertain_) {
-        uncertain_ = false;
-        step.events.push_back(Announce(Outcome::kPositionFound, ""));
-        best_since_ = now;  // the wait is not a lack of progress
-      }
-    }
-    if (uncertain_) {
-      step.request.stop = true;
-      step.uncertain = true;
-      step.goal_index = static_cast<int>(goal_);
-      step.goal_m = goals_[goal_].position_m;
-      best_since_ = now;
-      return step;
-    }
-  }
-  Remember(obstacles, now);
-  // The first frame: begin at the end of the route leg nearest the walker (the route starts at the
-  // start label's node, which may be behind the walker or inside a room); near-ties go to the later
-  // leg. A walker away from that leg (the leg starts at a door in a wall, say) walks from where they
+  // The first frame (and the first after a jump of the estimate), sure or not: begin at the end of
+  // the route leg nearest the walker (the route starts at the start label's node, which may be
+  // behind the walker or inside a room); near-ties go to the later leg. A walker away from that leg (the leg starts at a door in a wall, say) walks from where they
   // are, not back onto a line that hugs the wall.
   if (!started_) {
     started_ = true;
@@ -289,6 +265,74 @@ GuidanceStep Guidance::Update(const PoseEstimate& pose, const std::vector<Percei
     if (goal_ > 0 && (Nearest(leg_start_m_, goals_[goal_].position_m, p) - p).norm() > 0.5) leg_start_m_ = p;
     best_since_ = now;
   }
+  // Fail-safe: no cue from a pose the localizer is not sure of.
+  {
+    if (!PoseIsSure(pose)) {
+      if (!unsure_since_) unsure_since_ = now;
+      const double unsure_s = duration<double>(now - *unsure_since_).count();
+      // A lost frame or two on the way does not stop the walker; at the start nothing is cued
+      // from a pose that was never sure.
+      if (!uncertain_ && (unsure_s >= options_.uncertain_after_s || !ever_sure_)) {
+        uncertain_ = true;
+        step.events.push_back(Announce(Outcome::kPositionUncertain, ever_sure_ ? "" : "start"));
+      }
+      if (unsure_s >= options_.uncertain_give_up_s) {  // uncertain_ too: give_up_s >= after_s
+        failed_ = true;
+        outcome_ = Outcome::kCannotContinue;
+        step.events.push_back(Announce(Outcome::kCannotContinue, "I do not know where you are"));
+      }
+    } else {
+      unsure_since_.reset();
+      ever_sure_ = true;
+      look_target_rad_.reset();
+      if (uncertain_) {
+        uncertain_ = false;
+        resuming_ = true;
+        resume_from_m_ = p;
+        // The walker may face anywhere after a hold (a look around, the heading found): a turn on
+        // the spot first, and the hold is no lack of progress.
+        turning_ = true;
+        track_.clear();
+        step.events.push_back(Announce(Outcome::kPositionFound, ""));
+        best_since_ = now;  // the wait is not a lack of progress
+      }
+    }
+    if (!uncertain_ && unsure_since_) {  // a lost frame or two: no cue from it
+      step.unsure = true;
+      step.goal_index = static_cast<int>(goal_);
+      step.goal_m = goals_[goal_].position_m;
+      step.cue_heading_rad = pose.heading_rad;
+      return step;
+    }
+    if (uncertain_) {
+      step.request.stop = true;
+      step.uncertain = true;
+      step.goal_index = static_cast<int>(goal_);
+      step.goal_m = goals_[goal_].position_m;
+      best_since_ = now;
+      // At the start, a look around (see GuidanceOptions::look_around_after_s).
+      if (!ever_sure_ && !failed_) {
+        const double held_s = duration<double>(now - *unsure_since_).count();
+        if (!look_target_rad_ && looks_done_ < options_.look_arounds &&
+            held_s >= options_.look_around_after_s * (looks_done_ + 1)) {
+          look_target_rad_ = WrapAngle(pose.heading_rad + M_PI - 1e-3);  // to the left
+          step.events.push_back(Announce(Outcome::kLookAround, ""));
+        }
+        if (look_target_rad_) {
+          const double e = WrapAngle(*look_target_rad_ - pose.heading_rad);
+          if (std::abs(e) < options_.turn_done_deg * M_PI / 180.0) {
+            look_target_rad_.reset();
+            ++looks_done_;
+          } else {  // the turn-around pattern until the turn is done
+            step.request.stop = false;
+            step.request.heading_error_rad = std::copysign(M_PI - 1e-3, e);
+          }
+        }
+      }
+      return step;
+    }
+  }
+  Remember(obstacles, now);
   // Advance through reached instant goals.
   auto turn_at = [&](size_t i) {
     const Eigen::Vector2d in = goals_[i].position_m - (i > 0 ? goals_[i - 1].position_m : p);
@@ -610,6 +654,13 @@ GuidanceStep Guidance::Update(const PoseEstimate& pose, const std::vector<Percei
     } else {
       step.request.heading_error_rad = std::copysign(std::max(std::abs(e), options_.turn_cue_deg * M_PI / 180.0), e);
     }
+  }
+  // After a hold, a cue the walker can feel sets them off again.
+  if (jumped) resume_from_m_ = p;
+  if (resuming_ && (p - resume_from_m_).norm() > options_.resume_moved_m) resuming_ = false;
+  if (resuming_ && !step.request.stop) {
+    const double e = step.request.heading_error_rad;
+    step.request.heading_error_rad = std::copysign(std::max(std::abs(e), options_.resume_cue_deg * M_PI / 180.0), e);
   }
   return step;
 }

@@ -64,6 +64,7 @@ enum class Outcome {
   kCannotContinue,
   kPositionUncertain,  // the localizer is not sure where the walker is: stop pattern until it is
   kPositionFound,      // ... and is again
+  kLookAround,         // at the start, not sure yet: the walker is asked to turn around on the spot
 };
 const char* OutcomeName(Outcome outcome);  // "route_started", "instant_goal_reached", ...
 
@@ -124,11 +125,12 @@ struct GuidanceOptions {
   double arrive_slack_m = 0.25;   // [0, 2]: a stopped walker this far beyond arrive_m has arrived
   double caution_m = 2.5;         // [0, 10]: cues ask to slow down this close to the destination
   double door_check_m = 2.5;      // [0, 10]: a door this close ahead is checked for being closed
-  // Fail-safe: a pose that is not sure for uncertain_after_s stops the walker with the stop pattern,
-  // said once; cues resume when it is sure again. Sure: valid, and either its confidence at least
-  // min_confidence (resume_confidence to resume), or, with a covariance, sure where it matters on a
-  // corridor leg: heading sd at most max_heading_sd_deg, sd across the leg at most max_cross_sd_m,
-  // and along it small against the way left to the goal (along_sd_factor sd short of it: the walker
+  // Fail-safe: a pose that is not sure gets no cue (the belt is silent: a walker keeps on, a halted
+  // one stays halted); not sure for uncertain_after_s, it stops the walker with the stop pattern,
+  // said once; cues resume when it is sure again. Sure: valid, its heading sd (with a covariance) at
+  // most max_heading_sd_deg, and either its confidence at least min_confidence (resume_confidence to
+  // resume), or, with a covariance, sure where it matters on a corridor leg: sd across the leg at
+  // most max_cross_sd_m, and along it small against the way left to the goal (along_sd_factor sd short of it: the walker
   // is not led past a turn or a door the pose cannot place). Not sure for uncertain_give_up_s:
   // cannot continue. Confident wrong guidance is the failure that matters most.
   double min_confidence = 0.5;     // [0, 1]
@@ -138,6 +140,16 @@ struct GuidanceOptions {
   double max_cross_sd_m = 0.3;     // (0, 5]
   double along_sd_factor = 3.0;    // [0, 20]
   double uncertain_give_up_s = 40.0;  // [uncertain_after_s, 600]
+  // At the start the pose has never been sure (a spoken start label gives metres and no heading):
+  // the walker is held from the first frame, and after look_around_after_s of it asked to turn
+  // around on the spot (the turn-around pattern, then the stop pattern once the estimate has turned
+  // by 180 - turn_done_deg), so that the cameras see the other way; at most look_arounds times.
+  double look_around_after_s = 2.0;  // [0, 60]
+  int look_arounds = 1;              // [0, 4]
+  // A walker the stop pattern halted stays halted under a silent belt: after a hold the cue is at
+  // least this far to the side until the estimate has moved resume_moved_m.
+  double resume_cue_deg = 20.0;      // (0, 90]
+  double resume_moved_m = 0.3;       // (0, 3]
   // An estimate that moves farther than jump_m + max_walk_speed_mps x the step between two updates
   // (the localizer found the walker elsewhere) starts guidance afresh from the leg nearest it.
   double jump_m = 1.0;             // (0, 100]
@@ -154,6 +166,7 @@ struct GuidanceStep {
   Eigen::Vector2d goal_m = Eigen::Vector2d::Zero();
   double cue_heading_rad = 0.0;   // world heading the belt points the walker to
   bool uncertain = false;         // stopped by the fail-safe (the pose is not sure)
+  bool unsure = false;            // not sure, within uncertain_after_s: the belt is left silent
   int obstacles_in_way = 0;
   bool predicted = false;
   std::chrono::duration<double, std::milli> prediction_ms{0};
@@ -206,6 +219,11 @@ class Guidance {
   double best_goal_distance_m_ = 1e18;
   std::chrono::nanoseconds best_since_{0};
   bool uncertain_ = false;  // the fail-safe holds the walker
+  bool ever_sure_ = false;  // the pose has been sure once (the start is behind)
+  std::optional<double> look_target_rad_;  // a look around under way: the heading it turns to
+  int looks_done_ = 0;
+  bool resuming_ = false;  // the hold is over and the walker has not set off yet ...
+  Eigen::Vector2d resume_from_m_ = Eigen::Vector2d::Zero();  // ... from here
   std::optional<std::chrono::nanoseconds> unsure_since_;
   std::optional<std::chrono::nanoseconds> last_obstacle_message_;
   // Where the current leg starts: the previous goal, or the walker's start when away from the route.

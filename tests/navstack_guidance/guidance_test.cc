@@ -100,6 +100,68 @@ TEST(Guidance, AnUnsurePoseStopsTheWalkerUntilItIsSureAgain) {
 
 // With a covariance: a pose unsure only along a corridor leg still guides while the goal is well
 // beyond that doubt; unsure across the leg or in heading, or with the goal within the doubt, it stops.
+// A start from a spoken label: the pose is not sure from the first frame. Nothing is cued from it;
+// the walker is held ("Please wait"), then asked to turn around on the spot (the turn-around
+// pattern until the estimate has turned, then the stop pattern again), and set off with a cue they
+// can feel once the pose is sure.
+TEST(Guidance, AStartFromALabelHoldsLooksAroundAndSetsOffWithACue) {
+  Guidance g(StraightRoute(), {});
+  const GuidanceOptions& o = g.options();
+  PoseEstimate p = At(1.0, 0.0, 0.0);
+  p.confidence = 0.05;
+  p.covariance = Eigen::Vector3d(9.0, 9.0, M_PI * M_PI).asDiagonal();
+  GuidanceStep s = g.Update(p, {}, milliseconds(0));
+  EXPECT_TRUE(s.uncertain);
+  EXPECT_TRUE(s.request.stop) << "no grace at the start";
+  ASSERT_TRUE(Has(s, Outcome::kPositionUncertain));
+  EXPECT_EQ(s.events.front().message, "Please wait. I am finding where you are.");
+  s = g.Update(p, {}, milliseconds(static_cast<int>(1000 * o.look_around_after_s) - 100));
+  EXPECT_TRUE(s.request.stop);
+  EXPECT_FALSE(Has(s, Outcome::kLookAround));
+  s = g.Update(p, {}, milliseconds(static_cast<int>(1000 * o.look_around_after_s)));
+  ASSERT_TRUE(Has(s, Outcome::kLookAround));
+  EXPECT_FALSE(s.request.stop);
+  EXPECT_GT(std::abs(s.request.heading_error_rad), 170 * kDeg) << "the turn-around pattern";
+  // Half way round: still turning; round (within turn_done_deg): held again, once only.
+  p.heading_rad = M_PI / 2;
+  s = g.Update(p, {}, milliseconds(2500));
+  EXPECT_FALSE(s.request.stop);
+  EXPECT_GT(std::abs(s.request.heading_error_rad), 170 * kDeg);
+  p.heading_rad = M_PI - 10 * kDeg;
+  s = g.Update(p, {}, milliseconds(3000));
+  EXPECT_TRUE(s.request.stop);
+  s = g.Update(p, {}, milliseconds(8000));
+  EXPECT_TRUE(s.request.stop) << "at most look_arounds times";
+  EXPECT_FALSE(Has(s, Outcome::kLookAround));
+  // Found, facing the goal (+x): the walker, halted, gets a cue at least resume_cue_deg to the
+  // side (a silent belt would leave them standing) until they have moved off.
+  p = At(1.0, 0.0, 0.0);
+  s = g.Update(p, {}, milliseconds(8100));
+  EXPECT_TRUE(Has(s, Outcome::kPositionFound));
+  EXPECT_FALSE(s.request.stop);
+  EXPECT_GE(std::abs(s.request.heading_error_rad), o.resume_cue_deg * kDeg - 1e-9);
+  s = g.Update(At(1.5, 0.0, 0.0), {}, milliseconds(8600));
+  EXPECT_LT(std::abs(s.request.heading_error_rad), 10 * kDeg) << "moving: the cue is the plain one again";
+}
+
+// A frame or two not sure on the way: no cue from them (the belt is left silent, not stopped), and
+// a heading known to no better than max_heading_sd_deg is not sure whatever the confidence says.
+TEST(Guidance, AMomentsDoubtLeavesTheBeltSilentAndAnUnsureHeadingIsNotSure) {
+  Guidance g(StraightRoute(), {});
+  PoseEstimate p = At(1.0, 0.5, 0.0);  // off the line: the plain cue turns the walker back onto it
+  p.covariance = Eigen::Vector3d(0.01, 0.01, std::pow(2 * kDeg, 2)).asDiagonal();
+  GuidanceStep s = g.Update(p, {}, milliseconds(0));
+  ASSERT_FALSE(s.unsure);
+  p.covariance = Eigen::Vector3d(0.01, 0.01, std::pow(20 * kDeg, 2)).asDiagonal();  // confidence still 1
+  s = g.Update(p, {}, milliseconds(100));
+  EXPECT_TRUE(s.unsure);
+  EXPECT_FALSE(s.uncertain);
+  EXPECT_FALSE(s.request.stop);
+  EXPECT_EQ(s.request.heading_error_rad, 0.0) << "silent";
+  s = g.Update(p, {}, milliseconds(700));
+  EXPECT_TRUE(s.uncertain) << "held after uncertain_after_s";
+}
+
 TEST(Guidance, APoseUnsureOnlyAlongTheLegGuidesWhileTheGoalIsFarBeyondTheDoubt) {
   auto run = [](double sd_along, double sd_across, double sd_heading_deg, double x) {
     Guidance g(StraightRoute(), {});
