@@ -74,10 +74,14 @@ void PlanLocalizerOptions::Validate() const {
   Check(odometry_drift_rad_per_rad >= 0, "odometry_drift_rad_per_rad", odometry_drift_rad_per_rad, "must be >= 0");
   Check(odometry_drift_rad_per_m >= 0, "odometry_drift_rad_per_m", odometry_drift_rad_per_m, "must be >= 0");
   Check(lost_growth_mps >= 0, "lost_growth_mps", lost_growth_mps, "must be >= 0");
+  Check(lost_growth_rad_s >= 0, "lost_growth_rad_s", lost_growth_rad_s, "must be >= 0");
   Check(confidence_scale_m > 0, "confidence_scale_m", confidence_scale_m, "must be positive");
   Check(global_below_confidence >= 0 && global_below_confidence <= 1, "global_below_confidence",
         global_below_confidence, "must be in [0, 1]");
   Check(global_interval_s > 0, "global_interval_s", global_interval_s, "must be positive");
+  Check(start_sd_m > 0, "start_sd_m", start_sd_m, "must be positive");
+  Check(start_sd_rad > 0 && start_sd_rad <= kPi, "start_sd_rad", start_sd_rad, "must be in (0, pi]");
+  Check(global_window_below_sd_m > 0, "global_window_below_sd_m", global_window_below_sd_m, "must be positive");
   Check(partial_max_turn_rad >= 0 && partial_max_turn_rad <= kPi, "partial_max_turn_rad", partial_max_turn_rad,
         "must be in [0, pi]");
   Check(global_max_ambiguity >= 0 && global_max_ambiguity <= 1, "global_max_ambiguity", global_max_ambiguity,
@@ -133,7 +137,9 @@ PlanLocalizer::PlanLocalizer(std::unique_ptr<Localizer> vo, const Eigen::Isometr
       T_camera_body_(T_body_camera.inverse()),
       options_((options.Validate(), options)),
       matcher_(PlanGrid(wall_mask, m_per_px, options.grid), options.matcher),
-      log_(std::move(log)) {
+      log_(std::move(log)),
+      P_(options_.start_sd_m * options_.start_sd_m * Eigen::Matrix2d::Identity()),
+      var_rad_(options_.start_sd_rad * options_.start_sd_rad) {
   WF_DEMAND(vo_ != nullptr);
   // Plan metres (x = u s, y = (rows - 1 - v) s) -> plan pixels -> world.
   Eigen::Affine2d px_from_m = Eigen::Affine2d::Identity();
@@ -214,8 +220,13 @@ PoseEstimate PlanLocalizer::Update(const sensors::RgbdFrame& frame) {
     if (!e.valid) grow += options_.lost_growth_mps * std::max(0.0, t_s - last_t_s_);
     const double sd = std::sqrt(std::max(0.0, 0.5 * P_.trace()));
     P_ += ((sd + grow) * (sd + grow) - sd * sd) * Eigen::Matrix2d::Identity();
-    const double sr = std::sqrt(var_rad_) + options_.odometry_drift_rad_per_rad * turn +
-                      options_.odometry_drift_rad_per_m * dist;
+    double sr = std::sqrt(var_rad_) + options_.odometry_drift_rad_per_rad * turn + options_.odometry_drift_rad_per_m * dist;
+    // While lost, the walker may go on turning as fast as they last did, and a little more.
+    if (!e.valid) {
+      sr += (options_.lost_growth_rad_s + turn_rate_rad_s_) * std::max(0.0, t_s - last_t_s_);
+    } else {
+      turn_rate_rad_s_ = turn / dt;
+    }
     var_rad_ = std::min(sr * sr, kPi * kPi);
   }
   last_vo_body_ = vo_body;
@@ -265,19 +276,26 @@ void PlanLocalizer::RunMatch(double t_s, const Eigen::Isometry2d& vo_body,
   const Eigen::Isometry2d prior_world = C_ * vo_body;
   const Eigen::Isometry2d prior_plan = T_world_planm_.inverse() * prior_world;
   const Pose2 prior{prior_plan.translation().x(), prior_plan.translation().y(), AngleOf(prior_plan)};
+  const bool windowed_global = global && MaxSd(P_) <= options_.global_window_below_sd_m;
+  const bool heading_unknown = std::sqrt(var_rad_) > options_.sign_max_heading_sd_rad;
   if (r.scan_points < options_.min_scan_points) {
     r.reason = "few points";
   } else {
     r.tried = true;
     PlanMatch m;
-    if (global) {
+    if (global && !windowed_global) {
       m = matcher_.MatchGlobal(scan, options_.min_score, options_.global_modes);
+    } else if (global) {
+      m = matcher_.Match(scan, prior, SearchWindow{std::max(3 * MaxSd(P_), options_.window.linear_m), kPi},
+                         options_.min_score, options_.global_modes);
     } else {
-      // The window covers the pose's own uncertainty (3 sd) when that is wider.
+      // The window covers the pose's own uncertainty (3 sd) when that is wider; every heading when
+      // the heading is unknown.
       SearchWindow w = options_.window;
       w.linear_m = std::clamp(3 * MaxSd(P_), w.linear_m, std::max(w.linear_m, 4.0));
-      w.angular_rad = std::clamp(3 * std::sqrt(var_rad_), w.angular_rad, std::max(w.angular_rad, kPi / 2));
-      m = matcher_.Match(scan, prior, w, options_.min_score, 2);
+      w.angular_rad = std::clamp(3 * std::sqrt(var_rad_), w.angular_rad,
+                                 std::max(w.angular_rad, heading_unknown ? kPi : kPi / 2));
+      m = matcher_.Match(scan, prior, w, options_.min_score, heading_unknown ? options_.global_modes : 2);
     }
     // The direction (world, unit) along which a match that is ambiguous along one direction is so:
     // the long axis of its spread when that is clearly elongated (the poses that score nearly as
@@ -314,7 +332,8 @@ void PlanLocalizer::RunMatch(double t_s, const Eigen::Isometry2d& vo_body,
     r.runner_up_score = m.runner_up_score;
     r.pose_plan = m.pose;
     const double ratio = m.score > 0 ? m.runner_up_score / m.score : 1.0;
-    const double max_amb = global ? options_.global_max_ambiguity : options_.max_ambiguity;
+    // With the heading unknown a tracking match is a global one within its window: as strict.
+    const double max_amb = global || heading_unknown ? options_.global_max_ambiguity : options_.max_ambiguity;
     // Ambiguous along one direction only: the runner-up is the best shifted (a corridor whose walls
     // look the same a metre on), at the same heading. Then the match still fixes the heading and
     // the position across that direction (AmbiguousDirection).
@@ -330,7 +349,7 @@ void PlanLocalizer::RunMatch(double t_s, const Eigen::Isometry2d& vo_body,
       if (!global) Widen(1.5);
     } else if (ratio > max_amb && !r.partial) {
       r.reason = "ambiguous";
-      if (global) {
+      if (global || heading_unknown) {
         // Its modes are hypotheses a sign can choose between.
         hypotheses_.clear();
         hypotheses_odometry_m_ = 0;
@@ -340,7 +359,7 @@ void PlanLocalizer::RunMatch(double t_s, const Eigen::Isometry2d& vo_body,
                                 vo_body.inverse());
         }
       }
-    } else if (!global && !Consistent(m)) {
+    } else if ((!global || windowed_global) && !Consistent(m)) {
       r.reason = "disagrees with the odometry";
       Widen(2);
       r.partial = false;
@@ -389,11 +408,11 @@ void PlanLocalizer::RunMatch(double t_s, const Eigen::Isometry2d& vo_body,
     (global ? stats_.global_ms_total : stats_.match_ms_total) += r.ms;
   }
   if (log_) {
-    char b[320];
+    char b[400];
     std::snprintf(b, sizeof(b),
                   "%s: %d pts, score %.3f runner-up %.3f, %s%s, moved %.2f m %.1f deg, sd %.2f m %.1f deg, "
                   "confidence %.2f, %.2f ms (%ld of %ld tracking matches accepted, %ld partly, %.2f ms mean)",
-                  global ? "global" : "tracking", r.scan_points, r.score, r.runner_up_score,
+                  !global ? "tracking" : windowed_global ? "global (3 sd about the pose)" : "global (whole plan)", r.scan_points, r.score, r.runner_up_score,
                   r.accepted ? "accepted" : r.partial ? "partly: " : "rejected: ", r.reason.c_str(), r.correction_m.norm(),
                   r.correction_rad * 180 / kPi, MaxSd(P_), std::sqrt(var_rad_) * 180 / kPi, confidence(), r.ms,
                   stats_.accepted, stats_.matches, stats_.partial, stats_.matches ? stats_.match_ms_total / stats_.matches : 0.0);

@@ -38,13 +38,22 @@
 //    max_turn_rate_rad_s (a jump or restart) empties the history, since a scan would smear across it.
 //  - Uncertainty: a position variance (m^2) and a heading variance (rad^2) that grow with the
 //    distance and turn the odometry reports (odometry_drift_per_m, odometry_drift_rad_per_rad) and,
-//    while the odometry is lost, with lost_growth_mps per second (the pose is held then, the walker
+//    while the odometry is lost, with lost_growth_mps per second and the heading with
+//    lost_growth_rad_s plus the last turn rate the odometry saw (the pose is held then, the walker
 //    is not); an accepted match sets them to the gain's posterior. confidence() =
 //    exp(-position_sd / confidence_scale_m) in (0, 1].
+//  - Start: the pose the odometry starts from, known to start_sd_m and start_sd_rad. A walker who
+//    says where they stand ("at the EXIT") gives a position within metres and no heading.
 //  - Global match: when the confidence is below global_below_confidence, at most every
-//    global_interval_s, MatchGlobal on the current frame's points alone (the VO poses of the history
-//    are not trusted then; its pixels at a quarter of pixel_stride), accepted with the same score test and a stricter ambiguity test
-//    (global_max_ambiguity); an accepted global match replaces the pose (gain 1).
+//    global_interval_s, a match on the current frame's points alone (the VO poses of the history
+//    are not trusted then; its pixels at a quarter of pixel_stride): every heading within 3 sd of
+//    the pose while its position sd is at most global_window_below_sd_m (and then it must agree with
+//    the pose, as a tracking match), else the whole plan (MatchGlobal). It is accepted with the
+//    same score test and a stricter ambiguity test (global_max_ambiguity); an accepted global match
+//    replaces the pose (gain 1).
+//  - While the heading is unknown (sd above sign_max_heading_sd_rad), a tracking match searches
+//    every heading within its window, is as strict about ambiguity (global_max_ambiguity), and an
+//    ambiguous one keeps its modes as hypotheses, as a global match does.
 //  - Door signs (mode "full", once SetSignLandmarks has given the schema's door signs): the caller
 //    asks WantsHeadFrame each step; it says yes when a sign's place is within sign_ask_within_m
 //    and sign_ask_bearing_rad of the head camera's view at the corrected pose, at most every
@@ -120,8 +129,19 @@ struct PlanLocalizerOptions {
   double odometry_drift_rad_per_rad = 0.1;   // heading sd per radian turned, >= 0
   double odometry_drift_rad_per_m = 0.01;    // heading sd per metre walked, >= 0
   double lost_growth_mps = 1.0;     // position sd per second while the odometry is lost, >= 0
+  // Heading sd per second while the odometry is lost, on top of the turn rate it last reported (the
+  // walker may go on turning, and the odometry sees none of it: a few frames lost while turning on
+  // the spot leave the heading unsure), >= 0.
+  double lost_growth_rad_s = 0.1;
   double confidence_scale_m = 1.0;  // confidence = exp(-position sd / this), > 0
+  // The start's prior (the pose the odometry starts from): sd of the position and of the heading. A
+  // start from a spoken label ("at the EXIT") is metres and no heading (pi); a known pose, centimetres.
+  double start_sd_m = 0.05;    // > 0
+  double start_sd_rad = 0.02;  // (0, pi]
   double global_below_confidence = 0.2;  // a global match is tried below this confidence, [0, 1]
+  // A global match searches 3 sd about the pose, every heading, while the position sd is at most
+  // this (a prior of metres: a label start, a short blackout), and the whole plan above it. > 0
+  double global_window_below_sd_m = 6.0;
   double global_interval_s = 2.0;        // ... at most this often, > 0
   double global_max_ambiguity = 0.8;     // [0, 1]
   // Door signs (mode "full").
@@ -243,8 +263,9 @@ class PlanLocalizer : public Localizer {
   Eigen::Isometry2d C_ = Eigen::Isometry2d::Identity();
   bool started_ = false;
   Eigen::Isometry2d last_vo_body_ = Eigen::Isometry2d::Identity();
-  Eigen::Matrix2d P_ = 0.0025 * Eigen::Matrix2d::Identity();  // position covariance, world; start known to 5 cm
-  double var_rad_ = 0.0004;                                     // heading variance (0.02 rad sd)
+  double turn_rate_rad_s_ = 0;  // the odometry's last turn rate (while it tracked)
+  Eigen::Matrix2d P_;  // position covariance, world (the start's: options.start_sd_m)
+  double var_rad_;     // heading variance
   double last_keyframe_s_ = -1e18, last_match_s_ = -1e18, last_global_s_ = -1e18, last_t_s_ = 0;
   std::vector<Keyframe> history_;
   PlanLocalizerMatch last_match_;

@@ -284,6 +284,40 @@ TEST(PlanLocalizer, AfterThreeSecondsLostItFindsTheWalkerAgain) {
   EXPECT_GT(loc.confidence(), 0.8);  // ... and it came back
 }
 
+// A start from a spoken label: the odometry starts 2.2 m from the walker, facing the wrong way
+// (the label gives metres and no heading). Standing, then walking, the matches find the walker in
+// the plan's own frame, and until they do the confidence says the pose is not known.
+TEST(PlanLocalizer, AStartFromALabelWithNoHeadingFindsTheWalker) {
+  const Building b = MakeBuilding();
+  std::vector<Eigen::Isometry2d> walk = Walk(b.route_m, 0.05);
+  ASSERT_GT(walk.size(), 200u);
+  walk.insert(walk.begin(), 20, walk.front());  // 2 s standing at the start
+  auto vo = std::make_unique<ScriptedVo>();
+  ScriptedVo* script = vo.get();
+  PlanLocalizerOptions o;
+  o.start_sd_m = 3.0;
+  o.start_sd_rad = kPi;
+  PlanLocalizer loc(std::move(vo), Mount(), b.plan.map, b.plan.s, b.plan.T_world_plan_px(), o);
+  const Eigen::Isometry2d guess = Iso(walk[0].translation().x() + 2.0, walk[0].translation().y() - 1.0, 0.0);
+  const double true_heading = AngleOf(walk[0]);
+  ASSERT_GT(AngleDiff(true_heading, 0.0), 30 * kPi / 180) << "the guess must face the wrong way";
+  const Eigen::Isometry2d offset = guess * walk[0].inverse();
+  double first_conf = -1, err = 1e9, head = 1e9;
+  for (size_t k = 0; k < walk.size(); ++k) {
+    script->Next(CameraOf(offset * walk[k]), true);
+    const Eigen::Isometry2d est = BodyOf(loc.Update(RenderDepth(b.plan, walk[k], 0.1 * k)));
+    if (k == 0) first_conf = loc.confidence();
+    err = (est.translation() - walk[k].translation()).norm();
+    head = AngleDiff(AngleOf(est), AngleOf(walk[k]));
+  }
+  std::printf("first confidence %.2f; final error %.3f m %.2f deg, confidence %.2f; %ld of %ld matches accepted\n",
+              first_conf, err, head * 180 / kPi, loc.confidence(), loc.stats().accepted, loc.stats().matches);
+  EXPECT_LT(first_conf, 0.2);
+  EXPECT_LT(err, 0.2);
+  EXPECT_LT(head, 2 * kPi / 180);
+  EXPECT_GT(loc.confidence(), 0.8);
+}
+
 // 20 m x 2 m, closed at both ends, doors at x 4.5-5.5 and 15.45-16.45 on both sides: the same
 // under a half turn about its centre (the matcher test's corridor).
 Plan Corridor() {
