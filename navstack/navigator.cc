@@ -2,6 +2,8 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <string>
 
 #include "common/error.h"
 
@@ -11,6 +13,23 @@ void NavigatorOptions::Validate() const {
   perception.Validate();
   guidance.Validate();
   route.Validate();
+}
+
+PlanRegistration PlanRegistration::PlanMetres(double m_per_px, int image_rows) {
+  if (!(m_per_px > 0) || !std::isfinite(m_per_px)) {
+    throw wf::InputError("plan registration: scale_m_per_px = " + std::to_string(m_per_px) + ": must be positive");
+  }
+  if (image_rows < 1) {
+    throw wf::InputError("plan registration: image rows = " + std::to_string(image_rows) + ": must be at least 1");
+  }
+  PlanRegistration r;
+  r.T_world_plan.linear() << m_per_px, 0, 0, -m_per_px;
+  r.T_world_plan.translation() << 0, (image_rows - 1) * m_per_px;
+  char b[160];
+  std::snprintf(b, sizeof(b), "plan metres: %.4f m/px, y up from the bottom row of a %d-row image", m_per_px,
+                image_rows);
+  r.description = b;
+  return r;
 }
 
 Navigator::Navigator(const Schema& schema, const PlanRegistration& registration, sensors::RgbdSource& source,

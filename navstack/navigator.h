@@ -3,9 +3,10 @@
 // policy and speaks through the speech sink. It sees only interfaces (sensors::RgbdSource,
 // belt_model::Belt, SpeechSink, Localizer) and the parsed schema, never the plan's truth.
 //
-// Registration: the schema is in plan pixels; localisation is in world metres. `PlanRegistration`
-// maps one to the other. With oracle localisation it is given by the scenario (the plan's scale and
-// frame); a later issue estimates it.
+// Frame: the schema is in plan pixels; the stack localises and guides in plan metres, the frame
+// `PlanRegistration::PlanMetres` makes from the plan's scale (the user's, or the parser's estimate)
+// and the image: x = u s, y = (rows - 1 - v) s. Nothing of the simulator's world frame reaches the
+// stack; a harness that scores it maps plan metres to its own world (issue #13 section 0).
 #pragma once
 
 #include <chrono>
@@ -28,9 +29,12 @@
 namespace navstack {
 
 struct PlanRegistration {
-  Eigen::Affine2d T_world_plan = Eigen::Affine2d::Identity();  // plan pixels -> world metres
+  Eigen::Affine2d T_world_plan = Eigen::Affine2d::Identity();  // plan pixels -> the stack's metres
   std::string description;  // how it was obtained, for every output
   Eigen::Vector2d ToWorld(const Eigen::Vector2d& px) const { return T_world_plan * px; }
+  // Plan metres: x = u m_per_px, y = (image_rows - 1 - v) m_per_px (y up, origin at the bottom-left
+  // pixel). Throws wf::InputError unless m_per_px > 0 and image_rows >= 1.
+  static PlanRegistration PlanMetres(double m_per_px, int image_rows);
 };
 
 struct NavigatorOptions {

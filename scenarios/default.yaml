@@ -3,8 +3,8 @@
 description: generated double-loaded floor, EXIT to room 615 (~29 m) with two obstacles
 world:
   generate: {seed: 2, layout: double, rooms: 20, style: solid}
-# At the east EXIT door (the parser does not read the EXIT label yet; a label start would be an
-# honest "label not parsed" failure).
+# Near the east EXIT door: the stack is told only "EXIT" (the nearest label it parsed), 3.15 m from
+# here, and not which way the walker faces.
 start: {x: 64.2, y: 8.95, heading_deg: 180}
 goal: "615"
 # Obstacle seed 3: with seed 5 the second obstacle sits where the walker, detouring, ends pinned

@@ -28,7 +28,7 @@ struct StageTimes {
 // How the localisation came back after a scenario fault: from the fault's end (a kidnap's moment, a
 // blackout's last dark frame) until the position error is within 0.5 m and stays there for 1 s.
 struct Recovery {
-  std::string kind;  // kidnap | blackout
+  std::string kind;  // kidnap | blackout | start (finding the walker from the start label)
   double at_s = 0, end_s = 0;
   bool recovered = false;
   double seconds = 0, metres = 0;  // from the end to the recovery: sim time, and distance walked

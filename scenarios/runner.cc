@@ -49,6 +49,10 @@ using Clock = std::chrono::steady_clock;
 constexpr double kDeg = M_PI / 180.0;
 constexpr double kBodyRadiusM = 0.25;
 constexpr double kRecoveredM = 0.5;  // a fault is recovered from once the pose is back this close
+// A walker who says where they stand ("at the EXIT", "leaving room 610") is placed within a few
+// metres of the label's place (the door of a room, the landmark's node) and not told which way
+// they face: the prior mode full starts from.
+constexpr double kLabelStartSdM = 3.0;
 // The head camera's size when the stack asks for a frame (door signs). Signs faced from 1.5 m read at
 // 320x240 too, but seen obliquely down the corridor (2 m before them, 66 degrees from their face)
 // 19 of 20 read at 640x480 and 6 of 20 at 320x240 (door_sign_sim_test); a frame costs ~25 ms.
@@ -711,6 +715,67 @@ Metrics RunScenario(const Scenario& sc, const RunOptions& ro) {
 
 namespace {
 
+Eigen::Isometry3d Lift(const Eigen::Isometry2d& T) {
+  Eigen::Isometry3d L = Eigen::Isometry3d::Identity();
+  L.linear().topLeftCorner<2, 2>() = T.linear();
+  L.translation().head<2>() = T.translation();
+  return L;
+}
+
+// The harness's map from the stack's plan metres to the world the simulator built from the plan
+// (PlanTruth::PixelToWorld, or the same rule at the scenario's scale for a plan without truth).
+Eigen::Isometry2d WorldFromStack(const Prepared& p, const navstack::PlanRegistration& stack) {
+  auto world = [&](const Eigen::Vector2d& px) -> Eigen::Vector2d {
+    if (p.truth) return p.truth->PixelToWorld(px);
+    return {px.x() * p.scale_m_per_px, (p.image_height - 1 - px.y()) * p.scale_m_per_px};
+  };
+  const Eigen::Vector2d a(0, 0), b(100, 0), c(0, 100);
+  Eigen::Matrix2d S, W;
+  S << stack.ToWorld(b) - stack.ToWorld(a), stack.ToWorld(c) - stack.ToWorld(a);
+  W << world(b) - world(a), world(c) - world(a);
+  const Eigen::Matrix2d L = W * S.inverse();
+  // The stack's scale is the scenario's: the map is a rigid motion.
+  WF_DEMAND((L.transpose() * L - Eigen::Matrix2d::Identity()).cwiseAbs().maxCoeff() < 1e-6 && L.determinant() > 0);
+  Eigen::Isometry2d T = Eigen::Isometry2d::Identity();
+  T.linear() = L;
+  T.translation() = world(a) - L * stack.ToWorld(a);
+  return T;
+}
+
+// Where a start label puts the walker, in the stack's metres: the door of a room ("leaving room
+// 610"), else the labelled node (of same-named landmarks, the one nearest `near_m`, as
+// Navigator::Start picks it). nullopt when the schema has no such label.
+std::optional<Eigen::Vector2d> LabelPlaceM(const navstack::Schema& schema, const navstack::PlanRegistration& reg,
+                                           const std::string& label, const Eigen::Vector2d& near_m) {
+  if (const navstack::SchemaRoom* room = schema.FindRoom(label); room && room->door_px) return reg.ToWorld(*room->door_px);
+  std::optional<Eigen::Vector2d> best;
+  for (const navstack::SchemaNode& n : schema.nodes()) {
+    if (n.label != label) continue;
+    const Eigen::Vector2d at = reg.ToWorld(n.px);
+    if (!best || (at - near_m).norm() < (*best - near_m).norm()) best = at;
+  }
+  return best;
+}
+
+// The simulator's pose sensor in the stack's plan metres (mode oracle).
+class StackFramePoseSensor : public navstack::PoseSensor {
+ public:
+  StackFramePoseSensor(const navstack::PoseSensor& inner, const Eigen::Isometry2d& T_stack_world)
+      : inner_(inner), T_(T_stack_world) {}
+  navstack::PoseReading Read() const override {
+    navstack::PoseReading r = inner_.Read();
+    r.position_m = T_ * r.position_m;
+    r.heading_rad = navstack::WrapAngle(r.heading_rad + std::atan2(T_.linear()(1, 0), T_.linear()(0, 0)));
+    r.T_world_waist_camera = Lift(T_) * r.T_world_waist_camera;
+    return r;
+  }
+  std::string name() const override { return inner_.name() + " (in plan metres)"; }
+
+ private:
+  const navstack::PoseSensor& inner_;
+  Eigen::Isometry2d T_;
+};
+
 Metrics RunPrepared(const Scenario& sc, const RunOptions& ro, const Prepared& p, int width, int height,
                     Clock::time_point wall_start) {
   auto say = [&](const std::string& s) { if (ro.progress) ro.progress(s); };
@@ -725,15 +790,16 @@ Metrics RunPrepared(const Scenario& sc, const RunOptions& ro, const Prepared& p,
   m.localization_mode = sc.localization;
   m.sensor_model = sc.sensor_model;
   m.recording = sc.save_frames;
-  char reg[200];
-  std::snprintf(reg, sizeof(reg),
-                "given by the scenario: plan pixels -> world as PlanTruth::PixelToWorld, %.4f m/px, image height %d px",
-                p.scale_m_per_px, p.image_height);
-  m.registration = reg;
-  if (sc.localization == "vo+plan" || sc.localization == "full") {
-    m.registration += "; " + sc.localization + " places its plan matches in the world by it (interim: the stack should localise in "
-                      "plan metres without it, issue #13 section 0)";
-  }
+  // The stack's frame: plan metres, from the plan's scale (the user's input) and the image alone. The
+  // harness scores it in the world through T_world_stack, which the stack never sees: the world was
+  // built from the plan by PlanTruth::PixelToWorld.
+  const navstack::PlanRegistration registration =
+      navstack::PlanRegistration::PlanMetres(p.scale_m_per_px, p.plan_image.rows);
+  const Eigen::Isometry2d T_world_stack = WorldFromStack(p, registration);
+  const Eigen::Isometry2d T_stack_world = T_world_stack.inverse();
+  const double world_from_stack_rad = std::atan2(T_world_stack.linear()(1, 0), T_world_stack.linear()(0, 0));
+  m.registration = "the stack's own: " + registration.description + " (the scenario's truth maps it to the world "
+                   "only to score it)";
 
   std::ofstream events(ro.out_dir / "events.log");
   auto log = [&](double t_s, const std::string& what, const std::string& text) {
@@ -748,14 +814,13 @@ Metrics RunPrepared(const Scenario& sc, const RunOptions& ro, const Prepared& p,
           ? "mode vo: visual odometry (ours) on the waist RGB-D stream alone, started from the true start pose"
       : sc.localization == "vo+plan"
           ? "mode vo+plan: visual odometry (ours) from the true start pose, corrected by matching the waist depth's "
-            "wall-height points against the parsed plan image's walls (branch and bound); the plan is placed in the "
-            "world by the scenario's registration (interim: the stack should not have it, issue #13)"
+            "wall-height points against the parsed plan image's walls (branch and bound), in plan metres"
       : sc.localization == "full"
-          ? "mode full: visual odometry (ours) from the true start pose, corrected by matching the waist depth's "
-            "wall-height points against the parsed plan image's walls and by the door signs the head camera reads "
-            "(placed beside the parsed plan's doors); the plan is placed in the world by the scenario's registration "
-            "(interim: the stack should not have it, issue #13)"
-          : "mode oracle: the stack reads the walker's true pose from the sim pose sensor");
+          ? "mode full: visual odometry (ours) from where the walker's start label puts them (within metres, heading "
+            "unknown), corrected by matching the waist depth's wall-height points against the parsed plan image's "
+            "walls and by the door signs the head camera reads (placed beside the parsed plan's doors), in plan "
+            "metres: nothing of the simulator's truth"
+          : "mode oracle: the stack reads the walker's true pose from the sim pose sensor (in plan metres)");
   log(0, "registration", m.registration);
 
   // The stack parses the plan image into its own schema.
@@ -770,23 +835,15 @@ Metrics RunPrepared(const Scenario& sc, const RunOptions& ro, const Prepared& p,
                              " landmarks, " + std::to_string(schema.nodes().size()) + " graph nodes in " +
                              std::to_string(static_cast<int>(parse.timings.total.count())) + " ms");
 
-  navstack::PlanRegistration registration;
-  {
-    const double s = p.scale_m_per_px;
-    registration.T_world_plan.linear() << s, 0, 0, -s;
-    registration.T_world_plan.translation() << 0, (p.image_height - 1) * s;
-    registration.description = m.registration;
-  }
-  if (p.truth) {  // the registration is PlanTruth::PixelToWorld
-    WF_DEMAND((registration.ToWorld({10, 20}) - p.truth->PixelToWorld({10, 20})).norm() < 1e-9);
-  }
-  // The stack's start label: the scenario's, or the nearest labelled node of its own schema.
+  // The stack's start label: the scenario's, or the nearest labelled node of its own schema (what the
+  // walker can say of where they stand).
+  const Eigen::Vector2d start_stack_m = T_stack_world * p.start_m;
   std::string from = sc.start_label;
   if (from.empty()) {
     double best = 1e18;
     for (const navstack::SchemaNode& n : schema.nodes()) {
       if (n.label.empty() || (n.kind != navstack::NodeKind::kRoom && n.kind != navstack::NodeKind::kLandmark)) continue;
-      const double d = (registration.ToWorld(n.px) - p.start_m).norm();
+      const double d = (registration.ToWorld(n.px) - start_stack_m).norm();
       if (d < best) { best = d; from = n.label; }
     }
   }
@@ -813,7 +870,8 @@ Metrics RunPrepared(const Scenario& sc, const RunOptions& ro, const Prepared& p,
   sim::Avatar avatar(*model, *data, aopts, geometry, profile, sc.seed, {p.start_m, p.start_heading_rad});
   mj_forward(model.get(), data.get());
   sim::SimBelt belt(avatar);
-  sim::SimPoseSensor pose_sensor(avatar);
+  sim::SimPoseSensor world_pose_sensor(avatar);
+  const StackFramePoseSensor pose_sensor(world_pose_sensor, T_stack_world);
   // The stack's localisation: the sim's truth (oracle), or visual odometry started from the true start, alone (vo)
   // or corrected by plan matching (vo+plan).
   std::unique_ptr<navstack::Localizer> localizer;
@@ -825,16 +883,42 @@ Metrics RunPrepared(const Scenario& sc, const RunOptions& ro, const Prepared& p,
     T_world_body.linear() = Eigen::AngleAxisd(start.heading_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
     T_world_body.translation() << start.position_m.x(), start.position_m.y(), 0.0;
     const Eigen::Isometry3d T_body_camera = T_world_body.inverse() * start.T_world_waist_camera;
+    // Where the odometry starts, in the stack's plan metres. Modes vo and vo+plan measure the
+    // odometry from the true start pose; full starts where the walker's label puts them, facing
+    // east (the prior says the heading is unknown).
+    navstack::PlanLocalizerOptions plan_options;
+    Eigen::Isometry3d T_stack_camera_start = Lift(T_stack_world) * start.T_world_waist_camera;
+    if (sc.localization == "full") {
+      const std::optional<Eigen::Vector2d> place = LabelPlaceM(schema, registration, from, start_stack_m);
+      if (place) {
+        Eigen::Isometry3d T_stack_body = Eigen::Isometry3d::Identity();
+        T_stack_body.translation() << place->x(), place->y(), 0.0;
+        T_stack_camera_start = T_stack_body * T_body_camera;
+        plan_options.start_sd_m = kLabelStartSdM;
+        plan_options.start_sd_rad = M_PI;
+        char b[200];
+        std::snprintf(b, sizeof(b),
+                      "\"%s\" at (%.2f, %.2f) plan metres, sd %.1f m, heading unknown (the true start is %.2f m "
+                      "from it)",
+                      from.c_str(), place->x(), place->y(), kLabelStartSdM, (*place - start_stack_m).norm());
+        log(0, "start_prior", b);
+        // Finding the walker from the label is scored as a recovery (from the start) of its own.
+        Recovery r;
+        r.kind = "start";
+        m.recoveries.push_back(r);
+      } else {
+        log(0, "start_prior", "\"" + from + "\" is not on the parsed plan (the run ends there)");
+      }
+    }
     std::unique_ptr<navstack::Localizer> vo = std::make_unique<navstack::VoLocalizer>(
-        navstack::CreateVisualOdometry(navstack::VoMethod::kWayfinder), start.T_world_waist_camera);
+        navstack::CreateVisualOdometry(navstack::VoMethod::kWayfinder), T_stack_camera_start);
     if (sc.localization == "vo+plan" || sc.localization == "full") {
       // The map: the plan image's dark ink, the parser's text boxes erased, at the plan's scale.
       std::vector<std::vector<cv::Point2d>> boxes;
       for (const navstack::TextRead& r : parse.texts) boxes.push_back(r.box_px);
       auto plan = std::make_unique<navstack::PlanLocalizer>(
           std::move(vo), T_body_camera, navstack::WallMaskFromPlan(p.plan_image, boxes),
-          p.scale_m_per_px, registration.T_world_plan,
-          navstack::PlanLocalizerOptions{}, log);
+          p.scale_m_per_px, registration.T_world_plan, plan_options, log);
       plan_localizer = plan.get();
       if (sc.localization == "full") {
         // Door signs beside the parsed plan's doors, the head camera where the avatar carries it.
@@ -959,7 +1043,7 @@ Metrics RunPrepared(const Scenario& sc, const RunOptions& ro, const Prepared& p,
     const navstack::Route& route = nav.Start(from, sc.goal, avatar.time(), pose_sensor.Read().position_m);
     flush_events();
     for (const navstack::GuidanceGoal& g : nav.goals_m()) {
-      route_m.push_back(g.position_m);
+      route_m.push_back(T_world_stack * g.position_m);  // the world's, to score and draw
       goal_names.push_back(g.what);
       log(0, "instant_goal", g.what + " at (" + std::to_string(g.position_m.x()).substr(0, 6) + ", " +
                                  std::to_string(g.position_m.y()).substr(0, 6) + ")");
@@ -982,6 +1066,7 @@ Metrics RunPrepared(const Scenario& sc, const RunOptions& ro, const Prepared& p,
       int last_progress_s = -1;
       size_t next_fault = 0;
       bool kidnapped_now = false;  // a kidnap moved the walker before this frame
+      bool was_wrong = false;      // the last frame's cue was confidently wrong
       while (true) {
         const nanoseconds now = avatar.time();
         if (Interrupted(ro)) { interrupted = true; break; }
@@ -1070,8 +1155,11 @@ Metrics RunPrepared(const Scenario& sc, const RunOptions& ro, const Prepared& p,
         }
         belt.Poll(now);
         const sim::AvatarPose truth = avatar.pose();
-        // Per-frame truth-side measures.
-        const double le = (step->estimate.position_m - truth.position_m).norm();
+        // Per-frame truth-side measures, the stack's estimate and cue mapped into the world.
+        const Eigen::Vector2d est_m = T_world_stack * step->estimate.position_m;
+        const double est_heading = navstack::WrapAngle(step->estimate.heading_rad + world_from_stack_rad);
+        const double cue_heading = navstack::WrapAngle(step->guidance.cue_heading_rad + world_from_stack_rad);
+        const double le = (est_m - truth.position_m).norm();
         loc_err.push_back(le);
         if (!walked.empty() && !kidnapped_now) walked_m += (truth.position_m - walked.back()).norm();
         // Recovery from each fault: the pose back within kRecoveredM of the truth, and held there 1 s.
@@ -1100,34 +1188,47 @@ Metrics RunPrepared(const Scenario& sc, const RunOptions& ro, const Prepared& p,
         // Confident wrong guidance: a cue sent as from a sure pose (guidance cues only then) that points the walker more
         // than 45 degrees off where the same guidance would point them from their true pose (the cue's own
         // offset from the line to its goal kept: a wide turn cue is not wrong).
-        if (step->guidance.uncertain || step->guidance.request.stop) {
+        bool is_wrong = false;
+        if (step->guidance.uncertain || step->guidance.unsure || step->guidance.request.stop) {
           if (step->guidance.uncertain) m.uncertain_s += 1.0 / sc.rate_hz;
         } else {  // guidance cued: it took the pose as sure (by confidence or by its covariance)
-          const Eigen::Vector2d g = step->guidance.goal_m;
-          const Eigen::Vector2d to_est = g - step->estimate.position_m, to_true = g - truth.position_m;
+          const Eigen::Vector2d g = T_world_stack * step->guidance.goal_m;
+          const Eigen::Vector2d to_est = g - est_m, to_true = g - truth.position_m;
           if (to_est.norm() > 1.0 && to_true.norm() > 1.0) {
-            const double cue = step->guidance.cue_heading_rad;
+            const double cue = cue_heading;
             const double offset = navstack::WrapAngle(cue - std::atan2(to_est.y(), to_est.x()));
-            const double sent = cue + navstack::WrapAngle(truth.heading_rad - step->estimate.heading_rad);
+            const double sent = cue + navstack::WrapAngle(truth.heading_rad - est_heading);
             const double right = std::atan2(to_true.y(), to_true.x()) + offset;
-            if (std::abs(navstack::WrapAngle(sent - right)) > 45 * kDeg) m.confident_wrong_guidance_s += 1.0 / sc.rate_hz;
+            const double wrong = std::abs(navstack::WrapAngle(sent - right));
+            if (wrong > 45 * kDeg) {
+              m.confident_wrong_guidance_s += 1.0 / sc.rate_hz;
+              if (!was_wrong) {
+                char b[200];
+                std::snprintf(b, sizeof(b),
+                              "a cue from a sure pose points %.0f deg off the true way (pose %.2f m, %.0f deg off)",
+                              wrong / kDeg, (est_m - truth.position_m).norm(),
+                              std::abs(navstack::WrapAngle(est_heading - truth.heading_rad)) / kDeg);
+                log(Seconds(now), "confident_wrong", b);
+              }
+              is_wrong = true;
+            }
           }
         }
-        loc_head_err.push_back(std::abs(navstack::WrapAngle(step->estimate.heading_rad - truth.heading_rad)) / kDeg);
+        was_wrong = is_wrong;
+        loc_head_err.push_back(std::abs(navstack::WrapAngle(est_heading - truth.heading_rad)) / kDeg);
         const double clear = p.grid->Clearance(truth.position_m) - kBodyRadiusM;
         min_clear = std::min(min_clear, clear);
         const double rd = DistanceToPolyline(route_line, truth.position_m);
         route_dist.push_back(rd);
         walked.push_back(truth.position_m);
         const double t_s = Seconds(now);
-        samples.push_back({t_s, truth.position_m, rd, navstack::WrapAngle(step->guidance.cue_heading_rad - truth.heading_rad) / kDeg,
-                           step->estimate.position_m, step->estimate.valid, le, step->estimate.confidence,
+        samples.push_back({t_s, truth.position_m, rd, navstack::WrapAngle(cue_heading - truth.heading_rad) / kDeg,
+                           est_m, step->estimate.valid, le, step->estimate.confidence,
                            step->guidance.uncertain});
         char line[512];
         std::snprintf(line, sizeof(line), "%.4f,%.4f,%.4f,%.2f,%.4f,%.4f,%.2f,%s,%.2f,%.2f,%d,%d,%d,%.3f,%.3f\n", t_s,
-                      truth.position_m.x(), truth.position_m.y(), truth.heading_rad / kDeg, step->estimate.position_m.x(),
-                      step->estimate.position_m.y(), step->estimate.heading_rad / kDeg, CueName(step->command).c_str(),
-                      step->guidance.cue_heading_rad / kDeg, avatar.perception().believed_heading_rad() / kDeg,
+                      truth.position_m.x(), truth.position_m.y(), truth.heading_rad / kDeg, est_m.x(), est_m.y(),
+                      est_heading / kDeg, CueName(step->command).c_str(), cue_heading / kDeg, avatar.perception().believed_heading_rad() / kDeg,
                       avatar.perception().walking() ? 1 : 0, step->guidance.goal_index, step->guidance.obstacles_in_way,
                       clear, rd);
         csv << line;
@@ -1243,6 +1344,7 @@ Metrics RunPrepared(const Scenario& sc, const RunOptions& ro, const Prepared& p,
     }
     for (const Recovery& r : m.recoveries) {
       if (!sc.max_recovery_s && !sc.max_recovery_m) break;
+      if (r.kind == "start") continue;  // the limits are the faults'
       char b[200];
       if (!r.recovered) {
         std::snprintf(b, sizeof(b), "%s at %.1f s: the pose never came back within %.1f m", r.kind.c_str(), r.at_s,
