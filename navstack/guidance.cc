@@ -248,8 +248,9 @@ GuidanceStep Guidance::Update(const PoseEstimate& pose, const std::vector<Percei
   }
   // The first frame (and the first after a jump of the estimate), sure or not: begin at the end of
   // the route leg nearest the walker (the route starts at the start label's node, which may be
-  // behind the walker or inside a room); near-ties go to the later leg. A walker away from that leg (the leg starts at a door in a wall, say) walks from where they
-  // are, not back onto a line that hugs the wall.
+  // behind the walker or inside a room); near-ties go to the later leg. A walker away from that leg
+  // (the leg starts at a door in a wall, say) walks from where they are, not back onto a line that
+  // hugs the wall.
   if (!started_) {
     started_ = true;
     double best = 1e18;
