@@ -1064,7 +1064,7 @@ Metrics RunPrepared(const Scenario& sc, const RunOptions& ro, const Prepared& p,
           duration<double>(std::min(sc.time_limit_s, ro.max_sim_s.value_or(1e9))));
       size_t seen_collisions = 0;
       int last_progress_s = -1;
-      size_t next_fault = 0;
+      std::vector<bool> fired(sc.faults.size(), false);
       bool kidnapped_now = false;  // a kidnap moved the walker before this frame
       bool was_wrong = false;      // the last frame's cue was confidently wrong
       while (true) {
@@ -1074,12 +1074,14 @@ Metrics RunPrepared(const Scenario& sc, const RunOptions& ro, const Prepared& p,
         if (stop_at.count() >= 0 && now >= stop_at) break;
         // Faults, unknown to the stack, before the frame is taken.
         kidnapped_now = false;
-        for (; next_fault < sc.faults.size() && Seconds(now) >= sc.faults[next_fault].at_s - 1e-9; ++next_fault) {
-          const ScenarioFault& f = sc.faults[next_fault];
+        for (size_t i = 0; i < sc.faults.size(); ++i) {
+          const ScenarioFault& f = sc.faults[i];
+          if (fired[i] || !(f.after_m ? walked_m >= *f.after_m : Seconds(now) >= f.at_s - 1e-9)) continue;
+          fired[i] = true;
           Recovery r;
           r.kind = f.kind;
-          r.at_s = f.at_s;
-          r.end_s = f.at_s + f.duration_s;
+          r.at_s = f.after_m ? Seconds(now) : f.at_s;
+          r.end_s = r.at_s + f.duration_s;
           if (f.kind == "kidnap") {
             const Eigen::Vector2d from = avatar.pose().position_m;
             avatar.MoveTo(f.to_m);

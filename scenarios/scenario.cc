@@ -391,12 +391,21 @@ Scenario ParseScenario(const std::string& text, const std::filesystem::path& fil
     for (size_t i = 0; i < f.size(); ++i) {
       const std::string where = "faults[" + std::to_string(i) + "]";
       const YAML::Node it = f[i];
-      r.Keys(it, where, {"kind", "at_s", "duration_s", "to"});
+      r.Keys(it, where, {"kind", "at_s", "after_m", "duration_s", "to"});
       ScenarioFault fault;
       r.Get(it, where, "kind", fault.kind);
       if (fault.kind != "kidnap" && fault.kind != "blackout") r.Fail(where + ".kind", "must be kidnap or blackout");
-      if (!it["at_s"]) r.Fail(where + ".at_s", "missing: when it happens (sim seconds)");
-      r.GetFinite(it, where, "at_s", 0, 3600, fault.at_s);
+      if (it["at_s"] && it["after_m"]) r.Fail(where, "give either at_s or after_m, not both");
+      if (it["after_m"]) {
+        // Where on the route, not when: the walk's timing (how long the start takes) does not move it.
+        if (fault.kind != "kidnap") r.Fail(where + ".after_m", "only for kind: kidnap (a blackout is timed: at_s)");
+        double m = 0;
+        r.GetFinite(it, where, "after_m", 0, 10000, m);
+        fault.after_m = m;
+      } else {
+        if (!it["at_s"]) r.Fail(where + ".at_s", "missing: when it happens (sim seconds), or after_m for a kidnap");
+        r.GetFinite(it, where, "at_s", 0, 3600, fault.at_s);
+      }
       if (fault.kind == "blackout") {
         if (!it["duration_s"]) r.Fail(where + ".duration_s", "missing: how long the cameras see nothing");
         if (it["to"]) r.Fail(where + ".to", "only for kind: kidnap");
@@ -410,7 +419,9 @@ Scenario ParseScenario(const std::string& text, const std::filesystem::path& fil
         r.GetFinite(to, where + ".to", "x", -1e5, 1e5, fault.to_m.x());
         r.GetFinite(to, where + ".to", "y", -1e5, 1e5, fault.to_m.y());
       }
-      if (!s.faults.empty() && fault.at_s < s.faults.back().at_s) r.Fail(where + ".at_s", "faults must be listed by time");
+      if (!fault.after_m && !s.faults.empty() && !s.faults.back().after_m && fault.at_s < s.faults.back().at_s) {
+        r.Fail(where + ".at_s", "faults must be listed by time");
+      }
       s.faults.push_back(fault);
     }
   }

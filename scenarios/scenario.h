@@ -59,7 +59,8 @@ struct ScenarioObstacle {
 // A fault the run injects, unknown to the stack (issue #13's fail-safe).
 struct ScenarioFault {
   std::string kind;       // kidnap (the walker is moved) | blackout (the cameras see nothing)
-  double at_s = 0;        // sim time it happens
+  double at_s = 0;        // sim time it happens ...
+  std::optional<double> after_m;  // ... or (kidnap) once the walker has walked this far from the start
   double duration_s = 0;  // blackout: how long
   Eigen::Vector2d to_m = Eigen::Vector2d::Zero();  // kidnap: where the walker is put (heading kept)
 };

@@ -44,9 +44,10 @@ file(GLOB scenario_files CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/scenarios/*.ya
 #  - long_route: five wall contacts on the loop, then held 2.6 m short of 606, and it gives up.
 #  - l_turn: started inside room 606 facing its wall; the look-around finds the walker only after
 #    23 s, then a wall contact loses the odometry and the time limit is reached.
-#  - kidnap: the start takes 5.6 s, so at 18 s the walker is carried 4.8 m, not the 10 m the scenario
-#    means; the stack never finds them again and cues 3.7 s wrongly (52-170 degrees) from a pose it
-#    believed. The kidnap should be triggered by distance walked, not time.
+#  - kidnap: its start is found 5.6 s in (0.9 m walked), but at 6.1 s the walker is held again and
+#    the stack gives up at 45 s, before the walker has walked the 16 m to the kidnap (triggered by
+#    distance since the start takes seconds now; timed at 18 s, it carried the walker 4.8 m, not 10,
+#    and the stack, never finding them, cued 3.7 s wrongly).
 #  - featureless_corridor: arrives (0.13 m mean error) but brushes the first corridor wall 9 times
 #    (> 6) while the start is found.
 #  - wrong_plan: the walls drawn over 603 and 618 are handled (the "618" sign read is "no such room

@@ -97,6 +97,17 @@ TEST(Scenario, FaultsAreReadAndCheckedByField) {
   EXPECT_NE(error("  - {kind: blackout, at_s: 1}\n").find("faults[0].duration_s: missing"), std::string::npos);
   EXPECT_NE(error("  - {kind: kidnap, at_s: 1}\n").find("faults[0].to: missing"), std::string::npos);
   EXPECT_NE(error("  - {kind: kidnap, at_s: 1, to: {x: 1}}\n").find("faults[0].to: give both x and y"), std::string::npos);
+  // A kidnap by distance walked (where on the route, whatever the walk's timing).
+  const Scenario d = LoadScenario(Write("d.yaml", std::string(kSmall) +
+                                                      "faults:\n  - {kind: kidnap, after_m: 16, to: {x: 1, y: 2}}\n"));
+  ASSERT_EQ(d.faults.size(), 1u);
+  ASSERT_TRUE(d.faults[0].after_m);
+  EXPECT_DOUBLE_EQ(*d.faults[0].after_m, 16.0);
+  EXPECT_NE(error("  - {kind: kidnap, at_s: 1, after_m: 3, to: {x: 1, y: 2}}\n").find("faults[0]: give either at_s or after_m"),
+            std::string::npos);
+  EXPECT_NE(error("  - {kind: blackout, after_m: 3, duration_s: 1}\n").find("faults[0].after_m: only for kind: kidnap"),
+            std::string::npos);
+  EXPECT_NE(error("  - {kind: kidnap, after_m: -1, to: {x: 1, y: 2}}\n").find("faults[0].after_m"), std::string::npos);
   EXPECT_NE(error("  - {kind: blackout, at_s: 4, duration_s: 1}\n  - {kind: blackout, at_s: 2, duration_s: 1}\n")
                 .find("faults[1].at_s: faults must be listed by time"),
             std::string::npos);
