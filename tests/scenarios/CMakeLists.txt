@@ -28,7 +28,9 @@ file(GLOB scenario_files CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/scenarios/*.ya
 #    held before a blank wall gives no view that could make the stack sure again: after 40 s it says it
 #    cannot continue. A held walker must be helped to look around (a turn on the spot tried here lost
 #    the odometry's heading by 70 degrees beside the wall) and the matcher should weigh free space
-#    (doorways would then fix positions along corridors): issue #13.
+#    (doorways would then fix positions along corridors): issue #13. Since the label start, it ends
+#    as kidnap does (same floor and start): held again at 6.1 s, just after the start was found, the
+#    walker stands through the blackout (the pose is back when the cameras are) and it gives up.
 #  - symmetric_corridor: started mid-corridor (the stack told only the nearest label, 616, with no
 #    heading) on a floor that is its own half turn, the walker turns round and reads "606" at 2 m
 #    again and again (37 times), but each reading agrees with none of the stack's 4 hypotheses, so
