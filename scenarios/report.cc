@@ -152,8 +152,8 @@ void WriteReportHtml(const std::filesystem::path& path, const ReportInput& in, c
     << ". Localisation: <b>" << Escape(m.localization_mode) << "</b> ("
     << (m.localization_mode == "oracle" ? "the stack read the walker's true pose"
         : m.localization_mode == "full"
-            ? "visual odometry from the true start pose, corrected by plan matches and door signs; the magenta path is what "
-              "the stack believed"
+            ? "visual odometry from the walker's start label (within metres, heading unknown), corrected by plan matches "
+              "and door signs; the magenta path is what the stack believed"
         : m.localization_mode == "vo+plan"
             ? "visual odometry from the true start pose, corrected by plan matches; the magenta path is what the stack believed"
             : "visual odometry from the true start pose; the magenta path is what the stack believed")
@@ -183,6 +183,11 @@ void WriteReportHtml(const std::filesystem::path& path, const ReportInput& in, c
     row("walker held, pose not sure (s)", f(m.uncertain_s, "%.1f"));
     row("confident wrong guidance (s)", f(m.confident_wrong_guidance_s, "%.1f"));
     for (const Recovery& r : m.recoveries) {
+      if (r.kind == "start") {
+        row("start found from the label",
+            r.recovered ? "after " + f(r.seconds, "%.1f") + " s and " + f(r.metres, "%.1f") + " m walked" : "never");
+        continue;
+      }
       row(r.kind + " at " + f(r.at_s, "%.1f") + " s",
           r.recovered ? "recovered " + f(r.seconds, "%.1f") + " s and " + f(r.metres, "%.1f") + " m after it" : "not recovered");
     }
