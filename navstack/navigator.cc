@@ -49,16 +49,22 @@ namespace {
 
 // The schema with every node labelled `label` except the one nearest `near_px` renamed "<label>#n", so
 // that routing by label starts where the walker is.
+// The landmark nodes labelled `label` (into `same`) and the id of the one nearest `near_px` (-1: none).
+int NearestLandmark(const Schema& s, const std::string& label, const Eigen::Vector2d& near_px, std::vector<int>* same) {
+  for (const SchemaNode& n : s.nodes()) {
+    if (n.kind == NodeKind::kLandmark && EditDistance(n.label, label) == 0) same->push_back(n.id);
+  }
+  int keep = -1;
+  for (int id : *same) {
+    if (keep < 0 || (s.nodes()[id].px - near_px).norm() < (s.nodes()[keep].px - near_px).norm()) keep = id;
+  }
+  return keep;
+}
+
 Schema KeepNearestLabel(const Schema& s, const std::string& label, const Eigen::Vector2d& near_px) {
   std::vector<int> same;
-  for (const SchemaNode& n : s.nodes()) {
-    if (n.kind == NodeKind::kLandmark && EditDistance(n.label, label) == 0) same.push_back(n.id);
-  }
+  const int keep = NearestLandmark(s, label, near_px, &same);
   if (same.size() < 2) return s;
-  int keep = same.front();
-  for (int id : same) {
-    if ((s.nodes()[id].px - near_px).norm() < (s.nodes()[keep].px - near_px).norm()) keep = id;
-  }
   Schema::Parts parts{s.image_width(), s.image_height(), s.scale_m_per_px().value_or(0.0), s.rooms(), s.landmarks(),
                       s.nodes(), s.edges()};
   int k = 2;
@@ -69,6 +75,15 @@ Schema KeepNearestLabel(const Schema& s, const std::string& label, const Eigen::
 }
 
 }  // namespace
+
+std::optional<Eigen::Vector2d> StartPlacePx(const Schema& schema, const std::string& label,
+                                            const Eigen::Vector2d& near_px) {
+  if (const SchemaRoom* room = schema.FindRoom(label); room && room->door_px) return *room->door_px;
+  std::vector<int> same;
+  if (const int id = NearestLandmark(schema, label, near_px, &same); id >= 0) return schema.nodes()[id].px;
+  if (const int id = schema.FindNode(label); id >= 0) return schema.nodes()[id].px;
+  return std::nullopt;
+}
 
 const Route& Navigator::Start(const std::string& from, const std::string& to, std::chrono::nanoseconds now,
                               std::optional<Eigen::Vector2d> near_m) {

@@ -37,6 +37,12 @@ struct PlanRegistration {
   static PlanRegistration PlanMetres(double m_per_px, int image_rows);
 };
 
+// Where a start label puts the walker, plan pixels: the door of a room ("leaving room 610"), else
+// the labelled node; of same-named landmarks (two EXITs) the one nearest `near_px`, the one
+// Navigator::Start routes from. nullopt when the schema has no such label.
+std::optional<Eigen::Vector2d> StartPlacePx(const Schema& schema, const std::string& label,
+                                            const Eigen::Vector2d& near_px);
+
 struct NavigatorOptions {
   ObstaclePerceptionOptions perception;
   GuidanceOptions guidance;

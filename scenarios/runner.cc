@@ -725,9 +725,9 @@ Eigen::Isometry3d Lift(const Eigen::Isometry2d& T) {
 // The harness's map from the stack's plan metres to the world the simulator built from the plan
 // (PlanTruth::PixelToWorld, or the same rule at the scenario's scale for a plan without truth).
 Eigen::Isometry2d WorldFromStack(const Prepared& p, const navstack::PlanRegistration& stack) {
+  const navstack::PlanRegistration built = navstack::PlanRegistration::PlanMetres(p.scale_m_per_px, p.image_height);
   auto world = [&](const Eigen::Vector2d& px) -> Eigen::Vector2d {
-    if (p.truth) return p.truth->PixelToWorld(px);
-    return {px.x() * p.scale_m_per_px, (p.image_height - 1 - px.y()) * p.scale_m_per_px};
+    return p.truth ? p.truth->PixelToWorld(px) : built.ToWorld(px);
   };
   const Eigen::Vector2d a(0, 0), b(100, 0), c(0, 100);
   Eigen::Matrix2d S, W;
@@ -742,21 +742,6 @@ Eigen::Isometry2d WorldFromStack(const Prepared& p, const navstack::PlanRegistra
   return T;
 }
 
-// Where a start label puts the walker, in the stack's metres: the door of a room ("leaving room
-// 610"), else the labelled node (of same-named landmarks, the one nearest `near_m`, as
-// Navigator::Start picks it). nullopt when the schema has no such label.
-std::optional<Eigen::Vector2d> LabelPlaceM(const navstack::Schema& schema, const navstack::PlanRegistration& reg,
-                                           const std::string& label, const Eigen::Vector2d& near_m) {
-  if (const navstack::SchemaRoom* room = schema.FindRoom(label); room && room->door_px) return reg.ToWorld(*room->door_px);
-  std::optional<Eigen::Vector2d> best;
-  for (const navstack::SchemaNode& n : schema.nodes()) {
-    if (n.label != label) continue;
-    const Eigen::Vector2d at = reg.ToWorld(n.px);
-    if (!best || (at - near_m).norm() < (*best - near_m).norm()) best = at;
-  }
-  return best;
-}
-
 // The simulator's pose sensor in the stack's plan metres (mode oracle).
 class StackFramePoseSensor : public navstack::PoseSensor {
  public:
@@ -765,7 +750,7 @@ class StackFramePoseSensor : public navstack::PoseSensor {
   navstack::PoseReading Read() const override {
     navstack::PoseReading r = inner_.Read();
     r.position_m = T_ * r.position_m;
-    r.heading_rad = navstack::WrapAngle(r.heading_rad + std::atan2(T_.linear()(1, 0), T_.linear()(0, 0)));
+    r.heading_rad = navstack::WrapAngle(r.heading_rad + Eigen::Rotation2Dd(T_.linear()).angle());
     r.T_world_waist_camera = Lift(T_) * r.T_world_waist_camera;
     return r;
   }
@@ -797,7 +782,7 @@ Metrics RunPrepared(const Scenario& sc, const RunOptions& ro, const Prepared& p,
       navstack::PlanRegistration::PlanMetres(p.scale_m_per_px, p.plan_image.rows);
   const Eigen::Isometry2d T_world_stack = WorldFromStack(p, registration);
   const Eigen::Isometry2d T_stack_world = T_world_stack.inverse();
-  const double world_from_stack_rad = std::atan2(T_world_stack.linear()(1, 0), T_world_stack.linear()(0, 0));
+  const double world_from_stack_rad = Eigen::Rotation2Dd(T_world_stack.linear()).angle();
   m.registration = "the stack's own: " + registration.description + " (the scenario's truth maps it to the world "
                    "only to score it)";
 
@@ -889,10 +874,12 @@ Metrics RunPrepared(const Scenario& sc, const RunOptions& ro, const Prepared& p,
     navstack::PlanLocalizerOptions plan_options;
     Eigen::Isometry3d T_stack_camera_start = Lift(T_stack_world) * start.T_world_waist_camera;
     if (sc.localization == "full") {
-      const std::optional<Eigen::Vector2d> place = LabelPlaceM(schema, registration, from, start_stack_m);
-      if (place) {
+      const std::optional<Eigen::Vector2d> place_px =
+          navstack::StartPlacePx(schema, from, registration.T_world_plan.inverse() * start_stack_m);
+      if (place_px) {
+        const Eigen::Vector2d place = registration.ToWorld(*place_px);
         Eigen::Isometry3d T_stack_body = Eigen::Isometry3d::Identity();
-        T_stack_body.translation() << place->x(), place->y(), 0.0;
+        T_stack_body.translation() << place.x(), place.y(), 0.0;
         T_stack_camera_start = T_stack_body * T_body_camera;
         plan_options.start_sd_m = kLabelStartSdM;
         plan_options.start_sd_rad = M_PI;
@@ -900,7 +887,7 @@ Metrics RunPrepared(const Scenario& sc, const RunOptions& ro, const Prepared& p,
         std::snprintf(b, sizeof(b),
                       "\"%s\" at (%.2f, %.2f) plan metres, sd %.1f m, heading unknown (the true start is %.2f m "
                       "from it)",
-                      from.c_str(), place->x(), place->y(), kLabelStartSdM, (*place - start_stack_m).norm());
+                      from.c_str(), place.x(), place.y(), kLabelStartSdM, (place - start_stack_m).norm());
         log(0, "start_prior", b);
         // Finding the walker from the label is scored as a recovery (from the start) of its own.
         Recovery r;
