@@ -45,6 +45,8 @@ void UserProfile::Validate() const {
           "in (0, turn_in_place_deg]");
   Require(standing_turn_deg >= turn_done_deg && standing_turn_deg <= 180, "standing_turn_deg",
           standing_turn_deg, "in [turn_done_deg, 180]");
+  Require(turn_on_spot_deg_s > 0 && turn_on_spot_deg_s <= 720, "turn_on_spot_deg_s", turn_on_spot_deg_s,
+          "in (0, 720]");
   Require(caution_speed_factor > 0 && caution_speed_factor <= 1, "caution_speed_factor",
           caution_speed_factor, "in (0, 1]");
   Require(cane_length_m > 0 && cane_length_m <= 3, "cane_length_m", cane_length_m, "in (0, 3]");

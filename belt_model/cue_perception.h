@@ -57,6 +57,9 @@ struct UserProfile {
   // A person standing still (before the first cue, after a stop) turns on the spot toward any cue
   // felt further off than this before stepping off, instead of walking off on a curve.
   double standing_turn_deg = 20.0;  // [turn_done_deg, 180]
+  // The fastest the person turns on the spot (deg/s): asked to turn around, or before a sharp
+  // turn, people take about two seconds for a half turn. (0, 720]
+  double turn_on_spot_deg_s = 90.0;
   // A direction cue that pulses `caution_pulse` (the policy's caution cue, cue_policy.h) makes the
   // person walk at caution_speed_factor x their speed until a direction cue with another pulse, a
   // stop or a turn-around; "on course" (kOff) keeps the pace. 1 = the person ignores caution.

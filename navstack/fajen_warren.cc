@@ -102,6 +102,8 @@ void FajenWarrenOptions::Validate() const {
   Require(Finite(goal_tolerance_m) && goal_tolerance_m > 0, p, "goal_tolerance_m",
           goal_tolerance_m, "> 0");
   Require(Finite(step_s) && step_s > 0 && step_s <= 0.01, p, "step_s", step_s, "in (0, 0.01]");
+  Require(Finite(max_turn_on_spot_rad_s) && max_turn_on_spot_rad_s >= 0, p, "max_turn_on_spot_rad_s",
+          max_turn_on_spot_rad_s, ">= 0");
 }
 
 FajenWarrenModel::FajenWarrenModel(const FajenWarrenOptions& options) : options_(options) {
@@ -180,6 +182,10 @@ bool FajenWarrenModel::Step(WalkerState& state, const Eigen::Vector2d& goal_m,
   const Eigen::Vector2d to_goal = goal_m - state.position_m;
   const double d_g = to_goal.norm();
   state.heading_rate_rad_s += dt * Acceleration(state, to_goal, d_g, obstacles);
+  if (stop && options_.max_turn_on_spot_rad_s > 0) {
+    state.heading_rate_rad_s = std::clamp(state.heading_rate_rad_s, -options_.max_turn_on_spot_rad_s,
+                                          options_.max_turn_on_spot_rad_s);
+  }
   state.heading_rad = WrapHeading(state.heading_rad + dt * state.heading_rate_rad_s);
   state.speed_mps = stop ? 0.0 : std::clamp(speed_scale, 0.0, 1.0) * SpeedAt(d_g);
   state.position_m += dt * state.speed_mps *

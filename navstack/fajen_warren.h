@@ -38,6 +38,10 @@ struct FajenWarrenOptions {
   double min_speed_mps = 0.3;      // (0, speed_mps]
   double slow_down_m = 1.0;        // >= 0
   double goal_tolerance_m = 0.25;  // > 0
+  // Not in the published model: the fastest turn on the spot (a stop with the heading still
+  // changing), rad/s; 0 = no limit. The simulated walker sets it from its profile (a person turns
+  // on the spot at about a half turn in two seconds, not the model's 200 deg/s toward a goal behind).
+  double max_turn_on_spot_rad_s = 0.0;  // >= 0
   // Fixed integration step (semi-implicit Euler on heading rate, then heading, then position).
   double step_s = 0.01;  // (0, 0.01]: 100 Hz or finer
   // Throws wf::InputError naming the field, e.g. `fajen_warren.k_g = -1: must be > 0`.

@@ -850,6 +850,7 @@ Metrics RunPrepared(const Scenario& sc, const RunOptions& ro, const Prepared& p,
   profile.miss_probability = sc.miss_probability;
   profile.walking_speed_mps = sc.speed_mps;
   profile.cane = sc.cane;
+  profile.turn_on_spot_deg_s = sc.turn_rate_deg_s;
   profile.starts_walking = true;  // a silent belt means "on course": the person sets off ahead
   profile.Validate();
   sim::Avatar avatar(*model, *data, aopts, geometry, profile, sc.seed, {p.start_m, p.start_heading_rad});

@@ -13,7 +13,8 @@
 // obstacles:    items: [{shape: box|cylinder|mesh, x, y | route_fraction, offset_m, yaw_deg,
 //               size_m: [x,y,z] | radius_m, height_m | mesh: FILE (any format assimp reads), mesh_scale}],
 //               random: {count, seed, radius_m}
-// walker:       speed_mps, perception_sigma_deg, latency_s, latency_jitter_s, miss_probability, cane
+// walker:       speed_mps, perception_sigma_deg, latency_s, latency_jitter_s, miss_probability, cane,
+//               turn_rate_deg_s (on the spot)
 // belt:         policy: nearest|funnelled, deadband_deg, min_on_time_s, update_rate_hz, hysteresis_deg,
 //               smoothing_s, proportional_intensity
 // sensors:      width, height, rate_hz, model: ideal | kinect_v1, near_mode (kinect_v1 only),
@@ -98,6 +99,7 @@ struct Scenario {
   double latency_jitter_s = 0.05;
   double miss_probability = 0.1;
   bool cane = false;
+  double turn_rate_deg_s = 90.0;  // the fastest turn on the spot
   // Belt.
   std::string belt_policy = "nearest";
   double deadband_deg = 10.0, min_on_time_s = 0.3, update_rate_hz = 5.0, hysteresis_deg = 5.0,

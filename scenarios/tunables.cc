@@ -92,6 +92,8 @@ std::vector<Tunable> MakeTunables() {
                    &S::latency_jitter_s));
   t.push_back(Real("walker.miss_probability", "", 0, 1, false, "chance that a new cue goes unnoticed",
                    &S::miss_probability));
+  t.push_back(Real("walker.turn_rate_deg_s", "deg/s", 10, 720, false,
+                   "fastest turn on the spot (asked to turn around, before a sharp turn)", &S::turn_rate_deg_s));
   t.push_back(Flag("walker.cane", "the walker sweeps a long cane (feels obstacles within its reach)", &S::cane));
   // Belt (belt_model::CuePolicyOptions); the deadband stays well below the policy's 110-degree turn-around.
   t.push_back(Choice("belt.policy", {"nearest", "funnelled"},

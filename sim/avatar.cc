@@ -165,6 +165,7 @@ Avatar::Avatar(const mjModel& model, mjData& data, const AvatarOptions& options,
         locomotion.step_s = model.opt.timestep;
         locomotion.speed_mps = profile.walking_speed_mps;
         locomotion.min_speed_mps = std::min(locomotion.min_speed_mps, locomotion.speed_mps);
+        locomotion.max_turn_on_spot_rad_s = profile.turn_on_spot_deg_s * std::numbers::pi / 180.0;
         return locomotion;
       }()) {
   const std::string& n = options_.name;

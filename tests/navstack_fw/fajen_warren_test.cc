@@ -175,6 +175,31 @@ TEST(FajenWarren, SlowsDownNearTheGoalAndStopsOnAStopCue) {
   EXPECT_EQ(s.position_m, Eigen::Vector2d::Zero());
 }
 
+// Turning on the spot toward a goal 2 m behind (the simulated walker steers to a point its look-ahead
+// away), the published model peaks near 200 deg/s; with
+// max_turn_on_spot_rad_s (the simulated walker's profile) a stopped walker turns no faster, and a
+// walking one is not limited.
+TEST(FajenWarren, ATurnOnTheSpotIsNoFasterThanItsLimit) {
+  const Eigen::Vector2d behind(-2, 0.01);
+  const WalkResult free = Walk(FajenWarrenModel(), 0.0, behind, {}, 3.0, /*stop=*/true);
+  EXPECT_GT(free.max_abs_rate_rad_s, 3.0);
+  FajenWarrenOptions o;
+  o.max_turn_on_spot_rad_s = kPi / 2;
+  const FajenWarrenModel limited(o);
+  const WalkResult slow = Walk(limited, 0.0, behind, {}, 3.0, /*stop=*/true);
+  EXPECT_LE(slow.max_abs_rate_rad_s, kPi / 2 + 1e-12);
+  EXPECT_GT(slow.max_abs_rate_rad_s, kPi / 2 - 1e-6);
+  // A half turn at 90 deg/s takes at least 2 s: 1.5 s in, the walker has turned at most 135 deg
+  // (and, after the model's short spin-up, not much less).
+  WalkerState s;
+  for (int i = 0; i < 150; ++i) limited.Step(s, behind, {}, /*stop=*/true);
+  EXPECT_LE(std::abs(s.heading_rad), 1.5 * kPi / 2 + 1e-9);
+  EXPECT_GT(std::abs(s.heading_rad), 1.5 * kPi / 2 - 0.3);
+  EXPECT_GT(Walk(limited, 0.0, behind, {}, 3.0, /*stop=*/false).max_abs_rate_rad_s, kPi / 2 + 0.1);
+  o.max_turn_on_spot_rad_s = -1;
+  EXPECT_THROW(o.Validate(), wf::InputError);
+}
+
 TEST(FajenWarren, IntegratorConvergesWithTheStep) {
   FajenWarrenOptions fine;
   fine.step_s = 0.001;
