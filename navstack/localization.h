@@ -37,6 +37,10 @@ class Localizer {
   virtual PoseEstimate Update(const sensors::RgbdFrame& frame) = 0;
   // "oracle", later "vo", "plan_match".
   virtual std::string mode() const = 0;
+  // Guidance holds the walker (the stop pattern, or a turn on the spot it asked for) from now on, or
+  // no longer: a localizer whose uncertainty grows with time while it is lost may take it that the
+  // walker stands. The default ignores it.
+  virtual void SetWalkerHeld(bool /*held*/) {}
 };
 
 // Reads the pose sensor and returns it as the estimate (zero error by construction). `sensor` must
@@ -62,6 +66,7 @@ class MountedCameraLocalizer : public Localizer {
   MountedCameraLocalizer(std::unique_ptr<Localizer> inner, const Eigen::Isometry3d& T_body_camera);
   PoseEstimate Update(const sensors::RgbdFrame& frame) override;
   std::string mode() const override { return inner_->mode(); }
+  void SetWalkerHeld(bool held) override { inner_->SetWalkerHeld(held); }
   Localizer& inner() { return *inner_; }
 
  private:

@@ -178,6 +178,7 @@ std::optional<NavigatorStep> Navigator::Step() {
   }
   s.perception_ms = lap();
   s.guidance = guidance_->Update(s.estimate, s.obstacles, s.time);
+  localizer_.SetWalkerHeld(s.guidance.uncertain);
   for (const GuidanceEvent& e : s.guidance.events) Emit(e, s.time);
   // Re-cue: a side cue held for recue_s while the walker still heads well off it is interrupted by one
   // "on course" frame, so that the person feels it afresh (a person who misjudged a steady motor gets

@@ -74,6 +74,8 @@ void PlanLocalizerOptions::Validate() const {
   Check(odometry_drift_rad_per_rad >= 0, "odometry_drift_rad_per_rad", odometry_drift_rad_per_rad, "must be >= 0");
   Check(odometry_drift_rad_per_m >= 0, "odometry_drift_rad_per_m", odometry_drift_rad_per_m, "must be >= 0");
   Check(lost_growth_mps >= 0, "lost_growth_mps", lost_growth_mps, "must be >= 0");
+  Check(held_lost_growth_mps >= 0 && held_lost_growth_mps <= lost_growth_mps, "held_lost_growth_mps",
+        held_lost_growth_mps, "must be in [0, lost_growth_mps]");
   Check(lost_growth_rad_s >= 0, "lost_growth_rad_s", lost_growth_rad_s, "must be >= 0");
   Check(confidence_scale_m > 0, "confidence_scale_m", confidence_scale_m, "must be positive");
   Check(global_below_confidence >= 0 && global_below_confidence <= 1, "global_below_confidence",
@@ -138,6 +140,7 @@ PlanLocalizer::PlanLocalizer(std::unique_ptr<Localizer> vo, const Eigen::Isometr
       options_((options.Validate(), options)),
       matcher_(PlanGrid(wall_mask, m_per_px, options.grid), options.matcher),
       log_(std::move(log)),
+      max_sd_m_(std::hypot(wall_mask.cols, wall_mask.rows) * m_per_px),
       P_(options_.start_sd_m * options_.start_sd_m * Eigen::Matrix2d::Identity()),
       var_rad_(options_.start_sd_rad * options_.start_sd_rad) {
   WF_DEMAND(vo_ != nullptr);
@@ -217,9 +220,12 @@ PoseEstimate PlanLocalizer::Update(const sensors::RgbdFrame& frame) {
     double grow = options_.odometry_drift_per_m * dist;
     hypotheses_odometry_m_ += dist;
     if (hypotheses_odometry_m_ > options_.hypothesis_max_m) hypotheses_.clear();
-    if (!e.valid) grow += options_.lost_growth_mps * std::max(0.0, t_s - last_t_s_);
+    if (!e.valid) {
+      grow += (held_ ? options_.held_lost_growth_mps : options_.lost_growth_mps) * std::max(0.0, t_s - last_t_s_);
+    }
     const double sd = std::sqrt(std::max(0.0, 0.5 * P_.trace()));
     P_ += ((sd + grow) * (sd + grow) - sd * sd) * Eigen::Matrix2d::Identity();
+    if (MaxSd(P_) > max_sd_m_) P_ *= (max_sd_m_ / MaxSd(P_)) * (max_sd_m_ / MaxSd(P_));
     double sr = std::sqrt(var_rad_) + options_.odometry_drift_rad_per_rad * turn + options_.odometry_drift_rad_per_m * dist;
     // While lost, the walker may go on turning as fast as they last did, and a little more.
     if (!e.valid) {

@@ -38,7 +38,8 @@
 //    max_turn_rate_rad_s (a jump or restart) empties the history, since a scan would smear across it.
 //  - Uncertainty: a position variance (m^2) and a heading variance (rad^2) that grow with the
 //    distance and turn the odometry reports (odometry_drift_per_m, odometry_drift_rad_per_rad) and,
-//    while the odometry is lost, with lost_growth_mps per second and the heading with
+//    while the odometry is lost, with lost_growth_mps per second (held_lost_growth_mps while guidance
+//    holds the walker; never past the plan's diagonal) and the heading with
 //    lost_growth_rad_s plus the last turn rate the odometry saw (the pose is held then, the walker
 //    is not); an accepted match sets them to the gain's posterior. confidence() =
 //    exp(-position_sd / confidence_scale_m) in (0, 1].
@@ -129,6 +130,9 @@ struct PlanLocalizerOptions {
   double odometry_drift_rad_per_rad = 0.1;   // heading sd per radian turned, >= 0
   double odometry_drift_rad_per_m = 0.01;    // heading sd per metre walked, >= 0
   double lost_growth_mps = 1.0;     // position sd per second while the odometry is lost, >= 0
+  // ... instead, while guidance holds the walker (SetWalkerHeld): a person asked to wait, or to turn
+  // on the spot, shuffles at most a little. [0, lost_growth_mps]
+  double held_lost_growth_mps = 0.1;
   // Heading sd per second while the odometry is lost, on top of the turn rate it last reported (the
   // walker may go on turning, and the odometry sees none of it: a few frames lost while turning on
   // the spot leave the heading unsure), >= 0.
@@ -212,6 +216,7 @@ class PlanLocalizer : public Localizer {
                 std::function<void(double, const std::string&, const std::string&)> log = {});
   PoseEstimate Update(const sensors::RgbdFrame& frame) override;
   std::string mode() const override { return landmarks_.empty() ? "vo+plan" : "full"; }
+  void SetWalkerHeld(bool held) override { held_ = held; }
 
   // Door signs as landmarks (mode "full"): world places from the parsed schema
   // (SignLandmarksFromSchema). Throws wf::InputError for bad options.
@@ -264,6 +269,8 @@ class PlanLocalizer : public Localizer {
   bool started_ = false;
   Eigen::Isometry2d last_vo_body_ = Eigen::Isometry2d::Identity();
   double turn_rate_rad_s_ = 0;  // the odometry's last turn rate (while it tracked)
+  bool held_ = false;  // guidance holds the walker
+  double max_sd_m_;    // the plan's diagonal: the position sd never grows past it
   Eigen::Matrix2d P_;  // position covariance, world (the start's: options.start_sd_m)
   double var_rad_;     // heading variance
   double last_keyframe_s_ = -1e18, last_match_s_ = -1e18, last_global_s_ = -1e18, last_t_s_ = 0;

@@ -11,6 +11,7 @@
 #include <numbers>
 #include <tuple>
 
+#include <Eigen/Eigenvalues>
 #include <opencv2/imgproc.hpp>
 
 #include "common/error.h"
@@ -282,6 +283,36 @@ TEST(PlanLocalizer, AfterThreeSecondsLostItFindsTheWalkerAgain) {
   EXPECT_GT(err_lost_end, 1.0);  // the held pose was really off
   EXPECT_LT(min_conf, 0.2);      // the loss showed in the confidence ...
   EXPECT_GT(loc.confidence(), 0.8);  // ... and it came back
+}
+
+// While the odometry is lost the position sd grows with time: at lost_growth_mps while the walker
+// may be walking, at held_lost_growth_mps while guidance holds them (SetWalkerHeld), and never past
+// the plan's diagonal (a walker is somewhere on the plan).
+TEST(PlanLocalizer, LostThePositionDoubtGrowsSlowlyWhileTheWalkerIsHeldAndStopsAtThePlansSize) {
+  const Building b = MakeBuilding();
+  const PlanLocalizerOptions o;
+  const double diagonal_m = std::hypot(b.plan.map.cols, b.plan.map.rows) * b.plan.s;
+  auto sd_after = [&](double lost_s, bool held) {
+    auto vo = std::make_unique<ScriptedVo>(CameraOf(Iso(5, 5, 0)));
+    ScriptedVo* script = vo.get();
+    PlanLocalizer loc(std::move(vo), Mount(), b.plan.map, b.plan.s, b.plan.T_world_plan_px());
+    loc.SetWalkerHeld(held);
+    sensors::RgbdFrame blank = RenderDepth(b.plan, Iso(5, 5, 0), 0);
+    blank.depth_m.setTo(0);  // nothing to match: only the growth acts
+    script->Next(CameraOf(Iso(5, 5, 0)), true);
+    loc.Update(blank);
+    script->Next(CameraOf(Iso(5, 5, 0)), false);
+    for (double t = 0.1; t <= lost_s + 1e-9; t += 0.1) {
+      blank.timestamp = std::chrono::nanoseconds(static_cast<int64_t>(std::llround(t * 1e9)));
+      loc.Update(blank);
+    }
+    const Eigen::Matrix2d P = loc.covariance().topLeftCorner<2, 2>();
+    return std::sqrt(Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(P).eigenvalues().maxCoeff());
+  };
+  EXPECT_NEAR(sd_after(10, true), o.start_sd_m + 10 * o.held_lost_growth_mps, 0.02);
+  EXPECT_NEAR(sd_after(10, false), o.start_sd_m + 10 * o.lost_growth_mps, 0.05);
+  ASSERT_LT(diagonal_m, 300 * o.lost_growth_mps);
+  EXPECT_NEAR(sd_after(300, false), diagonal_m, 1e-6);
 }
 
 // A start from a spoken label: the odometry starts 2.2 m from the walker, facing the wrong way
