@@ -83,6 +83,7 @@ void GuidanceOptions::Validate() const {
   if (!(along_sd_factor >= 0 && along_sd_factor <= 20)) fail("along_sd_factor", along_sd_factor, "in [0, 20]");
   if (!(look_around_after_s >= 0 && look_around_after_s <= 60)) fail("look_around_after_s", look_around_after_s, "in [0, 60]");
   if (!(look_arounds >= 0 && look_arounds <= 4)) fail("look_arounds", look_arounds, "in [0, 4]");
+  if (!(look_around_max_s >= 1 && look_around_max_s <= 60)) fail("look_around_max_s", look_around_max_s, "in [1, 60]");
   if (!(resume_cue_deg > 0 && resume_cue_deg <= 90)) fail("resume_cue_deg", resume_cue_deg, "in (0, 90]");
   if (!(resume_moved_m > 0 && resume_moved_m <= 3)) fail("resume_moved_m", resume_moved_m, "in (0, 3]");
   if (!(uncertain_give_up_s >= uncertain_after_s && uncertain_give_up_s <= 600)) {
@@ -286,6 +287,7 @@ GuidanceStep Guidance::Update(const PoseEstimate& pose, const std::vector<Percei
       unsure_since_.reset();
       ever_sure_ = true;
       look_target_rad_.reset();
+      looks_done_ = 0;  // a later hold may look around again
       if (uncertain_) {
         uncertain_ = false;
         resuming_ = true;
@@ -311,17 +313,19 @@ GuidanceStep Guidance::Update(const PoseEstimate& pose, const std::vector<Percei
       step.goal_index = static_cast<int>(goal_);
       step.goal_m = goals_[goal_].position_m;
       best_since_ = now;
-      // At the start, a look around (see GuidanceOptions::look_around_after_s).
-      if (!ever_sure_ && !failed_) {
+      // A look around (see GuidanceOptions::look_around_after_s).
+      if (!failed_) {
         const double held_s = duration<double>(now - *unsure_since_).count();
         if (!look_target_rad_ && looks_done_ < options_.look_arounds &&
             held_s >= options_.look_around_after_s * (looks_done_ + 1)) {
           look_target_rad_ = WrapAngle(pose.heading_rad + M_PI - 1e-3);  // to the left
+          look_since_ = now;
           step.events.push_back(Announce(Outcome::kLookAround, ""));
         }
         if (look_target_rad_) {
           const double e = WrapAngle(*look_target_rad_ - pose.heading_rad);
-          if (std::abs(e) < options_.turn_done_deg * M_PI / 180.0) {
+          if (std::abs(e) < options_.turn_done_deg * M_PI / 180.0 ||
+              duration<double>(now - look_since_).count() >= options_.look_around_max_s) {
             look_target_rad_.reset();
             ++looks_done_;
           } else {  // the turn-around pattern until the turn is done

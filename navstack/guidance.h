@@ -64,7 +64,7 @@ enum class Outcome {
   kCannotContinue,
   kPositionUncertain,  // the localizer is not sure where the walker is: stop pattern until it is
   kPositionFound,      // ... and is again
-  kLookAround,         // at the start, not sure yet: the walker is asked to turn around on the spot
+  kLookAround,         // held and not sure: the walker is asked to turn around on the spot
 };
 const char* OutcomeName(Outcome outcome);  // "route_started", "instant_goal_reached", ...
 
@@ -140,12 +140,15 @@ struct GuidanceOptions {
   double max_cross_sd_m = 0.3;     // (0, 5]
   double along_sd_factor = 3.0;    // [0, 20]
   double uncertain_give_up_s = 40.0;  // [uncertain_after_s, 600]
-  // At the start the pose has never been sure (a spoken start label gives metres and no heading):
-  // the walker is held from the first frame, and after look_around_after_s of it asked to turn
-  // around on the spot (the turn-around pattern, then the stop pattern once the estimate has turned
-  // by 180 - turn_done_deg), so that the cameras see the other way; at most look_arounds times.
+  // A held walker (at the start the pose has never been sure: a spoken start label gives metres and
+  // no heading; on the way, a contact or a view of one wall leaves it unsure) is, after
+  // look_around_after_s of the hold, asked to turn around on the spot (the turn-around pattern,
+  // then the stop pattern once the estimate has turned by 180 - turn_done_deg, or after
+  // look_around_max_s: an odometry that lost the turn does not turn the estimate), so that the
+  // cameras see the other way; at most look_arounds times a hold.
   double look_around_after_s = 2.0;  // [0, 60]
-  int look_arounds = 1;              // [0, 4]
+  int look_arounds = 2;              // [0, 4]
+  double look_around_max_s = 6.0;    // [1, 60]
   // A walker the stop pattern halted stays halted under a silent belt: after a hold the cue is at
   // least this far to the side until the estimate has moved resume_moved_m.
   double resume_cue_deg = 20.0;      // (0, 90]
@@ -222,6 +225,7 @@ class Guidance {
   bool ever_sure_ = false;  // the pose has been sure once (the start is behind)
   std::optional<double> look_target_rad_;  // a look around under way: the heading it turns to
   int looks_done_ = 0;
+  std::chrono::nanoseconds look_since_{0};  // when the look around under way began
   bool resuming_ = false;  // the hold is over and the walker has not set off yet ...
   Eigen::Vector2d resume_from_m_ = Eigen::Vector2d::Zero();  // ... from here
   std::optional<std::chrono::nanoseconds> unsure_since_;

@@ -130,18 +130,58 @@ TEST(Guidance, AStartFromALabelHoldsLooksAroundAndSetsOffWithACue) {
   p.heading_rad = M_PI - 10 * kDeg;
   s = g.Update(p, {}, milliseconds(3000));
   EXPECT_TRUE(s.request.stop);
-  s = g.Update(p, {}, milliseconds(8000));
+  // Still not sure: look around again, after look_around_after_s more of the hold, round to 0.
+  ASSERT_EQ(o.look_arounds, 2);
+  s = g.Update(p, {}, milliseconds(static_cast<int>(2000 * o.look_around_after_s)));
+  ASSERT_TRUE(Has(s, Outcome::kLookAround));
+  EXPECT_FALSE(s.request.stop);
+  p.heading_rad = 5 * kDeg;
+  EXPECT_TRUE(g.Update(p, {}, milliseconds(5500)).request.stop);
+  s = g.Update(p, {}, milliseconds(9000));
   EXPECT_TRUE(s.request.stop) << "at most look_arounds times";
   EXPECT_FALSE(Has(s, Outcome::kLookAround));
   // Found, facing the goal (+x): the walker, halted, gets a cue at least resume_cue_deg to the
   // side (a silent belt would leave them standing) until they have moved off.
   p = At(1.0, 0.0, 0.0);
-  s = g.Update(p, {}, milliseconds(8100));
+  s = g.Update(p, {}, milliseconds(9100));
   EXPECT_TRUE(Has(s, Outcome::kPositionFound));
   EXPECT_FALSE(s.request.stop);
   EXPECT_GE(std::abs(s.request.heading_error_rad), o.resume_cue_deg * kDeg - 1e-9);
-  s = g.Update(At(1.5, 0.0, 0.0), {}, milliseconds(8600));
+  s = g.Update(At(1.5, 0.0, 0.0), {}, milliseconds(9600));
   EXPECT_LT(std::abs(s.request.heading_error_rad), 10 * kDeg) << "moving: the cue is the plain one again";
+}
+
+// On the way too: a walker held (a contact left the odometry lost, or its view is one wall) is
+// asked to look around after look_around_after_s of the hold. An estimate that does not turn (the
+// odometry lost the turn) ends the look after look_around_max_s; each new hold may look again.
+TEST(Guidance, AWalkerHeldOnTheWayLooksAroundAndALookTheEstimateMissesEnds) {
+  Guidance g(StraightRoute(), {});
+  const GuidanceOptions& o = g.options();
+  PoseEstimate p = At(1.0, 0.0, 0.0);
+  GuidanceStep s = g.Update(p, {}, milliseconds(0));
+  ASSERT_FALSE(s.uncertain);
+  p.valid = false;  // lost from 100 ms
+  const int held_ms = 100 + static_cast<int>(1000 * o.uncertain_after_s);
+  s = g.Update(p, {}, milliseconds(100));
+  s = g.Update(p, {}, milliseconds(held_ms));
+  ASSERT_TRUE(s.uncertain);
+  EXPECT_TRUE(s.request.stop);
+  s = g.Update(p, {}, milliseconds(100 + static_cast<int>(1000 * o.look_around_after_s)));
+  ASSERT_TRUE(Has(s, Outcome::kLookAround));
+  const int look_ms = 100 + static_cast<int>(1000 * o.look_around_after_s);
+  EXPECT_FALSE(g.Update(p, {}, milliseconds(look_ms + static_cast<int>(1000 * o.look_around_max_s) - 100)).request.stop)
+      << "still turning: the estimate has not turned";
+  EXPECT_TRUE(g.Update(p, {}, milliseconds(look_ms + static_cast<int>(1000 * o.look_around_max_s))).request.stop)
+      << "a look the estimate missed ends";
+  // Found: on the way again; a later hold looks around again.
+  p.valid = true;
+  s = g.Update(p, {}, milliseconds(12000));
+  EXPECT_TRUE(Has(s, Outcome::kPositionFound));
+  p.valid = false;
+  g.Update(p, {}, milliseconds(12100));
+  g.Update(p, {}, milliseconds(12100 + held_ms));
+  s = g.Update(p, {}, milliseconds(12100 + static_cast<int>(1000 * o.look_around_after_s)));
+  EXPECT_TRUE(Has(s, Outcome::kLookAround));
 }
 
 // A frame or two not sure on the way: no cue from them (the belt is left silent, not stopped), and
