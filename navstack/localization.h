@@ -59,7 +59,9 @@ class OracleLocalizer : public Localizer {
 // waist camera, not the body): T_world_body = T_world_camera * T_body_camera^-1, where T_body_camera
 // is the mount (body frame: x forward, y left, z up, origin on the floor under the body's centre;
 // camera frame OpenCV's). The estimate's position and heading are the body's on the floor plane;
-// T_world_camera, time and valid are the inner localizer's.
+// T_world_camera is the mount on that floor pose (the body stands upright on the floor: the inner
+// estimate's height, pitch and roll drift are dropped, so depth is placed from a level camera at
+// its mounted height); time and valid are the inner localizer's.
 class MountedCameraLocalizer : public Localizer {
  public:
   // `inner` must not be null.
@@ -71,6 +73,7 @@ class MountedCameraLocalizer : public Localizer {
 
  private:
   std::unique_ptr<Localizer> inner_;
+  Eigen::Isometry3d T_body_camera_;
   Eigen::Isometry3d T_camera_body_;
 };
 
