@@ -12,6 +12,7 @@
 #include "belt_model/belt_geometry.h"
 #include "common/check_option.h"
 #include "common/error.h"
+#include "common/text.h"
 #include "navstack/localization/vo_localizer.h"
 
 namespace navstack {
@@ -98,6 +99,8 @@ void PlanLocalizerOptions::Validate() const {
   Check(sign_lost_interval_s > 0, "sign_lost_interval_s", sign_lost_interval_s, "must be positive");
   Check(sign_max_heading_sd_rad > 0 && sign_max_heading_sd_rad <= kPi, "sign_max_heading_sd_rad",
         sign_max_heading_sd_rad, "must be in (0, pi]");
+  Check(sign_circle_headings >= 8 && sign_circle_headings <= 360, "sign_circle_headings", sign_circle_headings,
+        "must be in [8, 360]");
   Check(global_modes >= 2 && global_modes <= 16, "global_modes", global_modes, "must be in [2, 16]");
   Check(hypothesis_sd_m > 0, "hypothesis_sd_m", hypothesis_sd_m, "must be positive");
   Check(relocate_chi2 > 0, "relocate_chi2", relocate_chi2, "must be positive");
@@ -240,6 +243,7 @@ PoseEstimate PlanLocalizer::Update(const sensors::RgbdFrame& frame) {
 
   if (!e.valid) {
     history_.clear();  // the odometry's poses across a loss are not one frame
+    last_scan_.reset();
   } else {
     if (t_s - last_keyframe_s_ >= options_.keyframe_interval_s - 1e-9) {
       history_.push_back({WallPoints(frame, T_vo_camera, options_.pixel_stride)});
@@ -334,6 +338,11 @@ void PlanLocalizer::RunMatch(double t_s, const Eigen::Isometry2d& vo_body,
       return dz.dot(S.inverse() * dz) <= options_.gate_sd * options_.gate_sd &&
              dth * dth <= options_.gate_sd * options_.gate_sd * sth;
     };
+    if (m.found) {
+      last_scan_ = scan;
+      last_scan_vo_body_ = vo_body;
+      last_scan_score_ = m.score;
+    }
     r.score = m.score;
     r.runner_up_score = m.runner_up_score;
     r.pose_plan = m.pose;
@@ -503,6 +512,144 @@ std::optional<SignFix> PlanLocalizer::Relocate(const SignSighting& s, const Eige
   return std::nullopt;
 }
 
+bool PlanLocalizer::SamePlace(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const {
+  const double step = 2 * kPi / options_.sign_circle_headings;
+  return std::abs(Wrap(a(2) - b(2))) <= 2.5 * step &&
+         (a.head<2>() - b.head<2>()).norm() <= 2 * sign_options_.side_offset_m + options_.window.linear_m;
+}
+
+SignFix PlanLocalizer::FixOnSignCircle(const SignSighting& s, const Eigen::Vector3d& x, std::string* how) const {
+  const SignLandmarkOptions& so = sign_options_;
+  SignFix out;
+  out.text = s.text;
+  out.pose = x;
+  out.covariance = covariance();
+  if (std::abs(s.height_m - so.sign_height_m) > so.max_height_error_m) {
+    out.reason = "not at a door sign's height";
+    return out;
+  }
+  if (s.range_m > so.max_range_m) {
+    out.reason = "too far to range";
+    return out;
+  }
+  if (std::none_of(landmarks_.begin(), landmarks_.end(),
+                   [&](const SignLandmark& l) { return wf::SameTextIgnoringCase(l.text, s.text); })) {
+    out.reason = "no such room on the plan";
+    return out;
+  }
+  if (!last_scan_) {
+    out.reason = "no scan to check its placements against";
+    return out;
+  }
+  const Eigen::Matrix3d Ph = Eigen::Vector3d(options_.hypothesis_sd_m * options_.hypothesis_sd_m,
+                                             options_.hypothesis_sd_m * options_.hypothesis_sd_m,
+                                             options_.hypothesis_sd_rad * options_.hypothesis_sd_rad)
+                                 .asDiagonal();
+  const Eigen::Matrix2d S = P_ + (s.range_sd_m * s.range_sd_m + so.side_offset_m * so.side_offset_m) *
+                                     Eigen::Matrix2d::Identity();
+  const double step = 2 * kPi / options_.sign_circle_headings;
+  // The walls may shift a placement by what the sighting leaves open (its range, the plate's place).
+  const double reach = std::clamp(s.range_sd_m + so.offset_sd_m, options_.hypothesis_sd_m, options_.window.linear_m);
+  struct Placement {
+    Eigen::Vector3d pose;  // body (x, y, heading), world plane
+    size_t landmark;
+    int side;
+    double score;   // the walls'
+    double weight;  // ... times the position prior's likelihood ratio, exp(-chi2 / 2)
+  };
+  std::vector<Placement> agreed;
+  int tried = 0;
+  for (size_t li = 0; li < landmarks_.size(); ++li) {
+    const SignLandmark& l = landmarks_[li];
+    if (!wf::SameTextIgnoringCase(l.text, s.text)) continue;
+    // The wall's normal toward the hall (the door's entry side), when the schema gives it.
+    const Eigen::Vector2d hall(l.along.y(), -l.along.x());
+    for (int side : l.along.squaredNorm() > 0 ? std::vector<int>{1, -1} : std::vector<int>{0}) {
+      const Eigen::Vector2d place = l.door_m + side * so.side_offset_m * l.along;
+      // The body pose at heading th that sees the plate where the sighting does.
+      auto OnCircle = [&](double th) {
+        const Eigen::Vector2d cam = place - s.range_m * Eigen::Vector2d(std::cos(th + s.bearing_rad), std::sin(th + s.bearing_rad));
+        const Eigen::Vector2d body = cam - Eigen::Rotation2Dd(th) * so.head_offset_m;
+        return Eigen::Vector3d(body.x(), body.y(), th);
+      };
+      for (int k = 0; k < options_.sign_circle_headings; ++k) {
+        const double th = -kPi + k * step;
+        const Eigen::Vector2d body = OnCircle(th).head<2>();
+        const Eigen::Vector2d cam = body + Eigen::Rotation2Dd(th) * so.head_offset_m;
+        if (side != 0 && (cam - place).dot(hall) <= 0) continue;  // a plate faces the hall
+        const Eigen::Vector2d d = body - x.head<2>();
+        const double chi2 = d.dot(S.ldlt().solve(d));
+        if (chi2 > so.gate_chi2) continue;
+        ++tried;
+        // The walls the last scan saw, from its body pose, were the walker now there.
+        const Eigen::Isometry2d at_scan =
+            T_world_planm_.inverse() * Iso(body.x(), body.y(), th) * last_vo_body_.inverse() * last_scan_vo_body_;
+        const PlanMatch m = matcher_.Match(
+            *last_scan_, Pose2{at_scan.translation().x(), at_scan.translation().y(), AngleOf(at_scan)},
+            SearchWindow{reach, step / 2}, options_.min_score, 1);
+        if (!m.found || m.score < options_.global_max_ambiguity * last_scan_score_) continue;
+        // The walls' heading; the position from the sign at it (the walls along a corridor fit a
+        // band: their position says nothing along it).
+        const Eigen::Isometry2d now =
+            T_world_planm_ * Iso(m.pose.x_m, m.pose.y_m, m.pose.theta_rad) * last_scan_vo_body_.inverse() * last_vo_body_;
+        agreed.push_back({OnCircle(AngleOf(now)), li, side, m.score, m.score * std::exp(-0.5 * chi2)});
+      }
+    }
+  }
+  // Placements of one plate a step or two apart in heading are one place; the best of each.
+  auto near_heading = [&](const Placement& a, const Placement& b) {
+    return std::abs(Wrap(a.pose(2) - b.pose(2))) <= 2.5 * step;
+  };
+  std::sort(agreed.begin(), agreed.end(), [](const Placement& a, const Placement& b) { return a.weight > b.weight; });
+  std::vector<Placement> places;
+  for (const Placement& p : agreed) {
+    if (std::none_of(places.begin(), places.end(), [&](const Placement& q) {
+          return q.landmark == p.landmark && q.side == p.side && near_heading(p, q);
+        })) {
+      places.push_back(p);
+    }
+  }
+  char b[220];
+  if (places.empty()) {
+    out.reason = "no place about the sign fits the walls";
+    std::snprintf(b, sizeof(b), "; %d placements tried", tried);
+    *how += b;
+    return out;
+  }
+  // As likely as the best (max_ambiguity): the other side of the same door at the same heading
+  // leaves the side open; anything else makes the sighting ambiguous.
+  const Placement& best = places.front();
+  Eigen::Matrix3d P = Ph;
+  Eigen::Vector3d prior = best.pose;
+  int rivals = 0;
+  for (size_t i = 1; i < places.size(); ++i) {
+    if (places[i].weight <= options_.max_ambiguity * best.weight) break;  // sorted
+    ++rivals;
+    if (places[i].landmark != best.landmark || !near_heading(places[i], best)) {
+      out.reason = "places about the sign not told apart";
+      std::snprintf(b, sizeof(b), "; %zu places of %d placements tried, runner-up weight %.2f of the best",
+                    places.size(), tried, places[i].weight / best.weight);
+      *how += b;
+      return out;
+    }
+    // The door's centre between the two, the side's offset as spread along the wall.
+    const Eigen::Vector2d along = landmarks_[best.landmark].along;
+    prior.head<2>() = 0.5 * (best.pose.head<2>() + places[i].pose.head<2>());
+    P.topLeftCorner<2, 2>() += so.side_offset_m * so.side_offset_m * along * along.transpose();
+  }
+  SignFix f = FixFromSign(prior, P, s, landmarks_, so);
+  if (!f.accepted) {
+    out.reason = "the place about the sign does not fit it (" + f.reason + ")";
+    return out;
+  }
+  std::snprintf(b, sizeof(b),
+                "; about the sign, the walls and the prior fit one place%s (walls %.3f of the scan's best %.3f; "
+                "%zu places of %d placements tried)",
+                rivals > 0 ? ", either side of its door" : "", best.score, last_scan_score_, places.size(), tried);
+  *how += b;
+  return f;
+}
+
 std::vector<Eigen::Isometry2d> PlanLocalizer::hypotheses() const {
   std::vector<Eigen::Isometry2d> out;
   for (const Eigen::Isometry2d& C : hypotheses_) out.push_back(C * last_vo_body_);
@@ -519,8 +666,10 @@ std::vector<SignFix> PlanLocalizer::ObserveSigns(const std::vector<SignSighting>
     const Eigen::Vector3d x = vec(C_ * last_vo_body_);
     SignFix f;
     std::string how;
+    const bool heading_unsure = std::sqrt(var_rad_) > options_.sign_max_heading_sd_rad;
     if (!hypotheses_.empty()) {
-      // Fitted from each hypothesis; taken when exactly one agrees.
+      // Fitted from each hypothesis; taken when exactly one agrees and the walls about the sign
+      // agree with it (the modes are a sample: the walker may stand at none of them).
       const Eigen::Matrix3d Ph =
           Eigen::Vector3d(options_.hypothesis_sd_m * options_.hypothesis_sd_m,
                           options_.hypothesis_sd_m * options_.hypothesis_sd_m,
@@ -535,20 +684,32 @@ std::vector<SignFix> PlanLocalizer::ObserveSigns(const std::vector<SignSighting>
         }
       }
       char b[96];
-      if (agree == 1) {
+      std::snprintf(b, sizeof(b), agree == 1 ? "; hypothesis %d of %zu chosen" : "; %d of %zu hypotheses agree",
+                    agree == 1 ? chosen + 1 : agree, hypotheses_.size());
+      how = b;
+      const SignFix circle = last_scan_ ? FixOnSignCircle(s, x, &how) : SignFix{};
+      if (agree == 1 && (!last_scan_ || (circle.accepted && SamePlace(circle.pose, per[chosen].pose)))) {
         f = per[chosen];
-        std::snprintf(b, sizeof(b), "; hypothesis %d of %zu chosen", chosen + 1, hypotheses_.size());
         ++stats_.hypotheses_resolved;
+      } else if (circle.accepted) {
+        f = circle;
+        how += agree == 1 ? ", not the hypothesis" : "";
+        ++stats_.hypotheses_resolved;
+        ++stats_.sign_circle_fixes;
       } else {
         f = per.front();
         f.accepted = false;
-        f.reason = agree > 1 ? "the hypotheses are not told apart" : "no hypothesis agrees (" + f.reason + ")";
+        f.reason = agree > 1    ? "the hypotheses are not told apart"
+                   : agree == 1 ? "the walls do not confirm the hypothesis (" + circle.reason + ")"
+                                : "no hypothesis agrees (" + f.reason + ")";
         f.pose = x;
         f.covariance = covariance();
-        std::snprintf(b, sizeof(b), "; %d of %zu hypotheses agree", agree, hypotheses_.size());
       }
-      how = b;
-    } else if (std::sqrt(var_rad_) > options_.sign_max_heading_sd_rad) {
+    } else if (heading_unsure && last_scan_) {
+      // Every heading about the sign, checked against the walls (see Hypotheses above).
+      f = FixOnSignCircle(s, x, &how);
+      if (f.accepted) ++stats_.sign_circle_fixes;
+    } else if (heading_unsure) {
       f.text = s.text;
       f.pose = x;
       f.reason = "heading too uncertain";
@@ -571,7 +732,7 @@ std::vector<SignFix> PlanLocalizer::ObserveSigns(const std::vector<SignSighting>
       hypotheses_.clear();
     }
     if (log_) {
-      char b[360];
+      char b[640];
       const Eigen::Vector2d moved = f.pose.head<2>() - x.head<2>();
       std::snprintf(b, sizeof(b),
                     "\"%s\" at %.2f m, %.1f deg: %s%s%s, chi2 %.2f, side %s, moved %.2f m %.1f deg, sd %.2f m %.1f deg, "

@@ -72,6 +72,21 @@
 //    hypothesis_sd_rad); when exactly one agrees, it is taken (the fix's pose, gain 1); the
 //    hypotheses are dropped at any accepted match or fix, and after hypothesis_max_m of odometry
 //    (their poses are then no better known than the pose itself).
+//  - A sign about which every heading is tried: the modes are a sample (along a corridor they lie
+//    a metre or so apart, and the walker may stand between them or past the last), and with the
+//    heading unknown one sign alone places the walker anywhere on a circle about its plate. So
+//    while hypotheses are held, or the heading sd exceeds sign_max_heading_sd_rad, a sign read is
+//    placed at sign_circle_headings headings about each candidate place of its plate (both sides
+//    of its door), keeping the placements whose camera stands on the hall side of the door's wall
+//    (a plate faces the hall: toward the door's entry node), within gate_chi2 of the pose's
+//    position prior, and where the last scan the matcher ran on, matched within a small window
+//    (the sighting's range sd plus the plate's spread; a half heading step), scores at least
+//    global_max_ambiguity times the best that scan scored anywhere. Each placement is weighed by
+//    its walls' score times the prior's exp(-chi2 / 2); the best place is taken (the heading the
+//    walls give, the position the sign gives at it, then the sign's fix) unless another place is
+//    within max_ambiguity of its weight: the other side of the same door leaves the side open (the
+//    fix is made from the door's centre), anything else is ambiguous and nothing is taken. A
+//    hypothesis that alone agrees with a sign is taken only when this place is the same.
 //  - Kidnap: a sign that disagrees with the pose far beyond the gate (chi-square above
 //    relocate_chi2: it names a room metres from where the pose is) while the heading is known is
 //    fitted again from the pose with its position unknown (relocate_sd_m); two such sightings in
@@ -156,6 +171,7 @@ struct PlanLocalizerOptions {
   double sign_min_turn_rad = 0.17;      // >= 0
   double sign_lost_interval_s = 1.0;    // > 0
   double sign_max_heading_sd_rad = 0.5;  // (0, pi]: above it a sign alone fixes nothing
+  int sign_circle_headings = 72;         // [8, 360]: headings tried about a sign (see Hypotheses)
   int global_modes = 4;                  // [2, 16]: distinct poses a global match keeps (hypotheses)
   double relocate_chi2 = 50.0;           // > 0
   double relocate_sd_m = 20.0;           // > 0
@@ -198,6 +214,7 @@ struct PlanLocalizerStats {
   long matches = 0, accepted = 0, partial = 0, global_matches = 0, global_accepted = 0;
   long head_frames = 0, sign_sightings = 0, sign_fixes = 0, sign_disagreements = 0;
   long hypotheses_resolved = 0;  // ambiguous global matches a sign settled
+  long sign_circle_fixes = 0;    // signs placed with the heading unknown, checked by the walls
   long relocations = 0;          // poses moved by two signs that disagreed with them (a kidnap)
   double match_ms_total = 0, global_ms_total = 0;
 };
@@ -256,6 +273,12 @@ class PlanLocalizer : public Localizer {
   // relocates the walker when it is the second of two agreeing signs, else nullopt (the first is
   // kept pending). `how` says which, for the log.
   std::optional<SignFix> Relocate(const SignSighting& s, const Eigen::Vector3d& x, double t_s, std::string* how);
+  // The fix at the one place about the sign `s` (heading unknown) that the last scan's walls and
+  // the position prior of `x` agree with (see above), or why not; `how` gets counts, for the log.
+  SignFix FixOnSignCircle(const SignSighting& s, const Eigen::Vector3d& x, std::string* how) const;
+  // A hypothesis's fix and FixOnSignCircle's are one place (x, y, heading): headings a step or two
+  // apart, positions within the two sides of a door and the tracking window.
+  bool SamePlace(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const;
 
   std::unique_ptr<Localizer> vo_;
   Eigen::Isometry3d T_body_camera_;
@@ -275,6 +298,11 @@ class PlanLocalizer : public Localizer {
   double var_rad_;     // heading variance
   double last_keyframe_s_ = -1e18, last_match_s_ = -1e18, last_global_s_ = -1e18, last_t_s_ = 0;
   std::vector<Keyframe> history_;
+  // The last scan the matcher was run on (body frame, where the odometry then was) and the best
+  // score it found; reset when the odometry is lost (its poses across a loss are not one frame).
+  std::optional<PlanScan> last_scan_;
+  Eigen::Isometry2d last_scan_vo_body_ = Eigen::Isometry2d::Identity();
+  double last_scan_score_ = 0;
   PlanLocalizerMatch last_match_;
   PlanLocalizerStats stats_;
   std::vector<SignLandmark> landmarks_;

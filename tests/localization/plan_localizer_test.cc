@@ -469,6 +469,61 @@ TEST(PlanLocalizer, ASignChoosesBetweenTheHypothesesOfASymmetricCorridor) {
   EXPECT_LT(AngleDiff(AngleOf(est), kPi), 0.1);
 }
 
+// Started with the heading unknown in the middle of the corridor, looking along it: the view (two
+// parallel walls with doorways) fits a band of poses, and no mode of the match need be the true
+// pose. A door sign read then is placed at every heading about its plate, each placement checked
+// against the walls the last scan saw and against the start's position prior: one place fits, the
+// true one, up to the side of its door the plate hangs on (the half turn about the sign would stand
+// at the far end, facing the other way, where the end wall the scan saw is not).
+TEST(PlanLocalizer, ASignReadWithTheHeadingUnknownIsPlacedWhereTheWallsAgree) {
+  const Plan plan = Corridor();
+  const Eigen::Isometry2d truth = Iso(11.0, 1.475, 0.0);
+  const Eigen::Isometry2d guess = Iso(12.5, 1.2, kPi / 2);  // where the start label puts the walker
+  auto vo = std::make_unique<ScriptedVo>();
+  ScriptedVo* script = vo.get();
+  PlanLocalizerOptions o;
+  o.start_sd_m = 3.0;
+  o.start_sd_rad = kPi;
+  PlanLocalizer loc(std::move(vo), Mount(), plan.map, plan.s, plan.T_world_plan_px(), o);
+  // Doors on the lower wall (y 0.55) open to the hall above them, those on the upper wall below:
+  // `along` as SignLandmarksFromSchema makes it, square to the door's way to the hall.
+  std::vector<SignLandmark> signs;
+  for (auto [text, x, y] : {std::tuple{"101", 5.0, 0.55}, std::tuple{"102", 5.0, 2.4}, std::tuple{"103", 15.95, 0.55},
+                            std::tuple{"104", 15.95, 2.4}}) {
+    signs.push_back({text, {x, y}, y < 1 ? Eigen::Vector2d(-1.0, 0.0) : Eigen::Vector2d(1.0, 0.0)});
+  }
+  loc.SetSignLandmarks(signs);
+  for (int k = 0; k <= 10; ++k) {
+    script->Next(CameraOf(guess), true);
+    loc.Update(RenderDepth(plan, truth, 0.1 * k));
+  }
+  ASSERT_LT(loc.confidence(), 0.2) << "the walls alone do not find the walker";
+  const SignLandmarkOptions so = loc.sign_options();
+  const Eigen::Vector2d place = signs[2].door_m + so.side_offset_m * signs[2].along;  // 103's, at x 15.2
+  const Eigen::Vector2d rb =
+      SignMeasurement({truth.translation().x(), truth.translation().y(), 0.0}, place, so.head_offset_m);
+  // A plate whose name is not on the plan fixes nothing.
+  const SignSighting unknown{"199", rb(0), rb(1), so.sign_height_m, 0.08 * rb(0), 0.01};
+  const SignFix none = loc.ObserveSigns({unknown}, 1.0).at(0);
+  EXPECT_FALSE(none.accepted);
+  EXPECT_NE(none.reason.find("no such room on the plan"), std::string::npos) << none.reason;
+  const SignSighting s{"103", rb(0), rb(1), so.sign_height_m, 0.08 * rb(0), 0.01};
+  const std::vector<SignFix> fixes = loc.ObserveSigns({s}, 1.0);
+  ASSERT_EQ(fixes.size(), 1u);
+  std::printf("fix: %s %s (%.2f, %.2f) %.1f deg; %ld placed about the sign, %ld hypotheses resolved\n",
+              fixes[0].accepted ? "accepted" : "refused", fixes[0].reason.c_str(), fixes[0].pose(0), fixes[0].pose(1),
+              fixes[0].pose(2) * 180 / kPi, loc.stats().sign_circle_fixes, loc.stats().hypotheses_resolved);
+  ASSERT_TRUE(fixes[0].accepted) << fixes[0].reason;
+  // Across the corridor and in heading the fix is sharp; along it, which side of its door the
+  // plate hangs on is open (both fit the walls), and the doubt along says so.
+  EXPECT_EQ(fixes[0].side, 0);
+  EXPECT_NEAR(fixes[0].pose(1), truth.translation().y(), 0.1);
+  EXPECT_LT(std::abs(fixes[0].pose(0) - truth.translation().x()), so.side_offset_m + 0.1);
+  EXPECT_GT(std::sqrt(fixes[0].covariance(0, 0)), 0.5 * so.side_offset_m);
+  EXPECT_LT(AngleDiff(fixes[0].pose(2), 0.0), 0.1);
+  EXPECT_GT(loc.confidence(), 0.3);
+}
+
 // A sign read while the heading is less certain than sign_max_heading_sd_rad, with no match
 // offering hypotheses, fixes nothing (it would place the walker anywhere on a circle about the sign).
 TEST(PlanLocalizer, NoSignFixWhileTheHeadingIsUncertain) {
