@@ -541,6 +541,8 @@ SignFix PlanLocalizer::FixOnSignCircle(const SignSighting& s, const Eigen::Vecto
     out.reason = "no scan to check its placements against";
     return out;
   }
+  const auto t0 = std::chrono::steady_clock::now();
+  auto ms = [&]() { return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count(); };
   const Eigen::Matrix3d Ph = Eigen::Vector3d(options_.hypothesis_sd_m * options_.hypothesis_sd_m,
                                              options_.hypothesis_sd_m * options_.hypothesis_sd_m,
                                              options_.hypothesis_sd_rad * options_.hypothesis_sd_rad)
@@ -612,7 +614,7 @@ SignFix PlanLocalizer::FixOnSignCircle(const SignSighting& s, const Eigen::Vecto
   char b[220];
   if (places.empty()) {
     out.reason = "no place about the sign fits the walls";
-    std::snprintf(b, sizeof(b), "; %d placements tried", tried);
+    std::snprintf(b, sizeof(b), "; %d placements tried, %.1f ms", tried, ms());
     *how += b;
     return out;
   }
@@ -627,8 +629,8 @@ SignFix PlanLocalizer::FixOnSignCircle(const SignSighting& s, const Eigen::Vecto
     ++rivals;
     if (places[i].landmark != best.landmark || !near_heading(places[i], best)) {
       out.reason = "places about the sign not told apart";
-      std::snprintf(b, sizeof(b), "; %zu places of %d placements tried, runner-up weight %.2f of the best",
-                    places.size(), tried, places[i].weight / best.weight);
+      std::snprintf(b, sizeof(b), "; %zu places of %d placements tried, runner-up weight %.2f of the best, %.1f ms",
+                    places.size(), tried, places[i].weight / best.weight, ms());
       *how += b;
       return out;
     }
@@ -644,8 +646,8 @@ SignFix PlanLocalizer::FixOnSignCircle(const SignSighting& s, const Eigen::Vecto
   }
   std::snprintf(b, sizeof(b),
                 "; about the sign, the walls and the prior fit one place%s (walls %.3f of the scan's best %.3f; "
-                "%zu places of %d placements tried)",
-                rivals > 0 ? ", either side of its door" : "", best.score, last_scan_score_, places.size(), tried);
+                "%zu places of %d placements tried, %.1f ms)",
+                rivals > 0 ? ", either side of its door" : "", best.score, last_scan_score_, places.size(), tried, ms());
   *how += b;
   return f;
 }
