@@ -380,10 +380,9 @@ void PlanLocalizer::RunMatch(double t_s, const Eigen::Isometry2d& vo_body,
       r.partial = false;
     } else {
       r.accepted = !r.partial;
-      if (r.accepted) {
-        hypotheses_.clear();
-        relocate_C_.reset();
-      }
+      // A pending relocation stands: the walls the window about a wrong pose offers (a corridor
+      // repeats) say nothing against a sign that named a room metres away.
+      if (r.accepted) hypotheses_.clear();
       if (r.partial) r.reason = "ambiguous along the walls: heading and cross position only";
       const Eigen::Isometry2d meas = T_world_planm_ * Iso(m.pose.x_m, m.pose.y_m, m.pose.theta_rad);
       const Eigen::Matrix2d Rw = T_world_planm_.linear();

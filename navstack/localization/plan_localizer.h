@@ -90,7 +90,8 @@
 //  - Kidnap: a sign that disagrees with the pose far beyond the gate (chi-square above
 //    relocate_chi2: it names a room metres from where the pose is) while the heading is known is
 //    fitted again from the pose with its position unknown (relocate_sd_m); two such sightings in
-//    a row (within relocate_within_s, of two different signs, no fix or match accepted between)
+//    a row (within relocate_within_s, of two different signs, no sign fix between: a plan match
+//    between does not count, since a window about a wrong pose in a corridor that repeats fits too)
 //    whose placements agree (within the gate of both their covariances: a sign's side of its door
 //    is often open) put the walker there (the second fitted from the first): one misread plate,
 //    however often read, does not move the walker; a kidnap does.

@@ -501,7 +501,7 @@ TEST(PlanLocalizer, ASignReadWithTheHeadingUnknownIsPlacedWhereTheWallsAgree) {
   const SignLandmarkOptions so = loc.sign_options();
   const Eigen::Vector2d place = signs[2].door_m + so.side_offset_m * signs[2].along;  // 103's, at x 15.2
   const Eigen::Vector2d rb =
-      SignMeasurement({truth.translation().x(), truth.translation().y(), 0.0}, place, so.head_offset_m);
+      SignMeasurement({truth.translation().x(), truth.translation().y(), AngleOf(truth)}, place, so.head_offset_m);
   // A plate whose name is not on the plan fixes nothing.
   const SignSighting unknown{"199", rb(0), rb(1), so.sign_height_m, 0.08 * rb(0), 0.01};
   const SignFix none = loc.ObserveSigns({unknown}, 1.0).at(0);
@@ -522,6 +522,64 @@ TEST(PlanLocalizer, ASignReadWithTheHeadingUnknownIsPlacedWhereTheWallsAgree) {
   EXPECT_GT(std::sqrt(fixes[0].covariance(0, 0)), 0.5 * so.side_offset_m);
   EXPECT_LT(AngleDiff(fixes[0].pose(2), 0.0), 0.1);
   EXPECT_GT(loc.confidence(), 0.3);
+}
+
+// Kidnapped 11 m along the corridor without the stack being told: the pose is sure and wrong. A
+// sign read where the walker is names a room metres from the believed pose: nothing moves yet (one
+// misread plate must not move the walker). Plan matches about the wrong pose go on fitting the
+// corridor's walls, and do not cancel it; a second, different sign that agrees with the first puts
+// the walker where they are.
+TEST(PlanLocalizer, TwoSignsThatAgreeMoveAKidnappedWalkerThoughTheWallsFitTheWrongPose) {
+  const Plan plan = Corridor();
+  // 10.95 m apart, facing the upper wall's doorway 1.5 m on from both: within the matcher's 5 m
+  // range the walls look the same from either.
+  const Eigen::Isometry2d believed = Iso(3.0, 1.475, 0.7), truth = Iso(13.95, 1.475, 0.7);
+  auto vo = std::make_unique<ScriptedVo>();
+  ScriptedVo* script = vo.get();
+  PlanLocalizerOptions o;
+  o.pixel_stride = 1;  // the test camera is 160 pixels wide: enough scan points to track
+  PlanLocalizer loc(std::move(vo), Mount(), plan.map, plan.s, plan.T_world_plan_px(), o);
+  std::vector<SignLandmark> signs;
+  for (auto [text, x, y] : {std::tuple{"101", 5.0, 0.55}, std::tuple{"102", 5.0, 2.4}, std::tuple{"103", 15.95, 0.55},
+                            std::tuple{"104", 15.95, 2.4}}) {
+    signs.push_back({text, {x, y}, y < 1 ? Eigen::Vector2d(-1.0, 0.0) : Eigen::Vector2d(1.0, 0.0)});
+  }
+  loc.SetSignLandmarks(signs);
+  const SignLandmarkOptions so = loc.sign_options();
+  auto sighting = [&](int i) {
+    const Eigen::Vector2d place = signs[i].door_m + so.side_offset_m * signs[i].along;
+    const Eigen::Vector2d rb = SignMeasurement({truth.translation().x(), truth.translation().y(), AngleOf(truth)}, place,
+                                               so.head_offset_m);
+    return SignSighting{signs[i].text, rb(0), rb(1), so.sign_height_m, 0.08 * rb(0), 0.01};
+  };
+  // The odometry stands at the believed pose; the cameras see the true one.
+  double t = 0;
+  auto update = [&]() {
+    script->Next(CameraOf(believed), true);
+    const PoseEstimate e = loc.Update(RenderDepth(plan, truth, t));
+    t += 0.1;
+    return BodyOf(e);
+  };
+  update();
+  const SignFix first = loc.ObserveSigns({sighting(2)}, t).at(0);  // 103
+  EXPECT_FALSE(first.accepted) << first.reason;
+  EXPECT_LT((update().translation() - believed.translation()).norm(), 0.5) << "one sign moves nothing";
+  const long accepted_before = loc.stats().accepted;
+  for (int k = 0; k < 10; ++k) update();
+  ASSERT_GT(loc.stats().accepted, accepted_before) << "the walls fit the wrong pose";
+  const SignFix second = loc.ObserveSigns({sighting(3)}, t).at(0);  // 104, within relocate_within_s
+  EXPECT_TRUE(second.accepted) << second.reason;
+  EXPECT_EQ(loc.stats().relocations, 1);
+  const Eigen::Isometry2d est = update();
+  EXPECT_LT((est.translation() - truth.translation()).norm(), 1.0) << est.translation().transpose();
+  // Read alone, the same plate twice moves nothing.
+  PlanLocalizer once(std::make_unique<ScriptedVo>(CameraOf(believed)), Mount(), plan.map, plan.s,
+                     plan.T_world_plan_px(), o);
+  once.SetSignLandmarks(signs);
+  once.Update(RenderDepth(plan, truth, 0));
+  EXPECT_FALSE(once.ObserveSigns({sighting(2)}, 0.1).at(0).accepted);
+  EXPECT_FALSE(once.ObserveSigns({sighting(2)}, 0.2).at(0).accepted);
+  EXPECT_EQ(once.stats().relocations, 0);
 }
 
 // A sign read while the heading is less certain than sign_max_heading_sd_rad, with no match
