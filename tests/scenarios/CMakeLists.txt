@@ -20,13 +20,6 @@ file(GLOB scenario_files CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/scenarios/*.ya
 #    could help, and one frame's depth is too ambiguous for it. Since the fail-safe: after 6 contacts
 #    the odometry is lost against a wall near 606 at 30 s, the walker is held there, and after 40 s
 #    the stack says it cannot continue (mode full, with the door signs, passes this route).
-#  - kidnap: since the sign circle (PlanLocalizer::FixOnSignCircle) finds its start at the EXIT
-#    1.1 s in, the walker reaches the kidnap (16 m walked, carried 10 m back); the first sign after
-#    it ("619") disagrees far and a relocation waits for a second, but the second read ("612",
-#    after a look-around) does not agree with it through the odometry, the plan match meanwhile
-#    takes a pose 9 m off as sure (2.1 s of confident wrong guidance), and after repeated holds
-#    the stack says it cannot continue: the kidnap rule (two different signs in a row) is issue
-#    #13's to make work.
 #  - featureless_corridor: arrives (0.19 m mean error) but brushes the walls 10 times (> 6): 5 on
 #    the first corridor wall in the first 6.4 s, while its start is found (6.2 s, 3.4 m walked),
 #    then 5 spread along the way.
@@ -34,7 +27,7 @@ file(GLOB scenario_files CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/scenarios/*.ya
 #    Both are brushes of corridor walls by a walker who feels cues about 10 degrees off (the
 #    walker model's perception error) and drifts into the wall before a re-cue turns them: issue
 #    #16's (fewer contacts), not the localisation's.
-set(known_failing default_vo long_route_vo_plan kidnap featureless_corridor long_route)
+set(known_failing default_vo long_route_vo_plan featureless_corridor long_route)
 foreach(file ${scenario_files})
   get_filename_component(name "${file}" NAME_WE)
   add_test(NAME scenario_${name}
