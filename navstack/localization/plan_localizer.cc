@@ -523,19 +523,8 @@ SignFix PlanLocalizer::FixOnSignCircle(const SignSighting& s, const Eigen::Vecto
   out.text = s.text;
   out.pose = x;
   out.covariance = covariance();
-  if (std::abs(s.height_m - so.sign_height_m) > so.max_height_error_m) {
-    out.reason = "not at a door sign's height";
-    return out;
-  }
-  if (s.range_m > so.max_range_m) {
-    out.reason = "too far to range";
-    return out;
-  }
-  if (std::none_of(landmarks_.begin(), landmarks_.end(),
-                   [&](const SignLandmark& l) { return wf::SameTextIgnoringCase(l.text, s.text); })) {
-    out.reason = "no such room on the plan";
-    return out;
-  }
+  out.reason = SightingUnusable(s, landmarks_, so);
+  if (!out.reason.empty()) return out;
   if (!last_scan_) {
     out.reason = "no scan to check its placements against";
     return out;

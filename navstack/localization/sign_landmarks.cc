@@ -136,20 +136,25 @@ Eigen::Vector2d SignMeasurement(const Eigen::Vector3d& pose, const Eigen::Vector
   return out;
 }
 
+std::string SightingUnusable(const SignSighting& sighting, const std::vector<SignLandmark>& landmarks,
+                             const SignLandmarkOptions& o) {
+  if (std::abs(sighting.height_m - o.sign_height_m) > o.max_height_error_m) return "not at a door sign's height";
+  if (sighting.range_m > o.max_range_m) return "too far to range";
+  if (std::none_of(landmarks.begin(), landmarks.end(),
+                   [&](const SignLandmark& l) { return wf::SameTextIgnoringCase(l.text, sighting.text); })) {
+    return "no such room on the plan";
+  }
+  return "";
+}
+
 SignFix FixFromSign(const Eigen::Vector3d& prior, const Eigen::Matrix3d& P, const SignSighting& sighting,
                     const std::vector<SignLandmark>& landmarks, const SignLandmarkOptions& o) {
   SignFix out;
   out.text = sighting.text;
   out.pose = prior;
   out.covariance = P;
-  if (std::abs(sighting.height_m - o.sign_height_m) > o.max_height_error_m) {
-    out.reason = "not at a door sign's height";
-    return out;
-  }
-  if (sighting.range_m > o.max_range_m) {
-    out.reason = "too far to range";
-    return out;
-  }
+  out.reason = SightingUnusable(sighting, landmarks, o);
+  if (!out.reason.empty()) return out;
   const Eigen::Matrix2d spread = o.offset_sd_m * o.offset_sd_m * Eigen::Matrix2d::Identity();
   std::vector<Fit> fits;
   for (size_t i = 0; i < landmarks.size(); ++i) {
@@ -169,10 +174,6 @@ SignFix FixFromSign(const Eigen::Vector3d& prior, const Eigen::Matrix3d& P, cons
       f.side = side;
       fits.push_back(f);
     }
-  }
-  if (fits.empty()) {
-    out.reason = "no such room on the plan";
-    return out;
   }
   std::sort(fits.begin(), fits.end(), [](const Fit& a, const Fit& b) { return a.chi2 < b.chi2; });
   Fit best = fits.front();

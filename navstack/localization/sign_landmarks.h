@@ -99,6 +99,11 @@ struct SignFix {
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();    // ... its covariance
 };
 
+// Why `sighting` places the walker nowhere, whatever the pose: "not at a door sign's height", "too
+// far to range", "no such room on the plan"; empty when it can place them.
+std::string SightingUnusable(const SignSighting& sighting, const std::vector<SignLandmark>& landmarks,
+                             const SignLandmarkOptions& options);
+
 // The update of `prior` (x, y, heading of the body, world plane) with covariance `P` by `sighting`
 // (see above). Without an accepted fix, pose and covariance are the prior's.
 SignFix FixFromSign(const Eigen::Vector3d& prior, const Eigen::Matrix3d& P, const SignSighting& sighting,

@@ -469,6 +469,18 @@ TEST(PlanLocalizer, ASignChoosesBetweenTheHypothesesOfASymmetricCorridor) {
   EXPECT_LT(AngleDiff(AngleOf(est), kPi), 0.1);
 }
 
+// The corridor's four side doors as sign landmarks. Doors on the lower wall (y 0.55) open to the
+// hall above them, those on the upper wall below: `along` as SignLandmarksFromSchema makes it, square
+// to the door's way to the hall.
+std::vector<SignLandmark> CorridorSigns() {
+  std::vector<SignLandmark> signs;
+  for (auto [text, x, y] : {std::tuple{"101", 5.0, 0.55}, std::tuple{"102", 5.0, 2.4}, std::tuple{"103", 15.95, 0.55},
+                            std::tuple{"104", 15.95, 2.4}}) {
+    signs.push_back({text, {x, y}, y < 1 ? Eigen::Vector2d(-1.0, 0.0) : Eigen::Vector2d(1.0, 0.0)});
+  }
+  return signs;
+}
+
 // Started with the heading unknown in the middle of the corridor, looking along it: the view (two
 // parallel walls with doorways) fits a band of poses, and no mode of the match need be the true
 // pose. A door sign read then is placed at every heading about its plate, each placement checked
@@ -485,13 +497,7 @@ TEST(PlanLocalizer, ASignReadWithTheHeadingUnknownIsPlacedWhereTheWallsAgree) {
   o.start_sd_m = 3.0;
   o.start_sd_rad = kPi;
   PlanLocalizer loc(std::move(vo), Mount(), plan.map, plan.s, plan.T_world_plan_px(), o);
-  // Doors on the lower wall (y 0.55) open to the hall above them, those on the upper wall below:
-  // `along` as SignLandmarksFromSchema makes it, square to the door's way to the hall.
-  std::vector<SignLandmark> signs;
-  for (auto [text, x, y] : {std::tuple{"101", 5.0, 0.55}, std::tuple{"102", 5.0, 2.4}, std::tuple{"103", 15.95, 0.55},
-                            std::tuple{"104", 15.95, 2.4}}) {
-    signs.push_back({text, {x, y}, y < 1 ? Eigen::Vector2d(-1.0, 0.0) : Eigen::Vector2d(1.0, 0.0)});
-  }
+  const std::vector<SignLandmark> signs = CorridorSigns();
   loc.SetSignLandmarks(signs);
   for (int k = 0; k <= 10; ++k) {
     script->Next(CameraOf(guess), true);
@@ -539,11 +545,7 @@ TEST(PlanLocalizer, TwoSignsThatAgreeMoveAKidnappedWalkerThoughTheWallsFitTheWro
   PlanLocalizerOptions o;
   o.pixel_stride = 1;  // the test camera is 160 pixels wide: enough scan points to track
   PlanLocalizer loc(std::move(vo), Mount(), plan.map, plan.s, plan.T_world_plan_px(), o);
-  std::vector<SignLandmark> signs;
-  for (auto [text, x, y] : {std::tuple{"101", 5.0, 0.55}, std::tuple{"102", 5.0, 2.4}, std::tuple{"103", 15.95, 0.55},
-                            std::tuple{"104", 15.95, 2.4}}) {
-    signs.push_back({text, {x, y}, y < 1 ? Eigen::Vector2d(-1.0, 0.0) : Eigen::Vector2d(1.0, 0.0)});
-  }
+  const std::vector<SignLandmark> signs = CorridorSigns();
   loc.SetSignLandmarks(signs);
   const SignLandmarkOptions so = loc.sign_options();
   auto sighting = [&](int i) {
