@@ -1,5 +1,6 @@
 #include "sensors/fakenect.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -154,9 +155,14 @@ std::vector<FakenectIndexEntry> ReadFakenectIndex(std::istream& in, const std::s
   std::vector<FakenectIndexEntry> out;
   std::string line;
   for (int line_no = 1; std::getline(in, line); ++line_no) {
-    if (!line.empty() && line.back() == '\r') line.pop_back();
+    while (!line.empty() && (line.back() == '\r' || line.back() == ' ' || line.back() == '\t')) line.pop_back();
     if (line.empty()) continue;
     const std::string where = source + ":" + std::to_string(line_no);
+    // A dump's file names are printable and have no spaces (fakenect writes <type>-<time>-<ticks>.<ext>).
+    if (std::any_of(line.begin(), line.end(), [](char c) { return static_cast<unsigned char>(c) <= ' ' || c == 0x7f; })) {
+      throw wf::InputError(where + ": the file name has a space or control character (expected "
+                           "`<r|d|a>-<unix time>-<ticks>.<ext>`)");
+    }
     // <type>-<unix_time>-<ticks>.<ext>
     const size_t d1 = line.find('-'), d2 = line.find('-', d1 + 1), dot = line.rfind('.');
     if (line.size() < 3 || d1 != 1 || d2 == std::string::npos || dot == std::string::npos ||

@@ -172,6 +172,27 @@ TEST_F(FakenectBadInput, CameraFileErrorsNameTheFileLineAndField) {
 
 // Found by fuzz/tum and fuzz/fakenect_index: a unix time of 11 whole digits overflowed int64
 // nanoseconds (undefined behaviour) instead of being bad input.
+// Line ends of any kind (CR LF, a stray second CR, trailing blanks) are not part of the file name,
+// and a name with a control character or a space in it is no dump's: the index written back line
+// by line reads the same (found by fuzz.fakenect_index: "d-...-1.\r\r\n" kept a CR in the name).
+TEST(FakenectIndex, LineEndsAreNotPartOfTheNameAndControlCharactersAreBadInput) {
+  std::istringstream in("r-1700000000.5-1.ppm\r\nd-1700000030.4-1.pgm\r\r\na-1700000031.0-2.dump \t\n");
+  const std::vector<FakenectIndexEntry> index = ReadFakenectIndex(in, "INDEX.txt");
+  ASSERT_EQ(index.size(), 3u);
+  EXPECT_EQ(index[0].file, "r-1700000000.5-1.ppm");
+  EXPECT_EQ(index[1].file, "d-1700000030.4-1.pgm");
+  EXPECT_EQ(index[2].file, "a-1700000031.0-2.dump");
+  std::istringstream bad("r-1700000000.5-1.ppm\nd-1700000030.4-1\r.pgm\n");
+  try {
+    ReadFakenectIndex(bad, "INDEX.txt");
+    FAIL();
+  } catch (const wf::InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "INDEX.txt:2: the file name has a space or control character (expected "
+              "`<r|d|a>-<unix time>-<ticks>.<ext>`)");
+  }
+}
+
 TEST(FakenectIndex, UnixTimeBeyondInt64NanosecondsIsBadInput) {
   std::istringstream in("r-1700000000.000000-0.ppm\nd-99999999999.000000-0.pgm\n");
   try {
