@@ -172,6 +172,11 @@ void WriteReportHtml(const std::filesystem::path& path, const ReportInput& in, c
   row("min clearance (m)", f(m.min_clearance_m));
   row("distance from route mean / max (m)", f(m.route_distance_mean_m) + " / " + f(m.route_distance_max_m));
   row("localisation error mean / std / max (m)", f(m.loc_error_mean_m, "%.3f") + " / " + f(m.loc_error_std_m, "%.3f") + " / " + f(m.loc_error_max_m, "%.3f"));
+  // The start from a label and each fault are windows the stack is expected to be lost in (the
+  // walker is held): the max outside them is what guidance could have acted on.
+  if (!m.recoveries.empty()) {
+    row("localisation error max outside the start and fault windows (m)", f(m.loc_error_outside_recovery_max_m, "%.3f"));
+  }
   if (m.localization_mode == "vo+plan" || m.localization_mode == "full") {
     row("plan matches accepted", std::to_string(m.plan_matches_accepted) + " of " + std::to_string(m.plan_matches) +
                                      " tracking, " + std::to_string(m.global_matches_accepted) + " of " +
