@@ -17,6 +17,13 @@ PoseEstimate OracleLocalizer::Update(const sensors::RgbdFrame& frame) {
   return e;
 }
 
+Eigen::Isometry3d LiftToFloor(const Eigen::Isometry2d& T) {
+  Eigen::Isometry3d L = Eigen::Isometry3d::Identity();
+  L.linear().topLeftCorner<2, 2>() = T.linear();
+  L.translation().head<2>() = T.translation();
+  return L;
+}
+
 MountedCameraLocalizer::MountedCameraLocalizer(std::unique_ptr<Localizer> inner, const Eigen::Isometry3d& T_body_camera)
     : inner_(std::move(inner)), T_body_camera_(T_body_camera), T_camera_body_(T_body_camera.inverse()) {
   WF_DEMAND(inner_ != nullptr);
@@ -30,10 +37,8 @@ PoseEstimate MountedCameraLocalizer::Update(const sensors::RgbdFrame& frame) {
   e.heading_rad = std::atan2(forward.y(), forward.x());
   // The camera as the upright body on the floor carries it: the odometry's height, pitch and roll
   // drift, and obstacles found from its depth would rise out of the floor with them.
-  Eigen::Isometry3d T_floor_body = Eigen::Isometry3d::Identity();
-  T_floor_body.linear() = Eigen::AngleAxisd(e.heading_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  T_floor_body.translation() << e.position_m.x(), e.position_m.y(), 0.0;
-  e.T_world_camera = T_floor_body * T_body_camera_;
+  const Eigen::Isometry2d T_floor_body(Eigen::Translation2d(e.position_m) * Eigen::Rotation2Dd(e.heading_rad));
+  e.T_world_camera = LiftToFloor(T_floor_body) * T_body_camera_;
   return e;
 }
 

@@ -43,6 +43,9 @@ class Localizer {
   virtual void SetWalkerHeld(bool /*held*/) {}
 };
 
+// A pose on the floor plane as a 3-D one: rotation about z, height 0.
+Eigen::Isometry3d LiftToFloor(const Eigen::Isometry2d& T);
+
 // Reads the pose sensor and returns it as the estimate (zero error by construction). `sensor` must
 // outlive the localizer.
 class OracleLocalizer : public Localizer {

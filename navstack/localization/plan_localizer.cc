@@ -35,13 +35,6 @@ Eigen::Isometry2d Iso(double x, double y, double theta) {
   return T;
 }
 
-Eigen::Isometry3d Lift(const Eigen::Isometry2d& T) {
-  Eigen::Isometry3d L = Eigen::Isometry3d::Identity();
-  L.linear().topLeftCorner<2, 2>() = T.linear();
-  L.translation().head<2>() = T.translation();
-  return L;
-}
-
 double MaxSd(const Eigen::Matrix2d& P) {
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(0.5 * (P + P.transpose()));
   return std::sqrt(std::max(0.0, es.eigenvalues().maxCoeff()));
@@ -263,7 +256,7 @@ PoseEstimate PlanLocalizer::Update(const sensors::RgbdFrame& frame) {
     last_global_s_ = t_s;
   }
 
-  e.T_world_camera = Lift(C_) * T_vo_camera;
+  e.T_world_camera = LiftToFloor(C_) * T_vo_camera;
   e.position_m = e.T_world_camera.translation().head<2>();
   e.heading_rad = CameraHeadingRad(e.T_world_camera);
   e.confidence = confidence();
@@ -511,6 +504,11 @@ std::optional<SignFix> PlanLocalizer::Relocate(const SignSighting& s, const Eige
   return std::nullopt;
 }
 
+Eigen::Matrix3d PlanLocalizer::HypothesisCovariance() const {
+  const double m2 = options_.hypothesis_sd_m * options_.hypothesis_sd_m;
+  return Eigen::Vector3d(m2, m2, options_.hypothesis_sd_rad * options_.hypothesis_sd_rad).asDiagonal();
+}
+
 bool PlanLocalizer::SamePlace(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const {
   const double step = 2 * kPi / options_.sign_circle_headings;
   return std::abs(Wrap(a(2) - b(2))) <= 2.5 * step &&
@@ -531,12 +529,9 @@ SignFix PlanLocalizer::FixOnSignCircle(const SignSighting& s, const Eigen::Vecto
   }
   const auto t0 = std::chrono::steady_clock::now();
   auto ms = [&]() { return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count(); };
-  const Eigen::Matrix3d Ph = Eigen::Vector3d(options_.hypothesis_sd_m * options_.hypothesis_sd_m,
-                                             options_.hypothesis_sd_m * options_.hypothesis_sd_m,
-                                             options_.hypothesis_sd_rad * options_.hypothesis_sd_rad)
-                                 .asDiagonal();
-  const Eigen::Matrix2d S = P_ + (s.range_sd_m * s.range_sd_m + so.side_offset_m * so.side_offset_m) *
-                                     Eigen::Matrix2d::Identity();
+  const Eigen::Matrix3d Ph = HypothesisCovariance();
+  const Eigen::LDLT<Eigen::Matrix2d> S =
+      (P_ + (s.range_sd_m * s.range_sd_m + so.side_offset_m * so.side_offset_m) * Eigen::Matrix2d::Identity()).ldlt();
   const double step = 2 * kPi / options_.sign_circle_headings;
   // The walls may shift a placement by what the sighting leaves open (its range, the plate's place).
   const double reach = std::clamp(s.range_sd_m + so.offset_sd_m, options_.hypothesis_sd_m, options_.window.linear_m);
@@ -556,19 +551,19 @@ SignFix PlanLocalizer::FixOnSignCircle(const SignSighting& s, const Eigen::Vecto
     const Eigen::Vector2d hall(l.along.y(), -l.along.x());
     for (int side : l.along.squaredNorm() > 0 ? std::vector<int>{1, -1} : std::vector<int>{0}) {
       const Eigen::Vector2d place = l.door_m + side * so.side_offset_m * l.along;
-      // The body pose at heading th that sees the plate where the sighting does.
+      // The line of sight from the head camera to the plate at body heading th, and the body pose
+      // that sees the plate there.
+      auto Ray = [&](double th) { return Eigen::Vector2d(std::cos(th + s.bearing_rad), std::sin(th + s.bearing_rad)); };
       auto OnCircle = [&](double th) {
-        const Eigen::Vector2d cam = place - s.range_m * Eigen::Vector2d(std::cos(th + s.bearing_rad), std::sin(th + s.bearing_rad));
-        const Eigen::Vector2d body = cam - Eigen::Rotation2Dd(th) * so.head_offset_m;
+        const Eigen::Vector2d body = place - s.range_m * Ray(th) - Eigen::Rotation2Dd(th) * so.head_offset_m;
         return Eigen::Vector3d(body.x(), body.y(), th);
       };
       for (int k = 0; k < options_.sign_circle_headings; ++k) {
         const double th = -kPi + k * step;
+        if (side != 0 && Ray(th).dot(hall) >= 0) continue;  // a plate faces the hall: seen from there
         const Eigen::Vector2d body = OnCircle(th).head<2>();
-        const Eigen::Vector2d cam = body + Eigen::Rotation2Dd(th) * so.head_offset_m;
-        if (side != 0 && (cam - place).dot(hall) <= 0) continue;  // a plate faces the hall
         const Eigen::Vector2d d = body - x.head<2>();
-        const double chi2 = d.dot(S.ldlt().solve(d));
+        const double chi2 = d.dot(S.solve(d));
         if (chi2 > so.gate_chi2) continue;
         ++tried;
         // The walls the last scan saw, from its body pose, were the walker now there.
@@ -660,10 +655,7 @@ std::vector<SignFix> PlanLocalizer::ObserveSigns(const std::vector<SignSighting>
     if (!hypotheses_.empty()) {
       // Fitted from each hypothesis; taken when exactly one agrees and the walls about the sign
       // agree with it (the modes are a sample: the walker may stand at none of them).
-      const Eigen::Matrix3d Ph =
-          Eigen::Vector3d(options_.hypothesis_sd_m * options_.hypothesis_sd_m,
-                          options_.hypothesis_sd_m * options_.hypothesis_sd_m,
-                          options_.hypothesis_sd_rad * options_.hypothesis_sd_rad).asDiagonal();
+      const Eigen::Matrix3d Ph = HypothesisCovariance();
       std::vector<SignFix> per;
       int agree = 0, chosen = -1;
       for (size_t k = 0; k < hypotheses_.size(); ++k) {

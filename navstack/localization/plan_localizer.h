@@ -277,6 +277,8 @@ class PlanLocalizer : public Localizer {
   // The fix at the one place about the sign `s` (heading unknown) that the last scan's walls and
   // the position prior of `x` agree with (see above), or why not; `how` gets counts, for the log.
   SignFix FixOnSignCircle(const SignSighting& s, const Eigen::Vector3d& x, std::string* how) const;
+  // A hypothesis's pose as a sign fit's prior: hypothesis_sd_m, hypothesis_sd_rad.
+  Eigen::Matrix3d HypothesisCovariance() const;
   // A hypothesis's fix and FixOnSignCircle's are one place (x, y, heading): headings a step or two
   // apart, positions within the two sides of a door and the tracking window.
   bool SamePlace(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const;
