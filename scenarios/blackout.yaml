@@ -10,4 +10,4 @@ seed: 7
 faults:
   - {kind: blackout, at_s: 12, duration_s: 3}
 # Issue #13's target: back within 0.5 m in 5 s.
-pass: {goal_radius_m: 1.0, max_collisions: 6, max_recovery_s: 5}
+pass: {goal_radius_m: 1.0, max_recovery_s: 5}

@@ -13,4 +13,4 @@ seed: 7
 faults:
   - {kind: kidnap, after_m: 16, to: {x: 24.5, y: 9.0}}
 # Issue #13's targets: found again within 10 m of walking, no confident wrong guidance.
-pass: {goal_radius_m: 1.0, max_collisions: 6, max_recovery_m: 10, max_confident_wrong_s: 0}
+pass: {goal_radius_m: 1.0, max_recovery_m: 10, max_confident_wrong_s: 0}

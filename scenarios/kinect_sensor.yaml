@@ -11,4 +11,4 @@ sensors: {width: 320, height: 240, rate_hz: 30, model: kinect_v1}
 time_limit_s: 60
 seed: 2
 # save_frames: tum records what the stack saw as a TUM RGB-D log (tum/ in the run folder).
-pass: {goal_radius_m: 1.0, max_collisions: 6}
+pass: {goal_radius_m: 1.0}

@@ -30,12 +30,25 @@ std::string MetricsToJson(const Metrics& m) {
   j["passed"] = m.passed;
   j["completed"] = m.completed;
   j["failed_criteria"] = m.failed_criteria;
+  nlohmann::ordered_json criteria = nlohmann::ordered_json::array();
+  for (const Criterion& c : m.criteria) {
+    criteria.push_back({{"name", c.name}, {"expected", c.expected}, {"actual", c.actual}, {"passed", c.passed}});
+  }
+  j["criteria"] = criteria;
   j["time_to_goal_s"] = m.time_to_goal_s < 0 ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(m.time_to_goal_s);
   j["sim_time_s"] = m.sim_time_s;
   j["path_length_m"] = m.path_length_m;
   j["optimal_length_m"] = m.optimal_length_m;
   j["spl"] = m.spl;
-  j["collisions"] = m.collisions;
+  j["obstacle_collisions"] = m.obstacle_collisions;
+  j["scrapes"] = m.scrapes;
+  j["scrapes_per_100m"] = m.scrapes_per_100m;
+  nlohmann::ordered_json contacts = nlohmann::ordered_json::array();
+  for (const Contact& c : m.contacts) {
+    contacts.push_back({{"kind", c.kind}, {"geom", c.geom}, {"at_s", c.at_s}, {"end_s", c.end_s},
+                        {"x_m", c.x_m}, {"y_m", c.y_m}, {"depth_m", c.depth_m}, {"speed_mps", c.speed_mps}});
+  }
+  j["contacts"] = contacts;
   j["min_clearance_m"] = m.min_clearance_m;
   j["route_distance_m"] = {{"mean", m.route_distance_mean_m}, {"max", m.route_distance_max_m}};
   j["final_goal_distance_m"] = m.final_goal_distance_m;

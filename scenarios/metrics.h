@@ -1,7 +1,10 @@
 // What a run measured, written as metrics.json. Definitions:
 //  - success: the walker ended within pass.goal_radius_m of the goal (inside the goal room);
-//  - passed: the scenario's pass criteria hold (success, or the expected "no route" outcome; collisions,
-//    time, clearance within their limits; the run completed);
+//  - passed: the scenario's pass criteria hold (success, or the expected "no route" outcome; contacts,
+//    time, clearance within their limits; the run completed); `criteria` lists each with its expected and
+//    actual value;
+//  - contacts: events as sim/contacts.h merges them (one until the body has been free of that kind of
+//    contact for 0.5 s): obstacle collisions, and wall or door-jamb scrapes, also per 100 m walked;
 //  - spl: success weighted by optimal over actual path length, S * l / max(p, l) (Anderson et al. 2018,
 //    as Habitat computes it), l the shortest collision-free path (occupancy grid, 8-connected, body
 //    radius inflated) from the start to the goal point;
@@ -36,19 +39,38 @@ struct Recovery {
   double good_since_s = -1, good_walked_m = 0, end_walked_m = -1;
 };
 
+// One contact event (sim::ContactEvent, in plain numbers).
+struct Contact {
+  std::string kind;  // obstacle | scrape
+  std::string geom;
+  double at_s = 0, end_s = 0, x_m = 0, y_m = 0;
+  double depth_m = 0, speed_mps = 0;  // deepest penetration, fastest speed into the surface
+};
+
+// One pass criterion: what the scenario asked for and what the run did, in words a reader can check.
+struct Criterion {
+  std::string name;      // the scenario key (pass.max_obstacle_collisions, ...) or goal | completed | no_route
+  std::string expected;  // e.g. "<= 0"
+  std::string actual;    // e.g. "1"
+  bool passed = false;
+};
+
 struct Metrics {
   std::string scenario;
   std::string outcome;  // arrived, no_route, label_not_parsed, cannot_continue, time_limit, interrupted
   bool success = false;
   bool passed = false;
   bool completed = false;
-  std::vector<std::string> failed_criteria;
+  std::vector<std::string> failed_criteria;  // what failed, one line each
+  std::vector<Criterion> criteria;           // every criterion checked, failed or not
   double time_to_goal_s = -1;  // -1 when not reached
   double sim_time_s = 0;
   double path_length_m = 0;
   double optimal_length_m = 0;
   double spl = 0;
-  int collisions = 0;
+  int obstacle_collisions = 0, scrapes = 0;
+  double scrapes_per_100m = 0;
+  std::vector<Contact> contacts;  // by start time
   double min_clearance_m = 0;
   double route_distance_mean_m = 0, route_distance_max_m = 0;
   double final_goal_distance_m = 0;

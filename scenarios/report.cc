@@ -106,9 +106,12 @@ cv::Mat DrawTrajectory(const ReportInput& in) {
     cv::putText(img, label, c + cv::Point(-thick * 2, thick * 2 + 3 + static_cast<int>(22 * font)), cv::FONT_HERSHEY_SIMPLEX, font,
                 cv::Scalar(0, 90, 200), 2, cv::LINE_AA);
   }
-  for (const Eigen::Vector2d& c : in.collisions_m) {
-    const cv::Point q = px(c);
-    cv::drawMarker(img, q, red, cv::MARKER_TILTED_CROSS, thick * 6, thick, cv::LINE_AA);
+  // Obstacle collisions and wall scrapes apart: a cross on a white halo, so that it shows on a wall.
+  const cv::Scalar scrape(0, 170, 200);  // dark yellow
+  for (const Contact& c : in.metrics.contacts) {
+    const cv::Point q = px(Eigen::Vector2d(c.x_m, c.y_m));
+    cv::drawMarker(img, q, cv::Scalar(255, 255, 255), cv::MARKER_TILTED_CROSS, thick * 6, thick + 3, cv::LINE_AA);
+    cv::drawMarker(img, q, c.kind == "obstacle" ? red : scrape, cv::MARKER_TILTED_CROSS, thick * 6, thick, cv::LINE_AA);
   }
   cv::drawMarker(img, px(in.start_m), black, cv::MARKER_TRIANGLE_UP, thick * 8, thick, cv::LINE_AA);
   cv::circle(img, px(in.goal_m), static_cast<int>(in.goal_radius_m * m_px), black, thick, cv::LINE_AA);
@@ -131,7 +134,8 @@ cv::Mat DrawTrajectory(const ReportInput& in) {
   item(orange, "instant goals G0..");
   item(green, "walked (numbers every 5 s)");
   if (sensed) item(magenta, "believed (" + in.metrics.localization_mode + ")");
-  item(red, "obstacles / collisions");
+  item(red, "obstacles, obstacle hits (x)");
+  item(scrape, "wall scrapes (x)");
   item(black, "start / goal radius");
   return out;
 }
@@ -159,6 +163,12 @@ void WriteReportHtml(const std::filesystem::path& path, const ReportInput& in, c
             : "visual odometry from the true start pose; the magenta path is what the stack believed")
     << "; " << Escape(m.registration) << ").</p>\n";
   for (const std::string& f : m.failed_criteria) h << "<p class=\"fail\">failed: " << Escape(f) << "</p>\n";
+  h << "<h2>Pass criteria</h2><table><tr><th>criterion</th><th>expected</th><th>actual</th><th></th></tr>\n";
+  for (const Criterion& c : m.criteria) {
+    h << "<tr><td>" << Escape(c.name) << "</td><td>" << Escape(c.expected) << "</td><td>" << Escape(c.actual)
+      << "</td><td class=\"" << (c.passed ? "pass\">pass" : "fail\">FAIL") << "</td></tr>\n";
+  }
+  h << "</table>\n";
   h << "<h2>Metrics</h2><table>\n";
   auto row = [&](const std::string& k, const std::string& v) { h << "<tr><th>" << k << "</th><td>" << Escape(v) << "</td></tr>\n"; };
   char b[128];
@@ -168,7 +178,8 @@ void WriteReportHtml(const std::filesystem::path& path, const ReportInput& in, c
   row("path length (m)", f(m.path_length_m));
   row("optimal length (m)", f(m.optimal_length_m));
   row("SPL", f(m.spl, "%.3f"));
-  row("collisions", std::to_string(m.collisions));
+  row("obstacle collisions", std::to_string(m.obstacle_collisions));
+  row("wall and door-jamb scrapes", std::to_string(m.scrapes) + " (" + f(m.scrapes_per_100m, "%.1f") + " per 100 m)");
   row("min clearance (m)", f(m.min_clearance_m));
   row("distance from route mean / max (m)", f(m.route_distance_mean_m) + " / " + f(m.route_distance_max_m));
   row("localisation error mean / std / max (m)", f(m.loc_error_mean_m, "%.3f") + " / " + f(m.loc_error_std_m, "%.3f") + " / " + f(m.loc_error_max_m, "%.3f"));

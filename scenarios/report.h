@@ -49,7 +49,6 @@ struct ReportInput {
   Eigen::Vector2d start_m = Eigen::Vector2d::Zero(), goal_m = Eigen::Vector2d::Zero();
   double goal_radius_m = 1.0;
   std::vector<ReportSample> samples;
-  std::vector<Eigen::Vector2d> collisions_m;
   Metrics metrics;
   std::vector<SpokenMessage> messages;
   std::string events_log;

@@ -1050,7 +1050,7 @@ Metrics RunPrepared(const Scenario& sc, const RunOptions& ro, const Prepared& p,
       const nanoseconds period = std::chrono::duration_cast<nanoseconds>(duration<double>(1.0 / sc.rate_hz));
       const nanoseconds limit = std::chrono::duration_cast<nanoseconds>(
           duration<double>(std::min(sc.time_limit_s, ro.max_sim_s.value_or(1e9))));
-      size_t seen_collisions = 0;
+      size_t seen_touches = 0, logged_contacts = 0;
       int last_progress_s = -1;
       std::vector<bool> fired(sc.faults.size(), false);
       bool kidnapped_now = false;  // a kidnap moved the walker before this frame
@@ -1241,11 +1241,17 @@ Metrics RunPrepared(const Scenario& sc, const RunOptions& ro, const Prepared& p,
           break;
         }
         m.stages.physics_s += duration<double>(Clock::now() - t_phys).count();
-        for (; seen_collisions < avatar.collisions().size(); ++seen_collisions) {
-          const sim::Collision& c = avatar.collisions()[seen_collisions];
-          char b[160];
-          std::snprintf(b, sizeof(b), "hit %s at (%.2f, %.2f)", c.geom.c_str(), c.position_m.x(), c.position_m.y());
-          log(Seconds(c.time), "collision", b);
+        if (avatar.touches().size() > seen_touches) {
+          // A new touch: it begins a contact event unless the body was not yet free for 0.5 s.
+          seen_touches = avatar.touches().size();
+          const std::vector<sim::ContactEvent> events = sim::MergeContacts(avatar.touches());
+          for (; logged_contacts < events.size(); ++logged_contacts) {
+            const sim::ContactEvent& c = events[logged_contacts];
+            char b[200];
+            std::snprintf(b, sizeof(b), "hit %s at (%.2f, %.2f), %.2f m/s into it", c.geom.c_str(), c.position_m.x(),
+                          c.position_m.y(), c.speed_mps);
+            log(Seconds(c.start), c.kind == sim::ContactKind::kObstacle ? "obstacle_collision" : "scrape", b);
+          }
         }
         if (static_cast<int>(t_s) / 5 != last_progress_s) {
           last_progress_s = static_cast<int>(t_s) / 5;
@@ -1297,7 +1303,13 @@ Metrics RunPrepared(const Scenario& sc, const RunOptions& ro, const Prepared& p,
   m.success = m.outcome == "arrived" && m.final_goal_distance_m <= sc.goal_radius_m;
   m.time_to_goal_s = m.success ? arrival_s : -1;
   m.spl = m.success && m.optimal_length_m > 0 ? m.optimal_length_m / std::max(m.path_length_m, m.optimal_length_m) : 0;
-  m.collisions = static_cast<int>(avatar.collisions().size());
+  const std::vector<sim::ContactEvent> contacts = sim::MergeContacts(avatar.touches());
+  for (const sim::ContactEvent& c : contacts) {
+    (c.kind == sim::ContactKind::kObstacle ? m.obstacle_collisions : m.scrapes)++;
+    m.contacts.push_back({sim::ContactKindName(c.kind), c.geom, Seconds(c.start), Seconds(c.end), c.position_m.x(),
+                          c.position_m.y(), c.depth_m, c.speed_mps});
+  }
+  m.scrapes_per_100m = m.path_length_m > 0 ? 100.0 * m.scrapes / m.path_length_m : 0.0;
   m.min_clearance_m = walked.empty() ? 0 : min_clear;
   const MeanStdMax rd = Summarise(route_dist), le = Summarise(loc_err), he = Summarise(loc_head_err);
   m.route_distance_mean_m = rd.mean;
@@ -1307,54 +1319,78 @@ Metrics RunPrepared(const Scenario& sc, const RunOptions& ro, const Prepared& p,
   m.loc_heading_error_mean_deg = he.mean; m.loc_heading_error_std_deg = he.std; m.loc_heading_error_max_deg = he.max;
   m.belt_cue_changes = policy.changes();
   m.voice_messages = static_cast<int>(speech.messages().size());
-  // Pass criteria.
-  if (!m.completed) m.failed_criteria.push_back("run incomplete (" + m.outcome + ")");
+  // Pass criteria: each checked one is listed with what was asked and what happened; a failed one also
+  // says why in a line of failed_criteria.
+  const auto check = [&m](const std::string& name, const std::string& expected, const std::string& actual, bool ok,
+                          const std::string& why) {
+    m.criteria.push_back({name, expected, actual, ok});
+    if (!ok) m.failed_criteria.push_back(why);
+  };
+  const auto num = [](const char* format, double v) {
+    char b[64];
+    std::snprintf(b, sizeof(b), format, v);
+    return std::string(b);
+  };
+  check("completed", "the run ends by itself", m.outcome, m.completed, "run incomplete (" + m.outcome + ")");
   if (sc.expect == "no_route") {
     // The stack cannot reach the goal either way: its graph has no path, or (a walled-up room has no
     // door) the parser does not list the room at all. Both are spoken "no route" outcomes.
-    if (m.outcome != "no_route" && m.outcome != "label_not_parsed") {
-      m.failed_criteria.push_back("expected no route, got " + m.outcome);
-    }
-    if (m.path_length_m > 0.5) m.failed_criteria.push_back("the walker was sent off on an unreachable goal");
-    if (m.voice_messages == 0) m.failed_criteria.push_back("no spoken message");
+    const bool said_no_route = m.outcome == "no_route" || m.outcome == "label_not_parsed";
+    check("expect", "no_route", m.outcome, said_no_route, "expected no route, got " + m.outcome);
+    check("stays_put", "<= 0.50 m walked", num("%.2f m", m.path_length_m), m.path_length_m <= 0.5,
+          "the walker was sent off on an unreachable goal");
+    check("spoken", ">= 1 message", std::to_string(m.voice_messages), m.voice_messages > 0, "no spoken message");
   } else {
-    if (!m.success) {
-      char b[160];
-      std::snprintf(b, sizeof(b), "goal not reached (%s, %.2f m from the goal, radius %.2f m)", m.outcome.c_str(),
-                    m.final_goal_distance_m, sc.goal_radius_m);
-      m.failed_criteria.push_back(b);
+    char b[200];
+    std::snprintf(b, sizeof(b), "goal not reached (%s, %.2f m from the goal, radius %.2f m)", m.outcome.c_str(),
+                  m.final_goal_distance_m, sc.goal_radius_m);
+    check("pass.goal_radius_m", "arrived within " + num("%.2f m", sc.goal_radius_m),
+          m.outcome + ", " + num("%.2f m", m.final_goal_distance_m), m.success, b);
+    check("pass.max_obstacle_collisions", "<= " + std::to_string(sc.max_obstacle_collisions),
+          std::to_string(m.obstacle_collisions), m.obstacle_collisions <= sc.max_obstacle_collisions,
+          std::to_string(m.obstacle_collisions) + " obstacle collisions > max_obstacle_collisions " +
+              std::to_string(sc.max_obstacle_collisions));
+    std::snprintf(b, sizeof(b), "%.1f (%d in %.1f m)", m.scrapes_per_100m, m.scrapes, m.path_length_m);
+    const std::string scrapes = b;
+    check("pass.max_scrapes_per_100m", "<= " + num("%.1f", sc.max_scrapes_per_100m), scrapes,
+          m.scrapes_per_100m <= sc.max_scrapes_per_100m + 1e-9,
+          scrapes + " scrapes per 100 m > max_scrapes_per_100m " + num("%.1f", sc.max_scrapes_per_100m));
+    if (m.success) {
+      const double limit = sc.max_time_s.value_or(sc.time_limit_s);
+      check(sc.max_time_s ? "pass.max_time_s" : "time_limit_s", "<= " + num("%.1f s", limit),
+            num("%.1f s", m.time_to_goal_s), m.time_to_goal_s <= limit, "time to goal above max_time_s");
     }
-    if (m.collisions > sc.max_collisions)
-      m.failed_criteria.push_back(std::to_string(m.collisions) + " collisions > " + std::to_string(sc.max_collisions));
-    if (m.success && m.time_to_goal_s > sc.max_time_s.value_or(sc.time_limit_s)) {
-      m.failed_criteria.push_back("time to goal above max_time_s");
-    }
-    if (!walked.empty() && sc.min_clearance_m && m.min_clearance_m < *sc.min_clearance_m) {
-      m.failed_criteria.push_back("clearance below min_clearance_m");
+    if (!walked.empty() && sc.min_clearance_m) {
+      check("pass.min_clearance_m", ">= " + num("%.2f m", *sc.min_clearance_m), num("%.2f m", m.min_clearance_m),
+            m.min_clearance_m >= *sc.min_clearance_m, "clearance below min_clearance_m");
     }
     for (const Recovery& r : m.recoveries) {
       if (!sc.max_recovery_s && !sc.max_recovery_m) break;
       if (r.kind == "start") continue;  // the limits are the faults'
-      char b[200];
+      const std::string name = r.kind + " at " + num("%.1f s", r.at_s);
       if (!r.recovered) {
-        std::snprintf(b, sizeof(b), "%s at %.1f s: the pose never came back within %.1f m", r.kind.c_str(), r.at_s,
-                      kRecoveredM);
-        m.failed_criteria.push_back(b);
-      } else if (sc.max_recovery_s && r.seconds > *sc.max_recovery_s) {
-        std::snprintf(b, sizeof(b), "%s at %.1f s: recovered %.1f s after it > max_recovery_s %.1f", r.kind.c_str(),
-                      r.at_s, r.seconds, *sc.max_recovery_s);
-        m.failed_criteria.push_back(b);
-      } else if (sc.max_recovery_m && r.metres > *sc.max_recovery_m) {
-        std::snprintf(b, sizeof(b), "%s at %.1f s: recovered %.1f m walked after it > max_recovery_m %.1f",
-                      r.kind.c_str(), r.at_s, r.metres, *sc.max_recovery_m);
-        m.failed_criteria.push_back(b);
+        check(name, "recovered", "never within " + num("%.1f m", kRecoveredM), false,
+              name + ": the pose never came back within " + num("%.1f m", kRecoveredM));
+        continue;
+      }
+      if (sc.max_recovery_s) {
+        check("pass.max_recovery_s", name + ": <= " + num("%.1f s", *sc.max_recovery_s), num("%.1f s", r.seconds),
+              r.seconds <= *sc.max_recovery_s,
+              name + ": recovered " + num("%.1f s", r.seconds) + " after it > max_recovery_s " +
+                  num("%.1f", *sc.max_recovery_s));
+      }
+      if (sc.max_recovery_m) {
+        check("pass.max_recovery_m", name + ": <= " + num("%.1f m", *sc.max_recovery_m), num("%.1f m", r.metres),
+              r.metres <= *sc.max_recovery_m,
+              name + ": recovered " + num("%.1f m", r.metres) + " walked after it > max_recovery_m " +
+                  num("%.1f", *sc.max_recovery_m));
       }
     }
-    if (sc.max_confident_wrong_s && m.confident_wrong_guidance_s > *sc.max_confident_wrong_s) {
-      char b[120];
-      std::snprintf(b, sizeof(b), "%.1f s of confident wrong guidance > max_confident_wrong_s %.1f",
-                    m.confident_wrong_guidance_s, *sc.max_confident_wrong_s);
-      m.failed_criteria.push_back(b);
+    if (sc.max_confident_wrong_s) {
+      check("pass.max_confident_wrong_s", "<= " + num("%.1f s", *sc.max_confident_wrong_s),
+            num("%.1f s", m.confident_wrong_guidance_s), m.confident_wrong_guidance_s <= *sc.max_confident_wrong_s,
+            num("%.1f", m.confident_wrong_guidance_s) + " s of confident wrong guidance > max_confident_wrong_s " +
+                num("%.1f", *sc.max_confident_wrong_s));
     }
   }
   m.passed = m.failed_criteria.empty();
@@ -1379,7 +1415,6 @@ Metrics RunPrepared(const Scenario& sc, const RunOptions& ro, const Prepared& p,
     in.goal_m = p.goal_m;
     in.goal_radius_m = sc.goal_radius_m;
     in.samples = samples;
-    for (const sim::Collision& c : avatar.collisions()) in.collisions_m.push_back(c.position_m);
     in.metrics = m;
     in.messages = speech.messages();
     in.events_log = wf::ReadWholeFile(ro.out_dir / "events.log");
@@ -1403,8 +1438,11 @@ std::string FormatSummary(const Metrics& m, const std::filesystem::path& out) {
                 m.time_to_goal_s < 0 ? "-" : (std::to_string(m.time_to_goal_s).substr(0, 5) + " s").c_str(), m.sim_time_s,
                 m.path_length_m, m.optimal_length_m, m.spl);
   s << b;
-  std::snprintf(b, sizeof(b), "  collisions %d, min clearance %.2f m, route distance mean %.2f / max %.2f m\n", m.collisions,
-                m.min_clearance_m, m.route_distance_mean_m, m.route_distance_max_m);
+  std::snprintf(b, sizeof(b),
+                "  obstacle collisions %d, scrapes %d (%.1f per 100 m), min clearance %.2f m, route distance mean "
+                "%.2f / max %.2f m\n",
+                m.obstacle_collisions, m.scrapes, m.scrapes_per_100m, m.min_clearance_m, m.route_distance_mean_m,
+                m.route_distance_max_m);
   s << b;
   std::snprintf(b, sizeof(b), "  localisation: %s (error %.2f m mean), belt cue changes %ld, voice messages %d\n",
                 m.localization_mode.c_str(), m.loc_error_mean_m, m.belt_cue_changes, m.voice_messages);

@@ -426,6 +426,11 @@ Scenario ParseScenario(const std::string& text, const std::filesystem::path& fil
     }
   }
   if (const YAML::Node p = root["pass"]) {
+    if (p.IsMap() && p["max_collisions"]) {
+      r.Fail("pass.max_collisions", "replaced: give max_obstacle_collisions (obstacle hits, default 0) and "
+                                    "max_scrapes_per_100m (wall and door-jamb scrapes per 100 m walked, default 2) "
+                                    "instead (" + r.Line(p["max_collisions"]) + ")");
+    }
     r.Keys(p, "pass", {});
     r.ReadTunables(p, "pass", s);
   }

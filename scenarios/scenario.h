@@ -32,7 +32,8 @@
 // save_frames:  off (false) | png (true: frames/NNNNNN_rgb.png, _depth.png in mm) | tum (a TUM RGB-D log
 //               in tum/, with the camera's true poses as groundtruth.txt) | fakenect (a fakenect dump in
 //               fakenect/, replayable through libfreenect)
-// pass:         goal_radius_m, max_collisions, max_time_s, min_clearance_m
+// pass:         goal_radius_m, max_obstacle_collisions, max_scrapes_per_100m, max_time_s, min_clearance_m,
+//               max_recovery_s, max_recovery_m, max_confident_wrong_s (sim/contacts.h counts contacts)
 #pragma once
 
 #include <filesystem>
@@ -119,7 +120,8 @@ struct Scenario {
   std::string expect = "arrive";  // arrive | no_route
   // Pass criteria.
   double goal_radius_m = 1.0;
-  int max_collisions = 0;
+  int max_obstacle_collisions = 0;    // obstacle collisions (sim/contacts.h)
+  double max_scrapes_per_100m = 2.0;  // wall and door-jamb scrapes per 100 m walked
   std::optional<double> max_time_s;       // none: time_limit_s
   std::optional<double> min_clearance_m;  // none: not checked
   // Faults: every fault recovered from within this long / this far walked after it (none: not

@@ -8,4 +8,4 @@ sensors: {width: 320, height: 240, rate_hz: 30, model: kinect_v1}
 localization: vo
 time_limit_s: 60
 seed: 2
-pass: {goal_radius_m: 1.0, max_collisions: 6}
+pass: {goal_radius_m: 1.0}

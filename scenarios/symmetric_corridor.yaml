@@ -16,4 +16,4 @@ time_limit_s: 60
 seed: 5
 # The corridor walks' contact budget (see straight_corridor.yaml), and issue #13's target of no
 # confident wrong guidance: a stack sure of the mirrored pose would guide the walker south, away.
-pass: {goal_radius_m: 1.0, max_collisions: 6, max_confident_wrong_s: 0}
+pass: {goal_radius_m: 1.0, max_confident_wrong_s: 0}

@@ -134,7 +134,12 @@ std::vector<Tunable> MakeTunables() {
   // Pass criteria.
   t.push_back(Real("pass.goal_radius_m", "m", 0, 10, true, "arrival counts within this distance of the goal",
                    &S::goal_radius_m));
-  t.push_back(Integer("pass.max_collisions", "", 0, 1000, "most contacts allowed", &S::max_collisions));
+  t.push_back(Integer("pass.max_obstacle_collisions", "", 0, 1000,
+                      "most collisions with obstacles (one until the body is free of obstacles for 0.5 s)",
+                      &S::max_obstacle_collisions));
+  t.push_back(Real("pass.max_scrapes_per_100m", "/100m", 0, 1000, false,
+                   "most wall and door-jamb scrapes per 100 m walked (one until the body is free of walls for 0.5 s)",
+                   &S::max_scrapes_per_100m));
   t.push_back(Optional("pass.max_time_s", "s", 0, 3600, true, "most time to the goal (none: time_limit_s)",
                        &S::max_time_s));
   t.push_back(Optional("pass.min_clearance_m", "m", -1, 5, false,

@@ -1,5 +1,6 @@
 #include "sim/avatar.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <utility>
@@ -243,8 +244,10 @@ void Avatar::Step() {
 
   // MuJoCo's contacts are soft: pressed on every step, the capsule would sink into a wall. The
   // contacts at the new pose are found again and the body is pushed out along the deepest one's
-  // normal (repeated for corners), so it never passes through; a touch that starts here is a
-  // collision, recorded once until the walker is free again.
+  // normal (repeated for corners), so it never passes through. Each geom pressed on in the first pass
+  // is a touch: a new one when it was not touched at the last step, else the open one goes on.
+  const std::chrono::nanoseconds step_end = SimTime(data_);
+  std::vector<std::pair<int, size_t>> still_open;
   bool touching = false;
   for (int pass = 0; pass < 3; ++pass) {
     mj_kinematics(&model_, &data_);
@@ -252,20 +255,35 @@ void Avatar::Step() {
     const mjContact* deepest = nullptr;
     for (int i = 0; i < data_.ncon; ++i) {
       const mjContact& c = data_.contact[i];
-      if ((c.geom1 == geom_ || c.geom2 == geom_) && c.dist <= 0 &&
-          (!deepest || c.dist < deepest->dist)) {
-        deepest = &c;
+      if ((c.geom1 != geom_ && c.geom2 != geom_) || c.dist > 0) continue;
+      if (!deepest || c.dist < deepest->dist) deepest = &c;
+      if (pass > 0) continue;
+      const int other = c.geom1 == geom_ ? c.geom2 : c.geom1;
+      // frame[0..2] is the contact normal, pointing from geom1 toward geom2; n points away from `other`.
+      Eigen::Vector2d n(c.frame[0], c.frame[1]);
+      if (c.geom1 == geom_) n = -n;
+      const double into = n.norm() > 1e-9 ? std::max(0.0, -v.dot(n.normalized())) : 0.0;
+      auto it = std::find_if(still_open.begin(), still_open.end(), [&](const auto& o) { return o.first == other; });
+      if (it != still_open.end()) {
+        Touch& t = touches_[it->second];
+        t.depth_m = std::max(t.depth_m, -c.dist);
+        continue;
       }
+      auto was = std::find_if(open_touches_.begin(), open_touches_.end(), [&](const auto& o) { return o.first == other; });
+      if (was != open_touches_.end()) {
+        Touch& t = touches_[was->second];
+        t.end = step_end;
+        t.depth_m = std::max(t.depth_m, -c.dist);
+        still_open.push_back(*was);
+        continue;
+      }
+      const char* name = mj_id2name(&model_, mjOBJ_GEOM, other);
+      touches_.push_back({now, step_end, Eigen::Vector2d(c.pos[0], c.pos[1]),
+                          name ? std::string(name) : "geom " + std::to_string(other), -c.dist, into});
+      still_open.emplace_back(other, touches_.size() - 1);
     }
     if (!deepest) break;
     touching = true;
-    const int other = deepest->geom1 == geom_ ? deepest->geom2 : deepest->geom1;
-    if (!in_contact_) {
-      const char* name = mj_id2name(&model_, mjOBJ_GEOM, other);
-      collisions_.push_back({now, Eigen::Vector2d(deepest->pos[0], deepest->pos[1]),
-                             name ? std::string(name) : "geom " + std::to_string(other)});
-      in_contact_ = true;
-    }
     // frame[0..2] is the contact normal, pointing from geom1 toward geom2.
     Eigen::Vector2d n(deepest->frame[0], deepest->frame[1]);
     if (deepest->geom1 == geom_) n = -n;  // now pointing away from the obstacle
@@ -274,13 +292,14 @@ void Avatar::Step() {
     const double depth = -deepest->dist + 1e-5;
     data_.qpos[qpos_x_] += depth * n.x();
     data_.qpos[qpos_y_] += depth * n.y();
-    Eigen::Vector2d v(data_.qvel[dof_x_], data_.qvel[dof_y_]);
-    if (v.dot(n) < 0) {
-      v -= v.dot(n) * n;  // the velocity into the wall is gone as well
-      data_.qvel[dof_x_] = v.x();
-      data_.qvel[dof_y_] = v.y();
+    Eigen::Vector2d qv(data_.qvel[dof_x_], data_.qvel[dof_y_]);
+    if (qv.dot(n) < 0) {
+      qv -= qv.dot(n) * n;  // the velocity into the wall is gone as well
+      data_.qvel[dof_x_] = qv.x();
+      data_.qvel[dof_y_] = qv.y();
     }
   }
+  open_touches_ = std::move(still_open);
   in_contact_ = touching;
   state_.position_m = Eigen::Vector2d(data_.qpos[qpos_x_], data_.qpos[qpos_y_]);
 }

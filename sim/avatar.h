@@ -6,7 +6,8 @@
 // 0-2, see rgbd_renderer.h) do not see it. It is driven kinematically: each physics step the
 // locomotion model's velocity is written to the joints' qvel and yaw to qpos, and MuJoCo's contact
 // solver stops the capsule at walls; the locomotion then continues from where the body really is.
-// Every new contact between the capsule and another geom is a collision, recorded with time and place.
+// Every touch of another geom is recorded with its time, place, depth and speed (sim/contacts.h turns
+// touches into the contact events the walker lives: obstacle collisions and wall scrapes).
 //
 // Cameras (MJCF names `<name>_head` and `<name>_waist`): the head camera at 1.6 m looking ahead,
 // bobbing with the gait (a slide joint of the `<name>_head` body driven kinematically); the waist
@@ -33,6 +34,7 @@
 #include "belt_model/belt_geometry.h"
 #include "belt_model/cue_perception.h"
 #include "navstack/fajen_warren.h"
+#include "sim/contacts.h"
 #include "sim/mujoco_model.h"
 
 namespace sim {
@@ -67,12 +69,6 @@ std::string InjectAvatar(std::string_view world_mjcf, const AvatarOptions& optio
 // Loads a world file with the avatar in it (assets resolve against the file's folder).
 MjModelPtr LoadWorldWithAvatar(const std::filesystem::path& world_file, const AvatarOptions& options);
 
-struct Collision {
-  std::chrono::nanoseconds time{0};
-  Eigen::Vector2d position_m = Eigen::Vector2d::Zero();  // contact point in the world plane
-  std::string geom;  // name of the geom hit ("geom <id>" when unnamed)
-};
-
 // Ground truth of the walker at one instant.
 struct AvatarPose {
   std::chrono::nanoseconds time{0};
@@ -105,7 +101,7 @@ class Avatar {
          const belt_model::BeltGeometry& geometry, const belt_model::UserProfile& profile,
          std::uint32_t seed, const Start& start, navstack::FajenWarrenOptions locomotion = {});
 
-  // One physics step (mj_step) with the locomotion and cue perception before it and collision
+  // One physics step (mj_step) with the locomotion and cue perception before it and contact
   // detection after it.
   void Step();
   // Steps until `duration` of sim time has passed. Throws SimulationStalled when a step does not
@@ -117,7 +113,8 @@ class Avatar {
 
   AvatarPose pose() const;
   std::chrono::nanoseconds time() const;
-  const std::vector<Collision>& collisions() const { return collisions_; }
+  // Every touch so far, by start; a touch still going on ends at the last step.
+  const std::vector<Touch>& touches() const { return touches_; }
   bool in_contact() const { return in_contact_; }
 
   belt_model::CuePerception& perception() { return perception_; }
@@ -144,7 +141,8 @@ class Avatar {
   double gait_phase_rad_ = 0.0;
   double next_cane_s_ = 0.0;
   bool in_contact_ = false;
-  std::vector<Collision> collisions_;
+  std::vector<Touch> touches_;
+  std::vector<std::pair<int, size_t>> open_touches_;  // geom id, index in touches_: touched at the last step
 };
 
 }  // namespace sim

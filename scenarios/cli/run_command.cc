@@ -165,6 +165,7 @@ class RunCommand : public Command {
           _exit(3);
         }
         running[pid] = i;
+        progress();  // the true number running, not the one left after the last wait
       }
       if (running.empty()) break;  // interrupted before the rest started
       if (g_interrupt.load() && !forwarded) {
@@ -190,8 +191,8 @@ class RunCommand : public Command {
     if (!quiet_) std::fprintf(stderr, "\n");
     // Summary table and summary.json, in the order the files were given (independent of --jobs).
     nlohmann::ordered_json summary = nlohmann::ordered_json::array();
-    std::printf("%-28s %-6s %-18s %8s %7s %6s %5s %7s\n", "scenario", "result", "outcome", "time_s", "path_m", "SPL", "coll",
-                "RTF");
+    std::printf("%-28s %-6s %-18s %8s %7s %6s %5s %7s %7s\n", "scenario", "result", "outcome", "time_s", "path_m", "SPL",
+                "obst", "scrapes", "RTF");
     int worst = 0;
     for (size_t i = 0; i < all.size(); ++i) {
       const std::filesystem::path mp = parent / all[i].name / "metrics.json";
@@ -203,7 +204,7 @@ class RunCommand : public Command {
       row["result"] = result;
       std::string outcome = "-";
       double t = -1, path = 0, spl = 0, rtf = 0;
-      int coll = 0;
+      int obstacle = 0, scrapes = 0;
       if (codes[i] != kSkip && std::filesystem::exists(mp)) {
         std::ifstream in(mp);
         const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
@@ -213,15 +214,16 @@ class RunCommand : public Command {
           t = j["time_to_goal_s"].is_number() ? j["time_to_goal_s"].get<double>() : -1;
           path = j.value("path_length_m", 0.0);
           spl = j.value("spl", 0.0);
-          coll = j.value("collisions", 0);
+          obstacle = j.value("obstacle_collisions", 0);
+          scrapes = j.value("scrapes", 0);
           rtf = j.value("real_time_factor", 0.0);
         }
       } else if (codes[i] != kSkip) {
         row["log"] = (parent / (all[i].name + ".log")).string();
       }
       summary.push_back(row);
-      std::printf("%-28s %-6s %-18s %8s %7.1f %6.2f %5d %6.1fx\n", all[i].name.c_str(), result, outcome.c_str(),
-                  t < 0 ? "-" : std::to_string(t).substr(0, 6).c_str(), path, spl, coll, rtf);
+      std::printf("%-28s %-6s %-18s %8s %7.1f %6.2f %5d %7d %6.1fx\n", all[i].name.c_str(), result, outcome.c_str(),
+                  t < 0 ? "-" : std::to_string(t).substr(0, 6).c_str(), path, spl, obstacle, scrapes, rtf);
       if (codes[i] != kSkip) worst = std::max(worst, codes[i] == 0 ? 0 : codes[i] == 1 ? 1 : 2);
     }
     wf::WriteFileAtomically(parent / "summary.json", summary.dump(2) + "\n");

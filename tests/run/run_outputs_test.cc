@@ -5,6 +5,7 @@
 
 #include <cstdlib>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -21,7 +22,7 @@ std::string SmallScenario(const std::string& extra) {
   return "world:\n  generate: {seed: 2, layout: double, rooms: 20}\n"
          "start: {x: 64.2, y: 8.95, heading_deg: 180}\ngoal: \"602\"\n"
          "sensors: {width: 160, height: 120, rate_hz: 15" + extra + "}\n"
-         "time_limit_s: 40\npass: {goal_radius_m: 1.0, max_collisions: 6}\n";
+         "time_limit_s: 40\npass: {goal_radius_m: 1.0}\n";
 }
 
 std::filesystem::path WriteScenario(const std::filesystem::path& dir, const std::string& name, const std::string& text) {
@@ -122,6 +123,29 @@ TEST(RunOutputs, JobsDoNotChangeResults) {
     }
     EXPECT_EQ(m1.dump(), m2.dump()) << name;
     EXPECT_GT(m1["frames"].get<int>(), 20) << name;
+    // Contacts and criteria agree with each other: the counts are the listed events by kind, the rate
+    // is per 100 m of the path walked, and the run passed exactly when every listed criterion did.
+    int obstacle = 0, scrapes = 0;
+    for (const nlohmann::json& c : m1["contacts"]) {
+      const std::string geom = c["geom"];
+      EXPECT_EQ(c["kind"], geom.rfind("wall", 0) == 0 ? "scrape" : "obstacle") << geom;
+      EXPECT_GE(c["end_s"].get<double>(), c["at_s"].get<double>());
+      (c["kind"] == "obstacle" ? obstacle : scrapes)++;
+    }
+    EXPECT_EQ(m1["obstacle_collisions"].get<int>(), obstacle) << name;
+    EXPECT_EQ(m1["scrapes"].get<int>(), scrapes) << name;
+    EXPECT_NEAR(m1["scrapes_per_100m"].get<double>(), 100.0 * scrapes / m1["path_length_m"].get<double>(), 1e-9);
+    bool all = true;
+    std::set<std::string> names;
+    for (const nlohmann::json& c : m1["criteria"]) {
+      names.insert(c["name"].get<std::string>());
+      all = all && c["passed"].get<bool>();
+    }
+    EXPECT_EQ(m1["passed"].get<bool>(), all) << name;
+    EXPECT_EQ(m1["failed_criteria"].empty(), all) << name;
+    for (const char* c : {"completed", "pass.goal_radius_m", "pass.max_obstacle_collisions", "pass.max_scrapes_per_100m"}) {
+      EXPECT_TRUE(names.count(c)) << name << ": " << c;
+    }
   }
   // The two walkers differ (perception error), so equal files are not a coincidence of both.
   EXPECT_NE(wftest::ReadFile(dir / "j1" / "a" / "trajectory.csv"), wftest::ReadFile(dir / "j1" / "b" / "trajectory.csv"));

@@ -47,7 +47,8 @@ TEST(Scenario, EveryShippedScenarioLoadsStrictly) {
 }
 
 TEST(Scenario, ReadsTheFieldsItIsGiven) {
-  const Scenario s = LoadScenario(Write("a.yaml", std::string(kSmall) + "walker: {latency_s: 0.7}\npass: {max_collisions: 2}\n"));
+  const Scenario s = LoadScenario(Write("a.yaml", std::string(kSmall) + "walker: {latency_s: 0.7}\n"
+                                                     "pass: {max_obstacle_collisions: 2, max_scrapes_per_100m: 3.5}\n"));
   EXPECT_EQ(s.world_seed, 2u);
   EXPECT_EQ(s.rooms, 20);
   ASSERT_TRUE(s.start_xy_m.has_value());
@@ -55,7 +56,25 @@ TEST(Scenario, ReadsTheFieldsItIsGiven) {
   EXPECT_EQ(s.goal, "603");
   EXPECT_EQ(s.width, 160);
   EXPECT_DOUBLE_EQ(s.latency_s, 0.7);
-  EXPECT_EQ(s.max_collisions, 2);
+  EXPECT_EQ(s.max_obstacle_collisions, 2);
+  EXPECT_DOUBLE_EQ(s.max_scrapes_per_100m, 3.5);
+  const Scenario d = LoadScenario(Write("d.yaml", std::string(kSmall)));
+  EXPECT_EQ(d.max_obstacle_collisions, 0) << "no obstacle hit unless a scenario says otherwise";
+  EXPECT_DOUBLE_EQ(d.max_scrapes_per_100m, 2.0);
+}
+
+TEST(Scenario, TheOldCollisionBudgetIsAnErrorNamingItsReplacements) {
+  const auto p = Write("old.yaml", std::string(kSmall) + "pass: {goal_radius_m: 1.0, max_collisions: 6}\n");
+  try {
+    LoadScenario(p);
+    FAIL() << "no error";
+  } catch (const wf::InputError& e) {
+    const std::string w = e.what();
+    EXPECT_NE(w.find(p.string() + ": pass.max_collisions: replaced"), std::string::npos) << w;
+    EXPECT_NE(w.find("max_obstacle_collisions"), std::string::npos) << w;
+    EXPECT_NE(w.find("max_scrapes_per_100m"), std::string::npos) << w;
+    EXPECT_EQ(w.find('\n'), std::string::npos) << "one line: " << w;
+  }
 }
 
 TEST(Scenario, UnknownKeyNamesFileAndKey) {

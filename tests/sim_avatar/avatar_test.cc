@@ -84,14 +84,20 @@ TEST(Avatar, WalkerDrivenAtAWallCollidesIsStoppedAndTheCollisionIsCounted) {
     avatar.Step();
     max_x = std::max(max_x, avatar.pose().position_m.x());
   }
-  ASSERT_GE(avatar.collisions().size(), 1u);
-  const Collision& c = avatar.collisions().front();
+  ASSERT_GE(avatar.touches().size(), 1u);
+  const Touch& c = avatar.touches().front();
   EXPECT_EQ(c.geom, "wall");
   EXPECT_NEAR(c.position_m.x(), 3.0, 0.03);
   EXPECT_NEAR(c.position_m.y(), 0.0, 0.05);
   // 2.75 m to walk at 1.2 m/s.
-  EXPECT_NEAR(std::chrono::duration<double>(c.time).count(), 2.75 / 1.2, 0.05);
-  EXPECT_LE(avatar.collisions().size(), 2u) << "pressing on the wall is one collision";
+  EXPECT_NEAR(std::chrono::duration<double>(c.start).count(), 2.75 / 1.2, 0.05);
+  EXPECT_NEAR(c.speed_mps, 1.2, 0.05) << "walked straight into it";
+  EXPECT_GT(c.depth_m, 0.0);
+  EXPECT_LT(c.depth_m, 0.01) << "pushed out every step: at most a step's walk (2.4 mm) deep";
+  const std::vector<ContactEvent> events = MergeContacts(avatar.touches());
+  ASSERT_EQ(events.size(), 1u) << "pressing on the wall is one scrape";
+  EXPECT_EQ(events[0].kind, ContactKind::kScrape);
+  EXPECT_NEAR(std::chrono::duration<double>(events[0].end).count(), 6.0, 0.01) << "still pressing";
   // It never got through: the capsule's front stays at the wall's face (x = 3.0).
   EXPECT_LT(max_x + options.radius_m, 3.0 + 0.03);
   EXPECT_TRUE(avatar.in_contact());
@@ -162,7 +168,7 @@ TEST(Avatar, CaneLetsTheWalkerFeelAndAvoidAnObstacleItCannotSee) {
     profile.cane = cane;
     Avatar avatar(*model, *data, options, geometry, profile, 1, {{0.0, 0.0}, 0.0});
     avatar.Advance(milliseconds(6000));
-    return std::pair{avatar.collisions().size(), avatar.pose().position_m};
+    return std::pair{avatar.touches().size(), avatar.pose().position_m};
   };
   const auto [hits_without, end_without] = walk(false);
   const auto [hits_with, end_with] = walk(true);

@@ -108,7 +108,7 @@ GuidedRun WalkRoute(const mjModel& model, const std::vector<Eigen::Vector2d>& ro
     }
     avatar.Step();
   }
-  run.collisions = avatar.collisions();
+  run.collisions = avatar.touches();
   run.final_position_m = avatar.pose().position_m;
   run.commands = belt.commands_sent();
   run.duration_s = std::chrono::duration<double>(avatar.time()).count();

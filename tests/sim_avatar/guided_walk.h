@@ -43,7 +43,7 @@ struct GuideOptions {
 };
 
 struct GuidedRun {
-  std::vector<sim::Collision> collisions;
+  std::vector<sim::Touch> collisions;  // every touch
   Eigen::Vector2d final_position_m = Eigen::Vector2d::Zero();
   long commands = 0;
   bool stopped = false;  // stopped at the goal before max_s
