@@ -1,6 +1,7 @@
 #include "scenarios/scenario.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <map>
 #include <set>
@@ -194,20 +195,30 @@ Scenario LoadScenario(const std::filesystem::path& file) {
   return ParseScenario(wf::ReadWholeFile(file), file);
 }
 
-Scenario ParseScenario(const std::string& text, const std::filesystem::path& file) {
-  const std::string f = file.string();
+namespace {
+
+YAML::Node LoadYaml(const std::string& text, const std::string& f) {
   CheckNesting(f, text);
-  YAML::Node root;
   try {
-    root = YAML::Load(text);
+    return YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw wf::InputError(f + ": invalid YAML: line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
   }
-  Reader r(f);
+}
+
+// One scenario from its mapping: a scenario file's root, or an episode of a suite (`label` names it in
+// messages, "suite.yaml: episode e01"; its `id` is the name).
+Scenario ParseNode(const YAML::Node& root, const std::filesystem::path& file, const std::string& label,
+                   const std::string& name, bool episode) {
+  Reader r(label);
   Scenario s;
   s.file = file;
-  s.name = file.stem().string();
-  r.Keys(root, "", {"description", "world", "start", "goal", "obstacles", "walker", "belt", "sensors", "save_frames", "faults", "pass"});
+  s.name = name;
+  s.episode = episode;
+  std::set<std::string> top = {"description", "world", "start", "goal", "obstacles", "walker", "belt", "sensors",
+                               "save_frames", "faults", "pass"};
+  if (episode) top.insert("id");
+  r.Keys(root, "", top);
   const std::filesystem::path dir = file.parent_path();
   auto resolve = [&](std::string p) {
     const std::string tag = "${shared}";
@@ -437,6 +448,58 @@ Scenario ParseScenario(const std::string& text, const std::filesystem::path& fil
   std::string description;
   r.Get(root, "", "description", description);
   return s;
+}
+
+bool ValidId(const std::string& id) {
+  if (id.empty() || id.size() > 64) return false;
+  for (char c : id) {
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.')) return false;
+  }
+  return id.front() != '.';
+}
+
+}  // namespace
+
+Scenario ParseScenario(const std::string& text, const std::filesystem::path& file) {
+  const std::string f = file.string();
+  return ParseNode(LoadYaml(text, f), file, f, file.stem().string(), false);
+}
+
+std::vector<Scenario> ParseScenarios(const std::string& text, const std::filesystem::path& file) {
+  const std::string f = file.string();
+  const YAML::Node root = LoadYaml(text, f);
+  if (!root.IsMap() || !root["episodes"]) return {ParseNode(root, file, f, file.stem().string(), false)};
+  const Reader r(f);
+  r.Keys(root, "", {"description", "episodes"});
+  const YAML::Node list = root["episodes"];
+  if (!list.IsSequence() || list.size() == 0) {
+    r.Fail("episodes", "must be a non-empty list of scenarios, each with an id (" + Reader::Line(list) + ")");
+  }
+  std::vector<Scenario> out;
+  std::map<std::string, int> seen;
+  for (size_t i = 0; i < list.size(); ++i) {
+    const YAML::Node e = list[i];
+    const std::string where = "episodes[" + std::to_string(i) + "]";
+    if (!e.IsMap()) r.Fail(where, "must be a mapping (" + Reader::Line(e) + ")");
+    const YAML::Node id = e["id"];
+    if (!id || !id.IsScalar()) r.Fail(where + ".id", "missing: every episode has an id (" + Reader::Line(e) + ")");
+    const std::string name = id.Scalar();
+    if (!ValidId(name)) {
+      r.Fail(where + ".id = " + name, "must be 1-64 letters, digits, '_', '-' or '.' (" + Reader::Line(id) + ")");
+    }
+    const int line = id.Mark().line + 1;
+    if (const auto [it, fresh] = seen.emplace(name, line); !fresh) {
+      r.Fail(where + ".id = " + name, "given twice (lines " + std::to_string(it->second) + " and " +
+                                          std::to_string(line) + ")");
+    }
+    out.push_back(ParseNode(e, file, f + ": episode " + name, name, true));
+  }
+  return out;
+}
+
+std::vector<Scenario> LoadScenarios(const std::filesystem::path& file) {
+  if (!std::filesystem::is_regular_file(file)) throw wf::InputError(file.string() + ": no such scenario file");
+  return ParseScenarios(wf::ReadWholeFile(file), file);
 }
 
 }  // namespace scenarios

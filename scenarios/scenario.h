@@ -128,12 +128,20 @@ struct Scenario {
   // checked); at most this much confident wrong guidance (none: not checked).
   std::optional<double> max_recovery_s, max_recovery_m, max_confident_wrong_s;
   bool needs_shared_data = false;  // the world names ${shared}
+  bool episode = false;            // an episode of a suite file (its name is the episode's id)
 };
 
 // Throws wf::InputError: missing file, invalid YAML (with line), unknown key, wrong type or value.
 Scenario LoadScenario(const std::filesystem::path& file);
 // The same from the file's text; `file` names it in messages and anchors relative paths.
 Scenario ParseScenario(const std::string& text, const std::filesystem::path& file);
+// A scenario file (one scenario, named by the file's stem) or a suite file: `description` and
+// `episodes`, a list of scenarios each with an `id` (1-64 of [A-Za-z0-9_.-], unique in the file) and
+// the same keys as a scenario file, named by their ids; messages name the episode
+// ("suite.yaml: episode f03_e1: walker.latency_s = 9: ..."). Relative paths resolve against the file's
+// folder. Throws wf::InputError as LoadScenario does.
+std::vector<Scenario> LoadScenarios(const std::filesystem::path& file);
+std::vector<Scenario> ParseScenarios(const std::string& text, const std::filesystem::path& file);
 // The repository's shared data folder (../shared next to the source tree), for ${shared}.
 std::filesystem::path SharedDir();
 

@@ -150,8 +150,61 @@ TEST(RunOutputs, JobsDoNotChangeResults) {
   // The two walkers differ (perception error), so equal files are not a coincidence of both.
   EXPECT_NE(wftest::ReadFile(dir / "j1" / "a" / "trajectory.csv"), wftest::ReadFile(dir / "j1" / "b" / "trajectory.csv"));
   const nlohmann::json summary = nlohmann::json::parse(wftest::ReadFile(dir / "j2" / "summary.json"));
-  ASSERT_TRUE(summary.is_array());
-  EXPECT_EQ(summary.size(), 2u);
+  ASSERT_TRUE(summary["runs"].is_array());
+  EXPECT_EQ(summary["runs"].size(), 2u);
+  EXPECT_EQ(summary["totals"]["runs"], 2);
+}
+
+// The scenario body of SmallScenario, indented as an episode of a suite file.
+std::string AsEpisode(const std::string& id, const std::string& extra) {
+  std::istringstream in(SmallScenario("") + extra);
+  std::string out = "  - id: " + id + "\n", line;
+  while (std::getline(in, line)) out += "    " + line + "\n";
+  return out;
+}
+
+TEST(RunOutputs, ASuiteRunsItsEpisodesWithTotalsAndJunit) {
+  const auto dir = wftest::FreshTempDir("run_suite");
+  const auto suite = WriteScenario(dir, "tiny.yaml", "description: two walkers\nepisodes:\n" + AsEpisode("a", "seed: 4\n") +
+                                                         AsEpisode("b", "seed: 5\nwalker: {perception_sigma_deg: 20}\n"));
+  const auto r = wftest::RunWayfinder({"suite", "run", suite.string(), "--jobs", "2", "--out", (dir / "out").string(),
+                                       "--no-voice", "--no-report", "--quiet", "--cache", (dir / "cache").string()});
+  ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 1) << r.err;
+  const nlohmann::json summary = nlohmann::json::parse(wftest::ReadFile(dir / "out" / "summary.json"));
+  ASSERT_EQ(summary["runs"].size(), 2u);
+  EXPECT_EQ(summary["runs"][0]["scenario"], "a");
+  EXPECT_EQ(summary["runs"][1]["scenario"], "b");
+  const nlohmann::json& t = summary["totals"];
+  EXPECT_EQ(t["runs"], 2);
+  EXPECT_EQ(t["passed"].get<int>() + t["failed"].get<int>(), 2) << "no errors";
+  EXPECT_EQ(r.exit_code == 0, t["passed"] == 2);
+  // The totals are the runs' own figures.
+  int successes = 0, scrapes = 0;
+  double path = 0;
+  for (const nlohmann::json& run : summary["runs"]) {
+    successes += run["metrics"]["success"].get<bool>();
+    scrapes += run["metrics"]["scrapes"].get<int>();
+    path += run["metrics"]["path_length_m"].get<double>();
+  }
+  EXPECT_DOUBLE_EQ(t["success_rate"].get<double>(), successes / 2.0);
+  EXPECT_NEAR(t["scrapes_per_100m"].get<double>(), 100.0 * scrapes / path, 1e-9);
+  EXPECT_LE(t["success_rate_ci95"][0].get<double>(), t["success_rate"].get<double>());
+  EXPECT_GE(t["success_rate_ci95"][1].get<double>(), t["success_rate"].get<double>());
+  EXPECT_EQ(summary["failures"].size(), static_cast<size_t>(t["failed"].get<int>()));
+  const std::string junit = wftest::ReadFile(dir / "out" / "junit.xml");
+  EXPECT_NE(junit.find("<testsuite name=\"tiny\" tests=\"2\""), std::string::npos) << junit;
+  EXPECT_NE(junit.find("name=\"a\""), std::string::npos) << junit;
+  EXPECT_NE(junit.find("name=\"b\""), std::string::npos) << junit;
+  EXPECT_TRUE(std::filesystem::exists(dir / "out" / "a" / "metrics.json"));
+
+  // One episode alone, as the batch's children run it: the same walk.
+  const auto one = wftest::RunWayfinder({"run", suite.string(), "--episode", "b", "--out", (dir / "b").string(),
+                                         "--no-voice", "--no-report", "--quiet", "--cache", (dir / "cache").string()});
+  ASSERT_TRUE(one.exit_code == 0 || one.exit_code == 1) << one.err;
+  EXPECT_EQ(wftest::ReadFile(dir / "b" / "trajectory.csv"), wftest::ReadFile(dir / "out" / "b" / "trajectory.csv"));
+  const auto missing = wftest::RunWayfinder({"run", suite.string(), "--episode", "zz", "--out", (dir / "z").string()});
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_NE(missing.err.find("--episode zz: no episode with this id"), std::string::npos) << missing.err;
 }
 
 // Pixels within `tol` of a BGR colour.

@@ -59,3 +59,6 @@ wayfinder_test(NAME scenarios_test
   LIBS wayfinder::scenarios
   LABELS egl)
 add_dependencies(scenarios_test wayfinder)
+wayfinder_test(NAME suite_test
+  SOURCES suite_test.cc
+  LIBS wayfinder::scenarios wayfinder::worlds)
