@@ -129,8 +129,10 @@ class RunCommand : public Command {
     return entries;
   }
 
-  void ConfigureBatch(CLI::App& app) {
-    app.add_option("--out", out_, "run folder (one scenario; default runs/<name>) or parent folder (several; default runs)");
+  void ConfigureBatch(CLI::App& app,
+                      const std::string& out_help =
+                          "run folder (one scenario; default runs/<name>) or parent folder (several; default runs)") {
+    app.add_option("--out", out_, out_help);
     app.add_option("--jobs,-j", jobs_, "scenarios run in parallel processes")->capture_default_str();
     app.add_option("--cache", cache_, "world cache folder (default $WAYFINDER_CACHE_DIR, $XDG_CACHE_HOME/wayfinder/worlds)");
     app.add_flag("--no-voice", no_voice_, "do not synthesise voice WAVs (messages are still logged)");
@@ -320,7 +322,7 @@ class SuiteRunCommand : public RunCommand {
  public:
   void Configure(CLI::App& app) override {
     app.add_option("suite", suite_, "suite file (wayfinder suite generate)")->required();
-    ConfigureBatch(app);
+    ConfigureBatch(app, "parent folder: a run folder per episode, summary.json, junit.xml (default runs)");
     app.footer("Example: wayfinder suite run suite.yaml --jobs 2 --out runs/suite\n"
                "Writes a run folder per episode, summary.json (runs, totals, failures) and junit.xml.");
   }
