@@ -279,6 +279,9 @@ std::vector<SignReading> DoorSignReader::Read(const cv::Mat& rgb, std::vector<Si
     const auto& q = c.corners;
     const double h = 0.5 * (Dist(q[0], q[3]) + Dist(q[1], q[2]));
     const double w = 0.5 * (Dist(q[0], q[1]) + Dist(q[3], q[2]));
+    // A quad whose corners fell together (a line of one pixel, w / h not a number) holds nothing to
+    // read; a rectified plate of no width was an OpenCV assertion that ended a suite's run.
+    if (!(h >= 1.0 && w >= 1.0)) return SignReading{"", 0.0f, box, h, c.text_only};
     // An oblique plate is narrower than it is: stretch it back to at least the plates' aspect.
     const int H = options_.read_height_px;
     const int W = static_cast<int>(std::lround(H * std::max(w / h, options_.min_plate_aspect)));

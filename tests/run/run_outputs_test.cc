@@ -207,6 +207,33 @@ TEST(RunOutputs, ASuiteRunsItsEpisodesWithTotalsAndJunit) {
   EXPECT_NE(missing.err.find("--episode zz: no episode with this id"), std::string::npos) << missing.err;
 }
 
+// Episode f39_e02 of `suite generate --seed 2026 --floors 50 --episodes-per-floor 4` (issue #16's first
+// 200-episode suite): at 19.9 s the head camera's sign reader met a plate outline whose corners fell
+// together and OpenCV's assertion on a rectified plate of no width ended the run ("unexpected
+// error"). The walk must end with a verdict (0 or 1). While the loop walks the same way this replays
+// that frame; a change to the walk leaves it a plain end-to-end run on a loop floor.
+TEST(RunOutputs, ALoopFloorEpisodeFromTheFirstSuiteEndsWithAVerdict) {
+  const auto dir = wftest::FreshTempDir("run_f39");
+  const auto suite = WriteScenario(dir, "f39.yaml",
+                                   "episodes:\n"
+                                   "  - id: f39_e02\n"
+                                   "    world: {generate: {seed: 18665868, layout: loop, rooms: 40, style: double}}\n"
+                                   "    start: {label: \"EXIT\"}\n"
+                                   "    goal: \"628\"\n"
+                                   "    walker: {speed_mps: 1.02, perception_sigma_deg: 13.4, latency_s: 0.57}\n"
+                                   "    obstacles:\n"
+                                   "      items:\n"
+                                   "        - {shape: cylinder, route_fraction: 0.50, offset_m: 0.26, radius_m: 0.16, "
+                                   "height_m: 0.9}\n"
+                                   "    time_limit_s: 240\n"
+                                   "    seed: 598194\n");
+  const auto r = wftest::RunWayfinder({"run", suite.string(), "--episode", "f39_e02", "--out", (dir / "run").string(),
+                                       "--no-voice", "--no-report", "--quiet", "--cache", (dir / "cache").string()});
+  EXPECT_TRUE(r.exit_code == 0 || r.exit_code == 1) << r.exit_code << ": " << r.err;
+  EXPECT_EQ(r.err.find("unexpected error"), std::string::npos) << r.err;
+  EXPECT_TRUE(std::filesystem::exists(dir / "run" / "metrics.json"));
+}
+
 // Pixels within `tol` of a BGR colour.
 int CountColour(const cv::Mat& bgr, cv::Vec3b c, int tol) {
   int n = 0;
