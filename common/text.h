@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstdio>
 #include <string>
 
 namespace wf {
@@ -18,6 +19,13 @@ inline bool SameTextIgnoringCase(const std::string& a, const std::string& b) {
   return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](char x, char y) {
            return std::toupper(static_cast<unsigned char>(x)) == std::toupper(static_cast<unsigned char>(y));
          });
+}
+
+// `v` printed with a printf format for one double ("%.2f m"); at most 63 characters.
+inline std::string FormatNumber(const char* format, double v) {
+  char b[64];
+  std::snprintf(b, sizeof(b), format, v);
+  return b;
 }
 
 }  // namespace wf

@@ -18,6 +18,7 @@
 #include "common/atomic_file.h"
 #include "common/error.h"
 #include "common/folder_lock.h"
+#include "common/text.h"
 #include "navstack/door_sign.h"
 #include "navstack/localization.h"
 #include "navstack/localization/plan_localizer.h"
@@ -1319,78 +1320,58 @@ Metrics RunPrepared(const Scenario& sc, const RunOptions& ro, const Prepared& p,
   m.loc_heading_error_mean_deg = he.mean; m.loc_heading_error_std_deg = he.std; m.loc_heading_error_max_deg = he.max;
   m.belt_cue_changes = policy.changes();
   m.voice_messages = static_cast<int>(speech.messages().size());
-  // Pass criteria: each checked one is listed with what was asked and what happened; a failed one also
-  // says why in a line of failed_criteria.
-  const auto check = [&m](const std::string& name, const std::string& expected, const std::string& actual, bool ok,
-                          const std::string& why) {
+  // Pass criteria: each checked one is listed with what was asked and what happened; a failed one is
+  // also a line of failed_criteria made of the same words.
+  const auto check = [&m](const std::string& name, const std::string& expected, const std::string& actual, bool ok) {
     m.criteria.push_back({name, expected, actual, ok});
-    if (!ok) m.failed_criteria.push_back(why);
+    if (!ok) m.failed_criteria.push_back(name + ": " + actual + " (expected " + expected + ")");
   };
-  const auto num = [](const char* format, double v) {
-    char b[64];
-    std::snprintf(b, sizeof(b), format, v);
-    return std::string(b);
-  };
-  check("completed", "the run ends by itself", m.outcome, m.completed, "run incomplete (" + m.outcome + ")");
+  const auto num = wf::FormatNumber;
+  check("completed", "the run ends by itself", m.outcome, m.completed);
   if (sc.expect == "no_route") {
     // The stack cannot reach the goal either way: its graph has no path, or (a walled-up room has no
     // door) the parser does not list the room at all. Both are spoken "no route" outcomes.
-    const bool said_no_route = m.outcome == "no_route" || m.outcome == "label_not_parsed";
-    check("expect", "no_route", m.outcome, said_no_route, "expected no route, got " + m.outcome);
-    check("stays_put", "<= 0.50 m walked", num("%.2f m", m.path_length_m), m.path_length_m <= 0.5,
-          "the walker was sent off on an unreachable goal");
-    check("spoken", ">= 1 message", std::to_string(m.voice_messages), m.voice_messages > 0, "no spoken message");
+    check("expect", "no_route or label_not_parsed", m.outcome, m.outcome == "no_route" || m.outcome == "label_not_parsed");
+    check("stays_put", "<= 0.50 m walked toward an unreachable goal", num("%.2f m", m.path_length_m),
+          m.path_length_m <= 0.5);
+    check("spoken", ">= 1 message", std::to_string(m.voice_messages), m.voice_messages > 0);
   } else {
-    char b[200];
-    std::snprintf(b, sizeof(b), "goal not reached (%s, %.2f m from the goal, radius %.2f m)", m.outcome.c_str(),
-                  m.final_goal_distance_m, sc.goal_radius_m);
     check("pass.goal_radius_m", "arrived within " + num("%.2f m", sc.goal_radius_m),
-          m.outcome + ", " + num("%.2f m", m.final_goal_distance_m), m.success, b);
+          m.outcome + ", " + num("%.2f m", m.final_goal_distance_m) + " from the goal", m.success);
     check("pass.max_obstacle_collisions", "<= " + std::to_string(sc.max_obstacle_collisions),
-          std::to_string(m.obstacle_collisions), m.obstacle_collisions <= sc.max_obstacle_collisions,
-          std::to_string(m.obstacle_collisions) + " obstacle collisions > max_obstacle_collisions " +
-              std::to_string(sc.max_obstacle_collisions));
-    std::snprintf(b, sizeof(b), "%.1f (%d in %.1f m)", m.scrapes_per_100m, m.scrapes, m.path_length_m);
-    const std::string scrapes = b;
-    check("pass.max_scrapes_per_100m", "<= " + num("%.1f", sc.max_scrapes_per_100m), scrapes,
-          m.scrapes_per_100m <= sc.max_scrapes_per_100m + 1e-9,
-          scrapes + " scrapes per 100 m > max_scrapes_per_100m " + num("%.1f", sc.max_scrapes_per_100m));
+          std::to_string(m.obstacle_collisions), m.obstacle_collisions <= sc.max_obstacle_collisions);
+    check("pass.max_scrapes_per_100m", "<= " + num("%.1f", sc.max_scrapes_per_100m),
+          num("%.1f", m.scrapes_per_100m) + " (" + std::to_string(m.scrapes) + " in " + num("%.1f m", m.path_length_m) + ")",
+          m.scrapes_per_100m <= sc.max_scrapes_per_100m + 1e-9);
     if (m.success) {
       const double limit = sc.max_time_s.value_or(sc.time_limit_s);
-      check(sc.max_time_s ? "pass.max_time_s" : "time_limit_s", "<= " + num("%.1f s", limit),
-            num("%.1f s", m.time_to_goal_s), m.time_to_goal_s <= limit, "time to goal above max_time_s");
+      check(sc.max_time_s ? "pass.max_time_s" : "time_limit_s", "<= " + num("%.1f s", limit) + " to the goal",
+            num("%.1f s", m.time_to_goal_s), m.time_to_goal_s <= limit);
     }
     if (!walked.empty() && sc.min_clearance_m) {
       check("pass.min_clearance_m", ">= " + num("%.2f m", *sc.min_clearance_m), num("%.2f m", m.min_clearance_m),
-            m.min_clearance_m >= *sc.min_clearance_m, "clearance below min_clearance_m");
+            m.min_clearance_m >= *sc.min_clearance_m);
     }
     for (const Recovery& r : m.recoveries) {
       if (!sc.max_recovery_s && !sc.max_recovery_m) break;
       if (r.kind == "start") continue;  // the limits are the faults'
-      const std::string name = r.kind + " at " + num("%.1f s", r.at_s);
+      const std::string fault = r.kind + " at " + num("%.1f s", r.at_s);
       if (!r.recovered) {
-        check(name, "recovered", "never within " + num("%.1f m", kRecoveredM), false,
-              name + ": the pose never came back within " + num("%.1f m", kRecoveredM));
+        check(fault, "the pose back within " + num("%.1f m", kRecoveredM), "never", false);
         continue;
       }
       if (sc.max_recovery_s) {
-        check("pass.max_recovery_s", name + ": <= " + num("%.1f s", *sc.max_recovery_s), num("%.1f s", r.seconds),
-              r.seconds <= *sc.max_recovery_s,
-              name + ": recovered " + num("%.1f s", r.seconds) + " after it > max_recovery_s " +
-                  num("%.1f", *sc.max_recovery_s));
+        check("pass.max_recovery_s", fault + ": recovered within " + num("%.1f s", *sc.max_recovery_s),
+              num("%.1f s", r.seconds), r.seconds <= *sc.max_recovery_s);
       }
       if (sc.max_recovery_m) {
-        check("pass.max_recovery_m", name + ": <= " + num("%.1f m", *sc.max_recovery_m), num("%.1f m", r.metres),
-              r.metres <= *sc.max_recovery_m,
-              name + ": recovered " + num("%.1f m", r.metres) + " walked after it > max_recovery_m " +
-                  num("%.1f", *sc.max_recovery_m));
+        check("pass.max_recovery_m", fault + ": recovered within " + num("%.1f m", *sc.max_recovery_m) + " walked",
+              num("%.1f m", r.metres), r.metres <= *sc.max_recovery_m);
       }
     }
     if (sc.max_confident_wrong_s) {
-      check("pass.max_confident_wrong_s", "<= " + num("%.1f s", *sc.max_confident_wrong_s),
-            num("%.1f s", m.confident_wrong_guidance_s), m.confident_wrong_guidance_s <= *sc.max_confident_wrong_s,
-            num("%.1f", m.confident_wrong_guidance_s) + " s of confident wrong guidance > max_confident_wrong_s " +
-                num("%.1f", *sc.max_confident_wrong_s));
+      check("pass.max_confident_wrong_s", "<= " + num("%.1f s", *sc.max_confident_wrong_s) + " of confident wrong guidance",
+            num("%.1f s", m.confident_wrong_guidance_s), m.confident_wrong_guidance_s <= *sc.max_confident_wrong_s);
     }
   }
   m.passed = m.failed_criteria.empty();

@@ -9,16 +9,13 @@
 #include <nlohmann/json.hpp>
 
 #include "common/error.h"
+#include "common/text.h"
 #include "worlds/plan_generator.h"
 
 namespace scenarios {
 namespace {
 
-std::string Num(double v, const char* format = "%.3g") {
-  char b[64];
-  std::snprintf(b, sizeof(b), format, v);
-  return b;
-}
+std::string Num(double v, const char* format = "%.3g") { return wf::FormatNumber(format, v); }
 
 void CheckRange(const std::string& flag, const Range& r, double lo, double hi, bool lo_open) {
   const auto in = [&](double v) { return (lo_open ? v > lo : v >= lo) && v <= hi; };
@@ -131,12 +128,11 @@ std::string GenerateSuite(const SuiteGenerateOptions& o, const std::string& comm
   return y.str();
 }
 
-SuiteRun SuiteRunFromMetricsJson(const std::string& name, int exit_code, const std::string& text) {
+SuiteRun SuiteRunFromMetrics(const std::string& name, int exit_code, const nlohmann::json& j) {
   SuiteRun r;
   r.name = name;
   r.exit_code = exit_code;
-  const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
-  if (j.is_discarded() || !j.is_object()) return r;
+  if (!j.is_object()) return r;
   r.has_metrics = true;
   r.outcome = j.value("outcome", "");
   if (j.contains("failed_criteria") && j["failed_criteria"].is_array()) {
@@ -145,6 +141,7 @@ SuiteRun SuiteRunFromMetricsJson(const std::string& name, int exit_code, const s
     }
   }
   r.success = j.value("success", false);
+  if (j.contains("time_to_goal_s") && j["time_to_goal_s"].is_number()) r.time_to_goal_s = j["time_to_goal_s"].get<double>();
   r.spl = j.value("spl", 0.0);
   r.path_length_m = j.value("path_length_m", 0.0);
   r.sim_time_s = j.value("sim_time_s", 0.0);
@@ -153,6 +150,10 @@ SuiteRun SuiteRunFromMetricsJson(const std::string& name, int exit_code, const s
   r.scrapes = j.value("scrapes", 0);
   r.voice_messages = j.value("voice_messages", 0);
   return r;
+}
+
+SuiteRun SuiteRunFromMetricsJson(const std::string& name, int exit_code, const std::string& text) {
+  return SuiteRunFromMetrics(name, exit_code, nlohmann::json::parse(text, nullptr, false));
 }
 
 Range WilsonInterval(int k, int n) {
@@ -189,9 +190,7 @@ SuiteTotals Aggregate(const std::vector<SuiteRun>& runs, double wall_time_s, int
   }
   if (with_metrics > 0) {
     t.success_rate = static_cast<double>(successes) / with_metrics;
-    const Range ci = WilsonInterval(successes, with_metrics);
-    t.success_rate_ci95_low = ci.min;
-    t.success_rate_ci95_high = ci.max;
+    t.success_rate_ci95 = WilsonInterval(successes, with_metrics);
     t.spl_mean = spl / with_metrics;
     t.obstacle_collisions_per_episode = static_cast<double>(obstacle) / with_metrics;
   }

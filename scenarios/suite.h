@@ -15,6 +15,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json_fwd.hpp>
+
 
 namespace scenarios {
 
@@ -49,16 +51,19 @@ struct SuiteRun {
   std::string outcome;
   std::vector<std::string> failed_criteria;
   bool success = false;
+  double time_to_goal_s = -1;  // -1: not reached
   double spl = 0, path_length_m = 0, sim_time_s = 0, real_time_factor = 0;
   int obstacle_collisions = 0, scrapes = 0, voice_messages = 0;
 };
-// Reads the fields above from a metrics.json text (missing fields keep their defaults).
+// Reads the fields above from metrics.json, parsed or as text (missing fields keep their defaults; text
+// that is not a JSON object leaves has_metrics false).
+SuiteRun SuiteRunFromMetrics(const std::string& name, int exit_code, const nlohmann::json& metrics);
 SuiteRun SuiteRunFromMetricsJson(const std::string& name, int exit_code, const std::string& json);
 
 struct SuiteTotals {
   int episodes = 0, passed = 0, failed = 0, errors = 0, skipped = 0;  // errors: no verdict (2, 3, signal)
   double success_rate = 0;                   // of the episodes with metrics: reached the goal
-  double success_rate_ci95_low = 0, success_rate_ci95_high = 0;  // Wilson score interval
+  Range success_rate_ci95;                   // Wilson score interval
   double spl_mean = 0;
   double obstacle_collisions_per_episode = 0;
   double scrapes_per_100m = 0;               // all scrapes per 100 m of all paths walked

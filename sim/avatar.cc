@@ -247,6 +247,16 @@ void Avatar::Step() {
   // normal (repeated for corners), so it never passes through. Each geom pressed on in the first pass
   // is a touch: a new one when it was not touched at the last step, else the open one goes on.
   const std::chrono::nanoseconds step_end = SimTime(data_);
+  // The other geom of a contact of the body, and the contact's unit normal pointing away from it
+  // (frame[0..2] points from geom1 toward geom2); zero when MuJoCo gives none.
+  const auto other_of = [&](const mjContact& c) { return c.geom1 == geom_ ? c.geom2 : c.geom1; };
+  const auto away_from = [&](const mjContact& c) {
+    const Eigen::Vector2d n = (c.geom1 == geom_ ? -1.0 : 1.0) * Eigen::Vector2d(c.frame[0], c.frame[1]);
+    return n.norm() > 1e-9 ? Eigen::Vector2d(n.normalized()) : Eigen::Vector2d::Zero();
+  };
+  const auto open_for = [](std::vector<std::pair<int, size_t>>& list, int geom) {
+    return std::find_if(list.begin(), list.end(), [&](const auto& o) { return o.first == geom; });
+  };
   std::vector<std::pair<int, size_t>> still_open;
   bool touching = false;
   for (int pass = 0; pass < 3; ++pass) {
@@ -258,37 +268,26 @@ void Avatar::Step() {
       if ((c.geom1 != geom_ && c.geom2 != geom_) || c.dist > 0) continue;
       if (!deepest || c.dist < deepest->dist) deepest = &c;
       if (pass > 0) continue;
-      const int other = c.geom1 == geom_ ? c.geom2 : c.geom1;
-      // frame[0..2] is the contact normal, pointing from geom1 toward geom2; n points away from `other`.
-      Eigen::Vector2d n(c.frame[0], c.frame[1]);
-      if (c.geom1 == geom_) n = -n;
-      const double into = n.norm() > 1e-9 ? std::max(0.0, -v.dot(n.normalized())) : 0.0;
-      auto it = std::find_if(still_open.begin(), still_open.end(), [&](const auto& o) { return o.first == other; });
-      if (it != still_open.end()) {
-        Touch& t = touches_[it->second];
-        t.depth_m = std::max(t.depth_m, -c.dist);
-        continue;
-      }
-      auto was = std::find_if(open_touches_.begin(), open_touches_.end(), [&](const auto& o) { return o.first == other; });
-      if (was != open_touches_.end()) {
+      const int other = other_of(c);
+      if (auto it = open_for(still_open, other); it != still_open.end()) {  // another contact of the same geom
+        touches_[it->second].depth_m = std::max(touches_[it->second].depth_m, -c.dist);
+      } else if (auto was = open_for(open_touches_, other); was != open_touches_.end()) {  // touched last step
         Touch& t = touches_[was->second];
         t.end = step_end;
         t.depth_m = std::max(t.depth_m, -c.dist);
         still_open.push_back(*was);
-        continue;
+      } else {
+        const char* name = mj_id2name(&model_, mjOBJ_GEOM, other);
+        touches_.push_back({now, step_end, Eigen::Vector2d(c.pos[0], c.pos[1]),
+                            name ? std::string(name) : "geom " + std::to_string(other), -c.dist,
+                            std::max(0.0, -v.dot(away_from(c)))});
+        still_open.emplace_back(other, touches_.size() - 1);
       }
-      const char* name = mj_id2name(&model_, mjOBJ_GEOM, other);
-      touches_.push_back({now, step_end, Eigen::Vector2d(c.pos[0], c.pos[1]),
-                          name ? std::string(name) : "geom " + std::to_string(other), -c.dist, into});
-      still_open.emplace_back(other, touches_.size() - 1);
     }
     if (!deepest) break;
     touching = true;
-    // frame[0..2] is the contact normal, pointing from geom1 toward geom2.
-    Eigen::Vector2d n(deepest->frame[0], deepest->frame[1]);
-    if (deepest->geom1 == geom_) n = -n;  // now pointing away from the obstacle
-    if (n.norm() < 1e-9) break;
-    n.normalize();
+    const Eigen::Vector2d n = away_from(*deepest);
+    if (n.isZero()) break;
     const double depth = -deepest->dist + 1e-5;
     data_.qpos[qpos_x_] += depth * n.x();
     data_.qpos[qpos_y_] += depth * n.y();

@@ -12,11 +12,11 @@
 
 #include <atomic>
 #include <cerrno>
+#include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
-#include <chrono>
 #include <map>
 
 #include <nlohmann/json.hpp>
@@ -88,8 +88,7 @@ class RunCommand : public Command {
   }
 
   int Run() override {
-    if (jobs_ < 1) throw wf::InputError("--jobs = " + std::to_string(jobs_) + ": must be >= 1");
-    InstallStopHandlers();
+    Prepare();
     if (!episode_.empty()) {
       if (files_.size() != 1) throw wf::InputError("--episode " + episode_ + ": give one suite file");
       for (const scenarios::Scenario& sc : scenarios::LoadScenarios(files_.front())) {
@@ -98,19 +97,23 @@ class RunCommand : public Command {
       throw wf::InputError(files_.front() + ": --episode " + episode_ + ": no episode with this id");
     }
     std::vector<Entry> entries = Expand();
-    if (entries.size() == 1 && !entries.front().suite) {
+    if (entries.size() == 1 && !entries.front().scenario.episode) {
       return RunOne(entries.front().scenario, out_.empty() ? "runs/" + entries.front().scenario.name : out_);
     }
     return RunMany(entries);
   }
 
  protected:
-  // One scenario to run: its file, and whether it is an episode of a suite (the child is told which).
+  // One scenario to run and its file (for an episode of a suite, the child is told which).
   struct Entry {
     std::string file;
-    bool suite = false;
     scenarios::Scenario scenario;
   };
+
+  void Prepare() const {
+    if (jobs_ < 1) throw wf::InputError("--jobs = " + std::to_string(jobs_) + ": must be >= 1");
+    InstallStopHandlers();
+  }
 
   // Every file's scenarios, checked before anything runs: bad input stops the batch at once.
   std::vector<Entry> Expand() const {
@@ -119,11 +122,10 @@ class RunCommand : public Command {
     for (const std::string& f : files_) {
       std::vector<scenarios::Scenario> all = scenarios::LoadScenarios(f);
       for (scenarios::Scenario& sc : all) {
-        const bool suite = sc.episode;
         if (const auto [it, fresh] = names.emplace(sc.name, f); !fresh) {
           throw wf::InputError(f + ": two scenarios named " + sc.name + " (the other in " + it->second + ")");
         }
-        entries.push_back({f, suite, std::move(sc)});
+        entries.push_back({f, std::move(sc)});
       }
     }
     return entries;
@@ -195,7 +197,7 @@ class RunCommand : public Command {
         const pid_t pid = fork();
         if (pid == 0) {
           std::vector<std::string> args = {"/proc/self/exe", "run", all[i].file, "--out", out, "--quiet"};
-          if (all[i].suite) { args.push_back("--episode"); args.push_back(all[i].scenario.name); }
+          if (all[i].scenario.episode) { args.push_back("--episode"); args.push_back(all[i].scenario.name); }
           if (!cache_.empty()) { args.push_back("--cache"); args.push_back(cache_); }
           if (no_voice_) args.push_back("--no-voice");
           if (no_report_) args.push_back("--no-report");
@@ -250,15 +252,12 @@ class RunCommand : public Command {
       const char* result = codes[i] == 0 ? "PASS" : codes[i] == 1 ? "FAIL" : codes[i] == kSkip ? "SKIP"
                            : codes[i] < 0 ? "NOT RUN" : "ERROR";
       row["result"] = result;
-      std::string outcome = "-";
-      double t = -1;
-      const std::string text = codes[i] != kSkip && std::filesystem::exists(mp) ? wf::ReadWholeFile(mp) : "";
-      scenarios::SuiteRun run = scenarios::SuiteRunFromMetricsJson(name, codes[i], text);
+      const nlohmann::json j = codes[i] != kSkip && std::filesystem::exists(mp)
+                                   ? nlohmann::json::parse(wf::ReadWholeFile(mp), nullptr, false)
+                                   : nlohmann::json();
+      const scenarios::SuiteRun run = scenarios::SuiteRunFromMetrics(name, codes[i], j);
       if (run.has_metrics) {
-        const nlohmann::json j = nlohmann::json::parse(text);
         row["metrics"] = j;
-        outcome = run.outcome;
-        t = j["time_to_goal_s"].is_number() ? j["time_to_goal_s"].get<double>() : -1;
       } else if (codes[i] != kSkip) {
         row["log"] = (parent / (name + ".log")).string();
       }
@@ -271,18 +270,19 @@ class RunCommand : public Command {
       }
       rows.push_back(row);
       runs.push_back(run);
-      std::printf("%-28s %-6s %-18s %8s %7.1f %6.2f %5d %7d %6.1fx\n", name.c_str(), result, outcome.c_str(),
-                  t < 0 ? "-" : std::to_string(t).substr(0, 6).c_str(), run.path_length_m, run.spl,
+      std::printf("%-28s %-6s %-18s %8s %7.1f %6.2f %5d %7d %6.1fx\n", name.c_str(), result,
+                  run.has_metrics ? run.outcome.c_str() : "-",
+                  run.time_to_goal_s < 0 ? "-" : std::to_string(run.time_to_goal_s).substr(0, 6).c_str(),
+                  run.path_length_m, run.spl,
                   run.obstacle_collisions, run.scrapes, run.real_time_factor);
       if (codes[i] != kSkip) worst = std::max(worst, codes[i] == 0 ? 0 : codes[i] == 1 ? 1 : 2);
     }
     const scenarios::SuiteTotals tot = scenarios::Aggregate(runs, wall_s, jobs_);
-    const scenarios::Range ci{tot.success_rate_ci95_low, tot.success_rate_ci95_high};
     std::printf("totals: %d runs: %d passed, %d failed, %d errors, %d skipped\n", tot.episodes, tot.passed, tot.failed,
                 tot.errors, tot.skipped);
     std::printf("  success %.1f %% (95 %% interval %.1f-%.1f %%), SPL %.3f, obstacle collisions %.3f per run, "
                 "scrapes %.2f per 100 m, %.1f messages per minute\n",
-                100 * tot.success_rate, 100 * ci.min, 100 * ci.max, tot.spl_mean, tot.obstacle_collisions_per_episode,
+                100 * tot.success_rate, 100 * tot.success_rate_ci95.min, 100 * tot.success_rate_ci95.max, tot.spl_mean, tot.obstacle_collisions_per_episode,
                 tot.scrapes_per_100m, tot.messages_per_minute);
     std::printf("  %.0f m walked in %.0f s simulated; wall %.1f s on %d jobs (%.1f runs per core-hour), real-time "
                 "factor %.2fx\n",
@@ -295,7 +295,7 @@ class RunCommand : public Command {
     nlohmann::ordered_json totals = {
         {"runs", tot.episodes}, {"passed", tot.passed}, {"failed", tot.failed}, {"errors", tot.errors},
         {"skipped", tot.skipped}, {"success_rate", tot.success_rate},
-        {"success_rate_ci95", {tot.success_rate_ci95_low, tot.success_rate_ci95_high}}, {"spl_mean", tot.spl_mean},
+        {"success_rate_ci95", {tot.success_rate_ci95.min, tot.success_rate_ci95.max}}, {"spl_mean", tot.spl_mean},
         {"obstacle_collisions_per_episode", tot.obstacle_collisions_per_episode},
         {"scrapes_per_100m", tot.scrapes_per_100m}, {"messages_per_minute", tot.messages_per_minute},
         {"path_length_m", tot.path_length_m}, {"sim_time_s", tot.sim_time_s}, {"wall_time_s", tot.wall_time_s},
@@ -327,8 +327,7 @@ class SuiteRunCommand : public RunCommand {
                "Writes a run folder per episode, summary.json (runs, totals, failures) and junit.xml.");
   }
   int Run() override {
-    if (jobs_ < 1) throw wf::InputError("--jobs = " + std::to_string(jobs_) + ": must be >= 1");
-    InstallStopHandlers();
+    Prepare();
     files_ = {suite_};
     return RunMany(Expand());
   }

@@ -54,7 +54,9 @@ TEST(SuiteGenerate, SameSeedSameFileAndEveryEpisodeLoadsWithLabelsItsFloorHas) {
     const worlds::Room* goal = g.truth.FindRoom(s.goal);
     ASSERT_NE(goal, nullptr) << s.name << ": " << s.goal;
     EXPECT_GE(goal->door_id, 0);
-    if (s.start_label != "EXIT") EXPECT_NE(g.truth.FindRoom(s.start_label), nullptr) << s.name;
+    if (s.start_label != "EXIT") {
+      EXPECT_NE(g.truth.FindRoom(s.start_label), nullptr) << s.name;
+    }
   }
   EXPECT_EQ(ids.size(), 12u);
   EXPECT_EQ(layouts, (std::set<std::string>{"double", "L", "T", "loop"})) << "every layout";
