@@ -387,16 +387,7 @@ Prepared Prepare(const Scenario& sc, const std::filesystem::path& cache_dir) {
   std::optional<worlds::BuildingModel> bare;
   std::string key = "v2|builder:" + BuilderIdentity() + "|";
   if (sc.generate) {
-    worlds::PlanGeneratorOptions g;
-    g.seed = sc.world_seed;
-    g.layout = sc.layout;
-    g.rooms = sc.rooms;
-    g.wall_style = sc.style;
-    g.snapshot = false;  // the registration below is that of the clean plan
-    g.scale_m_per_px = sc.scale_m_per_px;
-    g.symmetric = sc.symmetric;
-    g.blank_corridor_m = sc.blank_corridor_m;
-    g.Validate();
+    const worlds::PlanGeneratorOptions g = PlanOptionsFor(sc);
     worlds::GeneratedPlan plan = worlds::GeneratePlan(g);
     p.plan_image = plan.image;
     worlds::PlanTruth& t = plan.truth;
@@ -682,6 +673,20 @@ Metrics RunPrepared(const Scenario& sc, const RunOptions& ro, const Prepared& p,
                     Clock::time_point wall_start);
 
 }  // namespace
+
+worlds::PlanGeneratorOptions PlanOptionsFor(const Scenario& sc) {
+  worlds::PlanGeneratorOptions g;
+  g.seed = sc.world_seed;
+  g.layout = sc.layout;
+  g.rooms = sc.rooms;
+  g.wall_style = sc.style;
+  g.snapshot = false;  // the registration is that of the clean plan
+  g.scale_m_per_px = sc.scale_m_per_px;
+  g.symmetric = sc.symmetric;
+  g.blank_corridor_m = sc.blank_corridor_m;
+  g.Validate();
+  return g;
+}
 
 Metrics RunScenario(const Scenario& sc, const RunOptions& ro) {
   const auto wall_start = Clock::now();

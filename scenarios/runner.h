@@ -30,6 +30,7 @@
 
 #include "scenarios/metrics.h"
 #include "scenarios/scenario.h"
+#include "worlds/plan_generator.h"
 
 namespace scenarios {
 
@@ -53,6 +54,10 @@ std::filesystem::path DefaultCacheDir();
 // or tesseract cannot start. Expected bad outcomes (no route, labels the parser did not read, walker
 // stuck) are results, not exceptions.
 Metrics RunScenario(const Scenario& scenario, const RunOptions& options);
+
+// The generated floor a scenario with world.generate runs on: its plan generator options (the clean
+// plan, never the snapshot look: the registration is the clean plan's). Validated.
+worlds::PlanGeneratorOptions PlanOptionsFor(const Scenario& scenario);
 
 // A one-screen summary of a run's metrics.
 std::string FormatSummary(const Metrics& m, const std::filesystem::path& out_dir);

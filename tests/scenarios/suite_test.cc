@@ -8,6 +8,7 @@
 #include <set>
 
 #include "common/error.h"
+#include "scenarios/runner.h"
 #include "scenarios/scenario.h"
 #include "worlds/plan_generator.h"
 
@@ -45,12 +46,7 @@ TEST(SuiteGenerate, SameSeedSameFileAndEveryEpisodeLoadsWithLabelsItsFloorHas) {
     EXPECT_NE(s.start_label, s.goal) << s.name;
     obstacles += static_cast<int>(s.obstacles.size());
     // The labels are the floor's own: regenerate it and look them up.
-    worlds::PlanGeneratorOptions p;
-    p.seed = s.world_seed;
-    p.layout = s.layout;
-    p.rooms = s.rooms;
-    p.wall_style = s.style;
-    const worlds::GeneratedPlan g = worlds::GeneratePlan(p);
+    const worlds::GeneratedPlan g = worlds::GeneratePlan(PlanOptionsFor(s));
     const worlds::Room* goal = g.truth.FindRoom(s.goal);
     ASSERT_NE(goal, nullptr) << s.name << ": " << s.goal;
     EXPECT_GE(goal->door_id, 0);
